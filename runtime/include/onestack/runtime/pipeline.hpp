@@ -1,0 +1,139 @@
+#pragma once
+// A pipeline: the components of one pipeline file, created from plugin factories,
+// validated, configured and wired, ready for a scheduler to run. Building checks
+// everything (factories, parameters, ports, types, triggers) before any component starts.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "onestack/runtime/clock.hpp"
+#include "onestack/runtime/component.hpp"
+#include "onestack/runtime/diagnostics.hpp"
+#include "onestack/runtime/pipeline_config.hpp"
+#include "onestack/runtime/plugin_loader.hpp"
+
+namespace onestack::runtime {
+
+enum class ComponentState { kConfigured, kRunning, kError, kDisabled, kStopped };
+const char* to_string(ComponentState s);
+
+inline constexpr const char* kDiagnosticsTopic = "diagnostics/summary";
+
+class Pipeline;
+
+// One component instance with its context, trigger and fault bookkeeping.
+class ComponentSlot {
+ public:
+  const std::string& name() const { return config_.name; }
+  const std::string& factory_name() const { return config_.component; }
+  const std::string& stage() const { return stage_; }
+  const Trigger& trigger() const { return trigger_; }
+  int priority() const { return config_.priority; }
+  ComponentState state() const { return state_.load(); }
+  std::uint64_t steps() const { return steps_.load(); }
+  std::uint64_t faults() const { return faults_.load(); }
+  std::uint64_t restarts() const { return restarts_.load(); }
+  const std::string& last_error() const { return last_error_; }
+  const std::vector<std::string>& inputs() const { return inputs_; }    // topic names
+  const std::vector<std::string>& outputs() const { return outputs_; }  // topic names
+  // Topic an input port is wired to ("" if the component has no such input).
+  std::string input_topic(const std::string& port) const;
+  StatusReporter& status() { return status_; }
+  spdlog::logger& log() const { return *logger_; }
+
+  // Runs one step under the fault policy. Called by schedulers only, never concurrently.
+  void execute();
+
+ private:
+  friend class Pipeline;
+  friend class ContextImpl;
+  friend class Context;
+  void handle_fault(const std::string& what);
+
+  Pipeline* pipeline_ = nullptr;
+  ComponentConfig config_;
+  std::string stage_;
+  const ComponentFactory* factory_ = nullptr;
+  std::unique_ptr<Component> component_;
+  std::unique_ptr<ContextImpl> context_impl_;
+  Params params_;
+  Trigger trigger_;
+  Trigger default_trigger_;
+  std::shared_ptr<spdlog::logger> logger_;
+  StatusReporter status_;
+  std::vector<std::string> inputs_, outputs_, ports_in_, ports_out_;
+  std::atomic<ComponentState> state_{ComponentState::kConfigured};
+  std::atomic<std::uint64_t> steps_{0}, faults_{0}, restarts_{0};
+  std::string last_error_;
+  Duration backoff_{0};
+  Time restart_at_{0};
+};
+
+struct BuildReport {
+  std::vector<std::string> warnings;  // e.g. an input nobody writes (external source)
+};
+
+class Pipeline {
+ public:
+  // Builds and configures; throws ConfigError / PluginError / WiringError on any problem.
+  Pipeline(PipelineConfig config, PluginRegistry& registry);
+  // Builds with a clock supplied by the caller (tests, embedding).
+  Pipeline(PipelineConfig config, PluginRegistry& registry, std::unique_ptr<Clock> clock);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  const PipelineConfig& config() const { return config_; }
+  const BuildReport& report() const { return report_; }
+  Clock& clock() { return *clock_; }
+  SimulatedClock* simulated_clock() { return dynamic_cast<SimulatedClock*>(clock_.get()); }
+
+  const std::vector<std::unique_ptr<ComponentSlot>>& slots() const { return slots_; }
+  ComponentSlot* slot(const std::string& name) const;
+  TopicBase* topic(const std::string& name) const;
+  std::vector<TopicBase*> topics() const;
+
+  void expect_topic(const std::string& topic, TopicExpectation expectation);
+  // Sees every publication on every topic (set before start).
+  void set_publish_observer(PublishObserver observer);
+
+  // Lifecycle (called by schedulers): start every component, stop every component.
+  void start();
+  void stop();
+  bool started() const { return started_; }
+
+  // Any thread, and async-signal-safe: asks the scheduler to end the run.
+  void request_stop(int exit_code = 0);
+  bool stop_requested() const { return stop_requested_.load(std::memory_order_acquire); }
+  int exit_code() const { return exit_code_.load(); }
+
+  DiagnosticSummary diagnostics(Time now);
+
+ private:
+  friend class ContextImpl;
+  friend class ComponentSlot;
+  void build(PluginRegistry& registry);
+  void check_wiring();
+  TopicBase* resolve_topic(ComponentSlot& slot, const std::string& port, const TypeId& type,
+                           bool as_writer, bool latched, Context::TopicMaker make);
+  friend class Context;
+
+  PipelineConfig config_;
+  std::unique_ptr<Clock> clock_;
+  std::map<std::string, std::unique_ptr<TopicBase>> topics_;
+  std::vector<std::unique_ptr<ComponentSlot>> slots_;
+  std::map<std::string, TopicExpectation> expectations_;
+  std::map<std::string, std::uint64_t> last_counts_;
+  Time last_diag_{-1};
+  std::mutex diag_mutex_;
+  BuildReport report_;
+  bool started_ = false;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<int> exit_code_{0};
+};
+
+}  // namespace onestack::runtime

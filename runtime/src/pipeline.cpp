@@ -1,0 +1,416 @@
+// Pipeline building (factories, parameters, configure, wiring) and fault handling.
+#include "onestack/runtime/pipeline.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+namespace onestack::runtime {
+
+const char* to_string(ComponentState s) {
+  switch (s) {
+    case ComponentState::kConfigured: return "configured";
+    case ComponentState::kRunning: return "running";
+    case ComponentState::kError: return "error";
+    case ComponentState::kDisabled: return "disabled";
+    case ComponentState::kStopped: return "stopped";
+  }
+  return "?";
+}
+
+class ContextImpl {
+ public:
+  ContextImpl(Pipeline* p, ComponentSlot* s) : pipeline(p), slot(s) {}
+  Pipeline* pipeline;
+  ComponentSlot* slot;
+  bool configuring = true;
+};
+
+const std::string& Context::name() const { return impl_->slot->name(); }
+const Params& Context::params() const { return impl_->slot->params_; }
+const Clock& Context::clock() const { return impl_->pipeline->clock(); }
+spdlog::logger& Context::log() const { return impl_->slot->log(); }
+StatusReporter& Context::status() const { return impl_->slot->status(); }
+std::string Context::topic_for(const std::string& port) const {
+  const auto& remap = impl_->slot->config_.remap;
+  auto it = remap.find(port);
+  return it == remap.end() ? port : it->second;
+}
+void Context::set_default_trigger(Trigger t) { impl_->slot->default_trigger_ = std::move(t); }
+TopicBase* Context::resolve(const std::string& port, const TypeId& type, bool as_writer, bool latched,
+                            TopicMaker make) {
+  if (!impl_->configuring)
+    throw WiringError("component '" + name() + "': ports can only be declared in configure()");
+  return impl_->pipeline->resolve_topic(*impl_->slot, port, type, as_writer, latched, make);
+}
+
+namespace {
+
+// The runtime's own component: aggregates component and topic health into a summary.
+class DiagnosticsComponent final : public Component {
+ public:
+  explicit DiagnosticsComponent(Pipeline* p) : pipeline_(p) {}
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    out_ = ctx.writer<DiagnosticSummary>(kDiagnosticsTopic, {.latched = true});
+  }
+  void step() override { out_.publish(pipeline_->diagnostics(ctx_->now())); }
+
+ private:
+  Pipeline* pipeline_;
+  Context* ctx_ = nullptr;
+  Writer<DiagnosticSummary> out_;
+};
+
+ComponentFactory kDiagnosticsFactory{"runtime_diagnostics", "generic",
+                                     "aggregates component and topic health into diagnostics/summary",
+                                     []() { return ParamSchema{}; }, []() -> Component* { return nullptr; }};
+
+std::shared_ptr<spdlog::sinks::sink> shared_sink() {
+  static auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  return sink;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(PipelineConfig config, PluginRegistry& registry)
+    : Pipeline(config, registry, make_clock(config.clock)) {}
+
+Pipeline::Pipeline(PipelineConfig config, PluginRegistry& registry, std::unique_ptr<Clock> clock)
+    : config_(std::move(config)), clock_(std::move(clock)) {
+  for (const auto& [name, e] : config_.topics) expectations_[name] = e;
+  build(registry);
+}
+
+Pipeline::~Pipeline() {
+  if (started_) stop();
+  slots_.clear();  // components die before the topics they point into
+  topics_.clear();
+}
+
+void Pipeline::build(PluginRegistry& registry) {
+  const std::string file = config_.file.string();
+  // 1. Every factory exists and every parameter block is valid: nothing is created before.
+  std::vector<Params> params;
+  std::vector<const ComponentFactory*> factories;
+  for (const auto& c : config_.components) {
+    const ComponentFactory* f = registry.try_find(c.component);
+    if (!f) {
+      try {
+        registry.find(c.component);
+      } catch (const PluginError& e) {
+        throw ConfigError(c.component_where, "component '" + c.name + "': " + e.what());
+      }
+    }
+    factories.push_back(f);
+    params.push_back(Params::from_yaml(f->schema(), c.params, file));
+  }
+  // 2. Create and configure.
+  auto make_slot = [&](const ComponentConfig& c, const ComponentFactory* f, Params p,
+                       std::unique_ptr<Component> comp) {
+    auto slot = std::make_unique<ComponentSlot>();
+    slot->pipeline_ = this;
+    slot->config_ = c;
+    slot->stage_ = f->stage;
+    slot->factory_ = f;
+    slot->params_ = std::move(p);
+    slot->logger_ = std::make_shared<spdlog::logger>(c.name, shared_sink());
+    slot->logger_->set_level(spdlog::level::from_str(c.log_level.empty() ? config_.log_level : c.log_level));
+    slot->status_.set_name(c.name);
+    slot->component_ = std::move(comp);
+    slot->context_impl_ = std::make_unique<ContextImpl>(this, slot.get());
+    slots_.push_back(std::move(slot));
+    ComponentSlot& s = *slots_.back();
+    Context ctx(s.context_impl_.get());
+    try {
+      s.component_->configure(ctx);
+    } catch (const std::exception& e) {
+      throw ConfigError(c.where, "component '" + c.name + "' (" + c.component + ") failed to configure: " + e.what());
+    }
+    s.context_impl_->configuring = false;
+    s.trigger_ = c.has_trigger ? c.trigger : s.default_trigger_;
+  };
+  for (std::size_t i = 0; i < config_.components.size(); ++i) {
+    const auto& c = config_.components[i];
+    std::unique_ptr<Component> comp;
+    try {
+      comp.reset(factories[i]->create());
+    } catch (const std::exception& e) {
+      throw ConfigError(c.where, "component '" + c.name + "': factory threw: " + e.what());
+    }
+    if (!comp) throw ConfigError(c.where, "component '" + c.name + "': factory returned null");
+    make_slot(c, factories[i], std::move(params[i]), std::move(comp));
+  }
+  // The runtime's diagnostics aggregator, as an ordinary periodic component.
+  ComponentConfig dc;
+  dc.name = "runtime/diagnostics";
+  dc.component = kDiagnosticsFactory.name;
+  dc.has_trigger = true;
+  dc.trigger = Trigger::periodic(config_.diagnostics_rate_hz);
+  dc.priority = -100;
+  dc.fault.policy = FaultPolicy::kRestart;
+  make_slot(dc, &kDiagnosticsFactory, Params{}, std::make_unique<DiagnosticsComponent>(this));
+  check_wiring();
+}
+
+TopicBase* Pipeline::resolve_topic(ComponentSlot& slot, const std::string& port, const TypeId& type,
+                                   bool as_writer, bool latched, Context::TopicMaker make) {
+  const std::string name = Context(slot.context_impl_.get()).topic_for(port);
+  auto it = topics_.find(name);
+  if (it == topics_.end()) it = topics_.emplace(name, make(name)).first;
+  TopicBase* t = it->second.get();
+  if (!(t->type() == type)) {
+    std::string other = t->has_writer() ? "written by '" + t->writer() + "'" : "read by others";
+    throw WiringError("topic '" + name + "': component '" + slot.name() + "' port '" + port + "' uses " +
+                      type.str() + ", but the topic (" + other + ") carries " + t->type().str());
+  }
+  if (as_writer) {
+    if (t->has_writer() && t->writer() != slot.name())
+      throw WiringError("topic '" + name + "' has two writers: '" + t->writer() + "' and '" + slot.name() +
+                        "' (each topic has exactly one writer)");
+    t->set_writer(slot.name());
+    if (latched) t->set_latched(true);
+    slot.ports_out_.push_back(port);
+    slot.outputs_.push_back(name);
+  } else {
+    slot.ports_in_.push_back(port);
+    slot.inputs_.push_back(name);
+  }
+  return t;
+}
+
+void Pipeline::check_wiring() {
+  const std::string file = config_.file.string();
+  for (const auto& s : slots_) {
+    for (const auto& [port, topic] : s->config_.remap) {
+      const bool known = std::count(s->ports_in_.begin(), s->ports_in_.end(), port) +
+                         std::count(s->ports_out_.begin(), s->ports_out_.end(), port);
+      if (!known) {
+        std::string ports;
+        for (const auto& p : s->ports_in_) ports += (ports.empty() ? "" : ", ") + p;
+        for (const auto& p : s->ports_out_) ports += (ports.empty() ? "" : ", ") + p;
+        throw ConfigError(s->config_.where, "component '" + s->name() + "': remap names port '" + port +
+                                                "', which it does not have (ports: " + ports + ")");
+      }
+    }
+    const Trigger& t = s->trigger_;
+    if (t.kind == Trigger::Kind::kNone)
+      throw ConfigError(s->config_.where, "component '" + s->name() + "' has no trigger: add trigger: {periodic_hz: N} or {on_message: PORT}");
+    if (t.kind == Trigger::Kind::kOnMessage &&
+        std::find(s->ports_in_.begin(), s->ports_in_.end(), t.port) == s->ports_in_.end()) {
+      std::string ports;
+      for (const auto& p : s->ports_in_) ports += (ports.empty() ? "" : ", ") + p;
+      throw ConfigError(s->config_.where, "component '" + s->name() + "': trigger on_message '" + t.port +
+                                              "' is not one of its inputs (" + (ports.empty() ? "none" : ports) + ")");
+    }
+  }
+  for (const auto& [name, t] : topics_)
+    if (!t->has_writer()) {
+      std::string readers;
+      for (const auto* r : t->readers()) readers += (readers.empty() ? "" : ", ") + r->owner();
+      report_.warnings.push_back("topic '" + name + "' has no writer in this pipeline (read by " + readers +
+                                 "); it must come from outside (e.g. the DDS bridge)");
+    }
+  for (const auto& [name, e] : expectations_)
+    if (!topics_.count(name))
+      report_.warnings.push_back("topic expectation for '" + name + "', but no component uses that topic");
+}
+
+ComponentSlot* Pipeline::slot(const std::string& name) const {
+  for (const auto& s : slots_)
+    if (s->name() == name) return s.get();
+  return nullptr;
+}
+
+TopicBase* Pipeline::topic(const std::string& name) const {
+  auto it = topics_.find(name);
+  return it == topics_.end() ? nullptr : it->second.get();
+}
+
+std::vector<TopicBase*> Pipeline::topics() const {
+  std::vector<TopicBase*> out;
+  for (const auto& [n, t] : topics_) out.push_back(t.get());
+  return out;
+}
+
+void Pipeline::expect_topic(const std::string& topic, TopicExpectation e) {
+  // The pipeline file wins over defaults (e.g. the interfaces' topic table).
+  if (!config_.topics.count(topic)) expectations_[topic] = e;
+}
+
+void Pipeline::set_publish_observer(PublishObserver observer) {
+  for (auto& [n, t] : topics_) t->set_observer(observer);
+}
+
+void Pipeline::start() {
+  if (started_) return;
+  for (auto& s : slots_) {
+    try {
+      s->component_->start();
+      s->state_ = ComponentState::kRunning;
+      s->status_.ok("running");
+    } catch (const std::exception& e) {
+      s->handle_fault(std::string("start() threw: ") + e.what());
+    } catch (...) {
+      s->handle_fault("start() threw a non-standard exception");
+    }
+  }
+  started_ = true;
+}
+
+void Pipeline::stop() {
+  if (!started_) return;
+  for (auto it = slots_.rbegin(); it != slots_.rend(); ++it) {
+    auto& s = *it;
+    try {
+      if (s->state_ != ComponentState::kDisabled) s->component_->stop();
+    } catch (const std::exception& e) {
+      s->log().error("stop() threw: {}", e.what());
+    } catch (...) {
+      s->log().error("stop() threw a non-standard exception");
+    }
+    if (s->state_ == ComponentState::kRunning) s->state_ = ComponentState::kStopped;
+  }
+  started_ = false;
+}
+
+void Pipeline::request_stop(int exit_code) {
+  if (exit_code != 0) exit_code_.store(exit_code);
+  stop_requested_.store(true, std::memory_order_release);
+}
+
+std::string ComponentSlot::input_topic(const std::string& port) const {
+  for (std::size_t i = 0; i < ports_in_.size(); ++i)
+    if (ports_in_[i] == port) return inputs_[i];
+  return "";
+}
+
+void ComponentSlot::execute() {
+  const ComponentState st = state_.load();
+  if (st == ComponentState::kDisabled || st == ComponentState::kStopped) return;
+  if (st == ComponentState::kError) {
+    const Time now = pipeline_->clock().now();
+    if (now < restart_at_) return;  // still backing off
+    try {
+      component_->stop();
+    } catch (...) {
+    }
+    try {
+      component_->start();
+      restarts_.fetch_add(1);
+      state_ = ComponentState::kRunning;
+      status_.warn("restarted after a fault", {{"restarts", std::to_string(restarts_.load())},
+                                               {"last_error", last_error_}});
+      logger_->warn("restarted (restart {} of at most {})", restarts_.load(), config_.fault.max_restarts);
+    } catch (const std::exception& e) {
+      handle_fault(std::string("start() threw during restart: ") + e.what());
+      return;
+    } catch (...) {
+      handle_fault("start() threw a non-standard exception during restart");
+      return;
+    }
+  }
+  try {
+    component_->step();
+    steps_.fetch_add(1, std::memory_order_relaxed);
+  } catch (const std::exception& e) {
+    handle_fault(std::string("step() threw: ") + e.what());
+  } catch (...) {
+    handle_fault("step() threw a non-standard exception");
+  }
+}
+
+void ComponentSlot::handle_fault(const std::string& what) {
+  faults_.fetch_add(1);
+  last_error_ = what;
+  logger_->error("{} -> policy {}", what, to_string(config_.fault.policy));
+  status_.error(what, {{"faults", std::to_string(faults_.load())}});
+  const FaultConfig& f = config_.fault;
+  switch (f.policy) {
+    case FaultPolicy::kRestart:
+      if (static_cast<int>(restarts_.load()) >= f.max_restarts) {
+        state_ = ComponentState::kDisabled;
+        logger_->error("disabled after {} restarts", restarts_.load());
+        status_.error("disabled after " + std::to_string(restarts_.load()) + " restarts: " + what);
+        return;
+      }
+      backoff_ = backoff_.count() == 0 ? f.backoff : std::min(backoff_ * 2, f.max_backoff);
+      restart_at_ = pipeline_->clock().now() + backoff_;
+      state_ = ComponentState::kError;
+      return;
+    case FaultPolicy::kDisable:
+      state_ = ComponentState::kDisabled;
+      return;
+    case FaultPolicy::kStop:
+      state_ = ComponentState::kError;
+      pipeline_->request_stop(3);
+      return;
+  }
+}
+
+DiagnosticSummary Pipeline::diagnostics(Time now) {
+  std::lock_guard lock(diag_mutex_);
+  DiagnosticSummary sum;
+  sum.stamp = now;
+  const double dt = last_diag_.count() < 0 ? 0.0 : to_seconds(now - last_diag_);
+  std::map<std::string, Level> stale_writers;
+  std::map<std::string, std::string> stale_why;
+  for (const auto& [name, t] : topics_) {
+    if (name == kDiagnosticsTopic) continue;
+    const TopicStats st = t->stats();
+    TopicHealth h;
+    h.topic = name;
+    h.writer = t->writer();
+    h.published = st.published;
+    const std::uint64_t before = last_counts_.count(name) ? last_counts_[name] : 0;
+    h.rate_hz = dt > 0 ? static_cast<double>(st.published - before) / dt : 0.0;
+    last_counts_[name] = st.published;
+    h.delay_ms = st.last_delay.count() >= 0 ? to_seconds(st.last_delay) * 1e3 : -1.0;
+    h.silent_s = st.last_publish.count() >= 0 ? to_seconds(now - st.last_publish) : -1.0;
+    auto e = expectations_.find(name);
+    if (e != expectations_.end()) {
+      const TopicExpectation& x = e->second;
+      const Duration silent = st.last_publish.count() >= 0 ? now - st.last_publish : now;
+      if (x.timeout.count() > 0 && silent > x.timeout) {
+        h.level = Level::kStale;
+        h.message = st.published == 0 ? "never published" : "silent for " + std::to_string(h.silent_s) + " s";
+      } else if (x.min_rate_hz > 0 && dt > 0 && h.rate_hz < x.min_rate_hz) {
+        h.level = Level::kWarn;
+        h.message = "rate " + std::to_string(h.rate_hz) + " Hz below " + std::to_string(x.min_rate_hz) + " Hz";
+      } else if (x.max_delay.count() > 0 && st.last_delay > x.max_delay) {
+        h.level = Level::kWarn;
+        h.message = "delay " + std::to_string(h.delay_ms) + " ms above " + std::to_string(to_seconds(x.max_delay) * 1e3) + " ms";
+      }
+      if (h.level == Level::kStale && t->has_writer()) {
+        stale_writers[t->writer()] = Level::kStale;
+        stale_why[t->writer()] += (stale_why[t->writer()].empty() ? "" : "; ") + name + ": " + h.message;
+      }
+    }
+    sum.overall = worse(sum.overall, h.level);
+    sum.topics.push_back(std::move(h));
+  }
+  for (const auto& s : slots_) {
+    DiagnosticStatus d = s->status_.snapshot();
+    d.name = s->name();
+    if (s->state_ == ComponentState::kError || s->state_ == ComponentState::kDisabled) {
+      d.level = Level::kError;
+      d.message = std::string(to_string(s->state_.load())) + ": " + s->last_error_;
+    }
+    auto st = stale_writers.find(s->name());
+    if (st != stale_writers.end() && d.level != Level::kError) {
+      d.level = Level::kStale;
+      d.message = "output stale: " + stale_why[s->name()];
+    }
+    d.values.push_back({"state", to_string(s->state_.load())});
+    d.values.push_back({"steps", std::to_string(s->steps_.load())});
+    d.values.push_back({"faults", std::to_string(s->faults_.load())});
+    sum.overall = worse(sum.overall, d.level);
+    sum.components.push_back(std::move(d));
+  }
+  last_diag_ = now;
+  return sum;
+}
+
+}  // namespace onestack::runtime

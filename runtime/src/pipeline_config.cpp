@@ -1,0 +1,227 @@
+// Strict parsing of pipeline files.
+#include "onestack/runtime/pipeline_config.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace onestack::runtime {
+
+const char* to_string(FaultPolicy p) {
+  switch (p) {
+    case FaultPolicy::kRestart: return "restart";
+    case FaultPolicy::kDisable: return "disable";
+    case FaultPolicy::kStop: return "stop";
+  }
+  return "?";
+}
+
+SourceLocation location_of(const YAML::Node& node, const std::string& file) {
+  SourceLocation loc{file, 0, 0};
+  if (node.IsDefined()) {
+    const YAML::Mark m = node.Mark();
+    if (m.line >= 0) {
+      loc.line = m.line + 1;
+      loc.column = m.column + 1;
+    }
+  }
+  return loc;
+}
+
+void require_map(const YAML::Node& node, const std::string& file, const std::string& what) {
+  if (!node.IsMap()) throw ConfigError(location_of(node, file), what + " must be a map");
+}
+
+void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
+                const std::string& what) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.Scalar();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == key;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(location_of(kv.first, file), "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
+    }
+  }
+}
+
+YAML::Node load_yaml_string(const std::string& text, const std::string& file_name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({file_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
+  }
+}
+
+YAML::Node load_yaml_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError({file.string(), 0, 0}, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_yaml_string(ss.str(), file.string());
+}
+
+namespace {
+
+template <class T>
+T scalar_as(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n.IsScalar()) throw ConfigError(location_of(n, file), what + " must be a scalar");
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' has the wrong type");
+  }
+}
+
+double positive(const YAML::Node& n, const std::string& file, const std::string& what) {
+  double v = scalar_as<double>(n, file, what);
+  if (!(v > 0)) throw ConfigError(location_of(n, file), what + " must be > 0");
+  return v;
+}
+
+Duration millis(const YAML::Node& n, const std::string& file, const std::string& what) {
+  double v = scalar_as<double>(n, file, what);
+  if (v < 0) throw ConfigError(location_of(n, file), what + " must be >= 0");
+  return Duration(static_cast<std::int64_t>(v * 1e6));
+}
+
+std::string one_of(const YAML::Node& n, const std::string& file, const std::string& what,
+                   const std::vector<std::string>& choices) {
+  std::string v = scalar_as<std::string>(n, file, what);
+  std::string list;
+  for (const auto& c : choices) {
+    if (c == v) return v;
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  throw ConfigError(location_of(n, file), what + ": '" + v + "' is not one of " + list);
+}
+
+const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+
+ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
+  require_map(n, file, "a component entry");
+  check_keys(n, {"name", "component", "trigger", "priority", "on_error", "log_level", "remap", "params"}, file,
+             "component entry");
+  ComponentConfig c;
+  c.where = location_of(n, file);
+  if (!n["name"]) throw ConfigError(c.where, "component entry has no 'name'");
+  if (!n["component"]) throw ConfigError(c.where, "component entry has no 'component' (the factory name)");
+  c.name = scalar_as<std::string>(n["name"], file, "name");
+  c.component = scalar_as<std::string>(n["component"], file, "component");
+  c.component_where = location_of(n["component"], file);
+  if (const auto t = n["trigger"]) {
+    require_map(t, file, "trigger");
+    check_keys(t, {"periodic_hz", "on_message"}, file, "trigger");
+    if (t["periodic_hz"] && t["on_message"])
+      throw ConfigError(location_of(t, file), "trigger: give either periodic_hz or on_message, not both");
+    c.has_trigger = true;
+    if (t["periodic_hz"]) c.trigger = Trigger::periodic(positive(t["periodic_hz"], file, "periodic_hz"));
+    else if (t["on_message"]) c.trigger = Trigger::on_message(scalar_as<std::string>(t["on_message"], file, "on_message"));
+    else throw ConfigError(location_of(t, file), "trigger: give periodic_hz or on_message");
+  }
+  if (n["priority"]) c.priority = scalar_as<int>(n["priority"], file, "priority");
+  if (const auto e = n["on_error"]) {
+    require_map(e, file, "on_error");
+    check_keys(e, {"policy", "backoff_ms", "max_backoff_ms", "max_restarts"}, file, "on_error");
+    if (e["policy"]) {
+      std::string p = one_of(e["policy"], file, "on_error.policy", {"restart", "disable", "stop"});
+      c.fault.policy = p == "restart" ? FaultPolicy::kRestart : p == "disable" ? FaultPolicy::kDisable : FaultPolicy::kStop;
+    }
+    if (e["backoff_ms"]) c.fault.backoff = millis(e["backoff_ms"], file, "backoff_ms");
+    if (e["max_backoff_ms"]) c.fault.max_backoff = millis(e["max_backoff_ms"], file, "max_backoff_ms");
+    if (e["max_restarts"]) {
+      c.fault.max_restarts = scalar_as<int>(e["max_restarts"], file, "max_restarts");
+      if (c.fault.max_restarts < 0) throw ConfigError(location_of(e["max_restarts"], file), "max_restarts must be >= 0");
+    }
+  }
+  if (n["log_level"]) c.log_level = one_of(n["log_level"], file, "log_level", kLogLevels);
+  if (const auto r = n["remap"]) {
+    require_map(r, file, "remap");
+    for (const auto& kv : r) c.remap[kv.first.Scalar()] = scalar_as<std::string>(kv.second, file, "remap target");
+  }
+  c.params = n["params"];
+  return c;
+}
+
+}  // namespace
+
+PipelineConfig PipelineConfig::parse(const std::string& text, const std::string& file,
+                                     const std::vector<std::string>& extra_sections) {
+  PipelineConfig cfg;
+  cfg.file = file;
+  cfg.extra_sections = extra_sections;
+  YAML::Node root = load_yaml_string(text, file);
+  cfg.root = root;
+  if (!root.IsMap()) throw ConfigError({file, 1, 1}, "a pipeline file must be a YAML map");
+  std::vector<std::string> allowed = {"pipeline", "clock", "scheduler", "plugin_path", "log_level",
+                                      "diagnostics", "topics", "components"};
+  allowed.insert(allowed.end(), extra_sections.begin(), extra_sections.end());
+  check_keys(root, allowed, file, "the pipeline file");
+  if (root["pipeline"]) cfg.name = scalar_as<std::string>(root["pipeline"], file, "pipeline");
+  if (root["clock"]) cfg.clock = one_of(root["clock"], file, "clock", {"simulated", "system"});
+  if (const auto s = root["scheduler"]) {
+    require_map(s, file, "scheduler");
+    check_keys(s, {"mode", "threads", "spin_us"}, file, "scheduler");
+    if (s["mode"]) cfg.scheduler.mode = one_of(s["mode"], file, "scheduler.mode", {"deterministic", "realtime"});
+    if (s["threads"]) {
+      cfg.scheduler.threads = scalar_as<int>(s["threads"], file, "scheduler.threads");
+      if (cfg.scheduler.threads < 1 || cfg.scheduler.threads > 64)
+        throw ConfigError(location_of(s["threads"], file), "scheduler.threads must be in [1, 64]");
+    }
+    if (s["spin_us"]) cfg.scheduler.spin = millis(s["spin_us"], file, "spin_us") / 1000;
+  }
+  if (cfg.scheduler.mode == "deterministic" && cfg.clock != "simulated")
+    throw ConfigError(location_of(root["clock"] ? root["clock"] : root, file),
+                      "the deterministic scheduler needs clock: simulated");
+  if (cfg.scheduler.mode == "realtime" && cfg.clock != "system")
+    throw ConfigError(location_of(root["clock"] ? root["clock"] : root, file),
+                      "the realtime scheduler needs clock: system");
+  const std::filesystem::path base = std::filesystem::path(file).parent_path();
+  if (const auto pp = root["plugin_path"]) {
+    if (!pp.IsSequence()) throw ConfigError(location_of(pp, file), "plugin_path must be a list of directories");
+    for (const auto& e : pp) {
+      std::filesystem::path p = scalar_as<std::string>(e, file, "plugin_path entry");
+      cfg.plugin_path.push_back(p.is_absolute() ? p : base / p);
+    }
+  }
+  if (root["log_level"]) cfg.log_level = one_of(root["log_level"], file, "log_level", kLogLevels);
+  if (const auto d = root["diagnostics"]) {
+    require_map(d, file, "diagnostics");
+    check_keys(d, {"rate_hz"}, file, "diagnostics");
+    if (d["rate_hz"]) cfg.diagnostics_rate_hz = positive(d["rate_hz"], file, "diagnostics.rate_hz");
+  }
+  if (const auto t = root["topics"]) {
+    require_map(t, file, "topics");
+    for (const auto& kv : t) {
+      require_map(kv.second, file, "topic '" + kv.first.Scalar() + "'");
+      check_keys(kv.second, {"rate_hz", "timeout_ms", "max_delay_ms"}, file, "topic expectations");
+      TopicExpectation e;
+      if (kv.second["rate_hz"]) e.min_rate_hz = positive(kv.second["rate_hz"], file, "rate_hz");
+      if (kv.second["timeout_ms"]) e.timeout = millis(kv.second["timeout_ms"], file, "timeout_ms");
+      if (kv.second["max_delay_ms"]) e.max_delay = millis(kv.second["max_delay_ms"], file, "max_delay_ms");
+      cfg.topics[kv.first.Scalar()] = e;
+    }
+  }
+  const auto comps = root["components"];
+  if (!comps) throw ConfigError({file, 1, 1}, "the pipeline file has no 'components' list");
+  if (!comps.IsSequence()) throw ConfigError(location_of(comps, file), "'components' must be a list");
+  for (const auto& c : comps) {
+    ComponentConfig cc = parse_component(c, file);
+    for (const auto& other : cfg.components)
+      if (other.name == cc.name)
+        throw ConfigError(location_of(c["name"], file), "component name '" + cc.name + "' is used twice (first at " +
+                                                            other.where.str() + ")");
+    cfg.components.push_back(std::move(cc));
+  }
+  return cfg;
+}
+
+PipelineConfig PipelineConfig::load(const std::filesystem::path& file, const std::vector<std::string>& extra) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError({file.string(), 0, 0}, "cannot open pipeline file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), file.string(), extra);
+}
+
+}  // namespace onestack::runtime

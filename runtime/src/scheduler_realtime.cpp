@@ -1,0 +1,205 @@
+// Realtime scheduler: worker threads, a timer thread for periodic triggers, and
+// per-component strands (a component is queued at most once and never runs twice at once).
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "onestack/runtime/scheduler.hpp"
+#include "scheduler_internal.hpp"
+
+namespace onestack::runtime {
+
+std::string internal::trigger_topic(const ComponentSlot& slot) { return slot.input_topic(slot.trigger().port); }
+
+void internal::detach_triggers(Pipeline& p) {
+  for (auto* t : p.topics()) t->clear_triggers();
+}
+
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+class RealtimeScheduler final : public Scheduler {
+ public:
+  explicit RealtimeScheduler(SchedulerConfig cfg) : cfg_(std::move(cfg)) {}
+  std::string mode() const override { return "realtime"; }
+
+  RunStats run(Pipeline& pipeline, Duration duration) override {
+    const auto wall0 = SteadyClock::now();
+    const auto& slots = pipeline.slots();
+    const std::size_t n = slots.size();
+    pipeline_ = &pipeline;
+    queued_.assign(n, 0);
+    running_.assign(n, 0);
+    again_.assign(n, 0);
+    ready_.clear();
+    ready_.reserve(n);
+    rank_.assign(n, 0);
+    const auto order = internal::priority_order(pipeline);
+    for (std::size_t r = 0; r < order.size(); ++r) rank_[order[r]] = r;
+    stop_ = false;
+
+    struct Sink final : TriggerSink {
+      RealtimeScheduler* self;
+      std::size_t slot;
+      void on_message() override { self->notify(slot); }
+    };
+    std::vector<std::unique_ptr<Sink>> sinks;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (slots[i]->trigger().kind != Trigger::Kind::kOnMessage) continue;
+      auto s = std::make_unique<Sink>();
+      s->self = this;
+      s->slot = i;
+      pipeline.topic(internal::trigger_topic(*slots[i]))->add_trigger(s.get());
+      sinks.push_back(std::move(s));
+    }
+
+    pipeline.start();
+    std::vector<std::thread> workers;
+    for (int w = 0; w < cfg_.threads; ++w) workers.emplace_back([this] { worker(); });
+    std::thread timer([this, &slots, n] { timer_loop(slots, n); });
+
+    const auto deadline = duration.count() > 0 ? wall0 + duration : SteadyClock::time_point::max();
+    {
+      std::unique_lock lock(mutex_);
+      while (!pipeline.stop_requested() && SteadyClock::now() < deadline) {
+        auto wake = std::min(deadline, SteadyClock::now() + std::chrono::milliseconds(20));
+        done_cv_.wait_until(lock, wake);
+      }
+      stop_ = true;
+    }
+    ready_cv_.notify_all();
+    timer_cv_.notify_all();
+    timer.join();
+    for (auto& w : workers) w.join();
+    pipeline.stop();
+    internal::detach_triggers(pipeline);
+    RunStats stats;
+    stats.events = executed_.load();
+    stats.missed_ticks = missed_.load();
+    stats.end_time = pipeline.clock().now();
+    stats.wall_seconds = std::chrono::duration<double>(SteadyClock::now() - wall0).count();
+    return stats;
+  }
+
+  void notify(std::size_t i) {
+    bool wake = false;
+    {
+      std::lock_guard lock(mutex_);
+      if (running_[i]) {
+        again_[i] = 1;
+      } else if (!queued_[i]) {
+        push_ready(i);
+        wake = sleepers_ > 0;
+      }
+    }
+    if (wake) ready_cv_.notify_one();
+  }
+
+ private:
+  void push_ready(std::size_t i) {  // mutex held
+    queued_[i] = 1;
+    ready_.push_back(i);
+    std::push_heap(ready_.begin(), ready_.end(), [this](std::size_t a, std::size_t b) { return rank_[a] > rank_[b]; });
+    ready_count_.fetch_add(1, std::memory_order_release);
+  }
+
+  void worker() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      if (stop_) return;
+      if (ready_.empty()) {
+        // Spin briefly before sleeping: a wake-up through the kernel costs more than the hop.
+        lock.unlock();
+        const auto spin_until = SteadyClock::now() + cfg_.spin;
+        while (ready_count_.load(std::memory_order_acquire) == 0 && SteadyClock::now() < spin_until && !stop_flag())
+          ;
+        lock.lock();
+        if (ready_.empty() && !stop_) {
+          ++sleepers_;
+          ready_cv_.wait(lock, [this] { return stop_ || !ready_.empty(); });
+          --sleepers_;
+        }
+        continue;
+      }
+      std::pop_heap(ready_.begin(), ready_.end(), [this](std::size_t a, std::size_t b) { return rank_[a] > rank_[b]; });
+      const std::size_t i = ready_.back();
+      ready_.pop_back();
+      ready_count_.fetch_sub(1, std::memory_order_release);
+      queued_[i] = 0;
+      running_[i] = 1;
+      lock.unlock();
+      pipeline_->slots()[i]->execute();
+      executed_.fetch_add(1, std::memory_order_relaxed);
+      lock.lock();
+      running_[i] = 0;
+      if (again_[i]) {
+        again_[i] = 0;
+        push_ready(i);
+      }
+    }
+  }
+
+  bool stop_flag() const { return stop_ || pipeline_->stop_requested(); }
+
+  void timer_loop(const std::vector<std::unique_ptr<ComponentSlot>>& slots, std::size_t n) {
+    struct Timer {
+      SteadyClock::time_point next;
+      SteadyClock::duration period;
+      std::size_t slot;
+    };
+    std::vector<Timer> timers;
+    const auto t0 = SteadyClock::now();
+    for (std::size_t i = 0; i < n; ++i)
+      if (slots[i]->trigger().kind == Trigger::Kind::kPeriodic)
+        timers.push_back({t0, std::chrono::duration_cast<SteadyClock::duration>(period_from_hz(slots[i]->trigger().rate_hz)), i});
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      auto now = SteadyClock::now();
+      auto next = SteadyClock::time_point::max();
+      for (auto& t : timers) {
+        if (t.next <= now) {
+          if (running_[t.slot]) again_[t.slot] = 1;
+          else if (!queued_[t.slot]) push_ready(t.slot);
+          t.next += t.period;
+          if (t.next <= now) {  // overrun: skip the missed ticks
+            const auto missed = (now - t.next) / t.period + 1;
+            missed_.fetch_add(static_cast<std::uint64_t>(missed));
+            t.next += t.period * missed;
+          }
+          if (sleepers_ > 0) ready_cv_.notify_one();
+        }
+        next = std::min(next, t.next);
+      }
+      timer_cv_.wait_until(lock, std::min(next, SteadyClock::now() + std::chrono::milliseconds(50)));
+    }
+  }
+
+  SchedulerConfig cfg_;
+  Pipeline* pipeline_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable ready_cv_, timer_cv_, done_cv_;
+  std::vector<std::size_t> ready_;
+  std::vector<std::size_t> rank_;
+  std::vector<char> queued_, running_, again_;
+  std::atomic<std::size_t> ready_count_{0};
+  int sleepers_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> executed_{0}, missed_{0};
+};
+
+}  // namespace
+
+std::unique_ptr<Scheduler> internal::make_realtime(const SchedulerConfig& c) {
+  return std::make_unique<RealtimeScheduler>(c);
+}
+
+std::unique_ptr<Scheduler> make_scheduler(const SchedulerConfig& c) {
+  if (c.mode == "deterministic") return internal::make_deterministic();
+  if (c.mode == "realtime") return internal::make_realtime(c);
+  throw ConfigError({}, "unknown scheduler mode '" + c.mode + "'");
+}
+
+}  // namespace onestack::runtime
