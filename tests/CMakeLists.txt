@@ -1,1 +1,30 @@
+# Integration tests: plugins, CLI, determinism, shipped configs, bad-YAML corpus, SDK.
+set(ONESTACK_BAD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugins_bad)
+onestack_add_plugin(bad_abi SOURCES plugins_bad/bad_abi.cpp OUTPUT_DIRECTORY ${ONESTACK_BAD_PLUGIN_DIR})
+onestack_add_plugin(bad_version SOURCES plugins_bad/bad_version.cpp OUTPUT_DIRECTORY ${ONESTACK_BAD_PLUGIN_DIR})
 
+add_library(onestack_test_support INTERFACE)
+target_include_directories(onestack_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(onestack_test_support INTERFACE
+  ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ONESTACK_PLUGIN_DIR="${ONESTACK_PLUGIN_OUTPUT_DIR}"
+  ONESTACK_BAD_PLUGIN_DIR="${ONESTACK_BAD_PLUGIN_DIR}"
+  ONESTACK_BINARY="$<TARGET_FILE:onestack>")
+target_link_libraries(onestack_test_support INTERFACE Catch2::Catch2 onestack::interfaces onestack_example_msgs nlohmann_json::nlohmann_json)
+
+add_executable(onestack_integration_tests
+  support/catch_main.cpp
+  test_plugins.cpp
+  test_determinism.cpp
+  test_cli.cpp
+  test_configs.cpp
+  test_bad_yaml.cpp)
+target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
+add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version)
+catch_discover_tests(onestack_integration_tests)
+
+# The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.
+add_test(NAME sdk_template_builds_out_of_tree
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.cmake)
+set_tests_properties(sdk_template_builds_out_of_tree PROPERTIES TIMEOUT 600)

@@ -123,9 +123,9 @@ void Pipeline::build(PluginRegistry& registry) {
     slot->context_impl_ = std::make_unique<ContextImpl>(this, slot.get());
     slots_.push_back(std::move(slot));
     ComponentSlot& s = *slots_.back();
-    Context ctx(s.context_impl_.get());
+    s.context_ = std::make_unique<Context>(s.context_impl_.get());
     try {
-      s.component_->configure(ctx);
+      s.component_->configure(*s.context_);
     } catch (const std::exception& e) {
       throw ConfigError(c.where, "component '" + c.name + "' (" + c.component + ") failed to configure: " + e.what());
     }

@@ -139,7 +139,7 @@ ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
     require_map(r, file, "remap");
     for (const auto& kv : r) c.remap[kv.first.Scalar()] = scalar_as<std::string>(kv.second, file, "remap target");
   }
-  c.params = n["params"];
+  if (const auto p = n["params"]) c.params.reset(p);
   return c;
 }
 

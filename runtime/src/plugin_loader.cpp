@@ -27,6 +27,7 @@ struct PluginRegistry::Handle {
   }
 };
 
+PluginRegistry::PluginRegistry() = default;
 PluginRegistry::~PluginRegistry() = default;
 
 namespace {

@@ -43,6 +43,7 @@ class ComponentSlot {
   // Topic an input port is wired to ("" if the component has no such input).
   std::string input_topic(const std::string& port) const;
   StatusReporter& status() { return status_; }
+  const StatusReporter& status() const { return status_; }
   spdlog::logger& log() const { return *logger_; }
 
   // Runs one step under the fault policy. Called by schedulers only, never concurrently.
@@ -60,6 +61,7 @@ class ComponentSlot {
   const ComponentFactory* factory_ = nullptr;
   std::unique_ptr<Component> component_;
   std::unique_ptr<ContextImpl> context_impl_;
+  std::unique_ptr<Context> context_;  // lives as long as the component
   Params params_;
   Trigger trigger_;
   Trigger default_trigger_;

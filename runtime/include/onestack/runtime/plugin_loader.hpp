@@ -29,7 +29,7 @@ std::string check_descriptor(const PluginDescriptor& d);
 
 class PluginRegistry {
  public:
-  PluginRegistry() = default;
+  PluginRegistry();
   ~PluginRegistry();
   PluginRegistry(const PluginRegistry&) = delete;
   PluginRegistry& operator=(const PluginRegistry&) = delete;

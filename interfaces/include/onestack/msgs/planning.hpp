@@ -1,0 +1,91 @@
+#pragma once
+// Mission, route, driving area and maneuver limits (paper Sec. II-A, II-D, II-E), and
+// the control command the controller sends to the vehicle.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "onestack/msgs/geometry.hpp"
+#include "onestack/runtime/time.hpp"
+
+namespace onestack::msgs {
+
+struct Waypoint {
+  double x = 0, y = 0;      // world frame, m
+  double heading = 0;       // rad, used when has_heading
+  bool has_heading = false;
+  std::int64_t lanelet_id = 0;  // 0 = match by position
+};
+
+struct MissionRequest {
+  static constexpr std::string_view kTypeName = "onestack.msgs.MissionRequest";
+  enum class Kind : std::uint8_t { kNew, kAppend, kCancel };
+  runtime::Time stamp{0};
+  std::string mission_id;
+  Kind kind = Kind::kNew;
+  std::vector<Waypoint> goals;  // driven in order; the last one is the destination
+};
+
+struct MissionStatus {
+  static constexpr std::string_view kTypeName = "onestack.msgs.MissionStatus";
+  enum class State : std::uint8_t { kIdle, kPlanning, kDriving, kArrived, kRejected, kFailed };
+  runtime::Time stamp{0};
+  std::string mission_id;
+  State state = State::kIdle;
+  std::string reason;         // why rejected / failed
+  std::uint32_t goals_reached = 0, goals_total = 0;
+  double remaining_m = 0;
+};
+
+struct RouteSegment {
+  enum class Change : std::uint8_t { kNone, kLeft, kRight };
+  std::int64_t lanelet_id = 0;
+  Change change_after = Change::kNone;  // lane change to the next segment
+  double length = 0;                    // m, centerline
+};
+
+struct Route {
+  static constexpr std::string_view kTypeName = "onestack.msgs.Route";
+  runtime::Time stamp{0};
+  std::string mission_id;
+  std::uint64_t revision = 0;
+  std::vector<RouteSegment> segments;
+  double length = 0;  // m
+};
+
+// Where the vehicle may drive: left and right boundary polylines (in driving
+// direction), as the paper's driving area; valid for right- and left-hand traffic.
+struct DrivingArea {
+  static constexpr std::string_view kTypeName = "onestack.msgs.DrivingArea";
+  runtime::Time stamp{0};
+  std::uint64_t route_revision = 0;
+  std::vector<Point2> left;
+  std::vector<Point2> right;
+  std::vector<double> speed_limit;  // m/s per point of `left` (the lane's limit there)
+};
+
+struct ManeuverLimits {
+  static constexpr std::string_view kTypeName = "onestack.msgs.ManeuverLimits";
+  runtime::Time stamp{0};
+  double max_speed = 0;           // m/s
+  double max_acceleration = 0;    // m/s^2
+  double max_deceleration = 0;    // m/s^2, positive
+  double stop_distance = -1;      // m along the route to a required stop, -1 = none
+  double left_extension = 0;      // m the driving area may grow (+) or shrink (-)
+  double right_extension = 0;
+};
+
+struct ControlCommand {
+  static constexpr std::string_view kTypeName = "onestack.msgs.ControlCommand";
+  enum class Mode : std::uint8_t { kCurvature, kAxleSteering };
+  runtime::Time stamp{0};
+  Mode mode = Mode::kCurvature;
+  double curvature = 0;          // 1/m (kCurvature)
+  double front_steering = 0;     // rad (kAxleSteering)
+  double rear_steering = 0;      // rad (kAxleSteering, dual-axle vehicles)
+  double acceleration = 0;       // m/s^2
+  double velocity = 0;           // m/s target
+  bool emergency_stop = false;
+};
+
+}  // namespace onestack::msgs

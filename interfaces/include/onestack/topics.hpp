@@ -1,0 +1,77 @@
+#pragma once
+// The topic table: every fixed topic of the driving contract with its message type,
+// expected rate, reader kind and whether the DDS bridge may export it. The stage
+// adapters, the pipeline validator, the diagnostics and the DDS bridge read this table.
+#include <array>
+#include <string_view>
+
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/runtime/topic.hpp"
+
+namespace onestack::topics {
+
+inline constexpr const char* kPose = "localization/pose";
+inline constexpr const char* kGnss = "sensors/gnss";
+inline constexpr const char* kImu = "sensors/imu";
+inline constexpr const char* kVehicleState = "vehicle/state";
+inline constexpr const char* kLidarPrefix = "sensors/lidar/";  // + sensor index
+inline constexpr const char* kObjects = "perception/objects";
+inline constexpr const char* kCostmap = "perception/costmap";
+inline constexpr const char* kPredictedObjects = "prediction/objects";
+inline constexpr const char* kMissionRequest = "mission/request";
+inline constexpr const char* kMissionStatus = "mission/status";
+inline constexpr const char* kRoute = "mission/route";
+inline constexpr const char* kDrivingArea = "maneuver/driving_area";
+inline constexpr const char* kManeuverLimits = "maneuver/limits";
+inline constexpr const char* kPlannedTrajectory = "planning/trajectory";
+inline constexpr const char* kGuardedTrajectory = "guards/trajectory";
+inline constexpr const char* kControlCommand = "control/command";
+inline constexpr const char* kV2xMap = "v2x/map";
+inline constexpr const char* kV2xSpat = "v2x/spat";
+inline constexpr const char* kV2xCpm = "v2x/cpm";
+inline constexpr const char* kDiagnostics = runtime::kDiagnosticsTopic;
+
+struct TopicSpec {
+  std::string_view name;  // a trailing '*' matches any suffix (per-sensor topics)
+  std::string_view type;  // message kTypeName
+  double rate_hz;         // expected rate; 0 = event topic (no rate check)
+  runtime::ReaderKind reader;
+  std::size_t depth;      // queue depth for kQueue readers
+  bool bridged;           // may be exported over DDS
+  bool latched;
+};
+
+using RK = runtime::ReaderKind;
+inline constexpr std::array<TopicSpec, 20> kTopicTable{{
+    {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
+    {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, true, false},
+    {kImu, "onestack.msgs.Imu", 100, RK::kQueue, 32, false, false},
+    {kVehicleState, "onestack.msgs.VehicleState", 50, RK::kLatest, 1, true, false},
+    {"sensors/lidar/*", "onestack.msgs.PointCloud", 10, RK::kLatest, 1, true, false},
+    {kObjects, "onestack.msgs.ObjectList", 10, RK::kLatest, 1, true, false},
+    {kCostmap, "onestack.msgs.OccupancyGrid", 10, RK::kLatest, 1, true, false},
+    {kPredictedObjects, "onestack.msgs.ObjectList", 10, RK::kLatest, 1, true, false},
+    {kMissionRequest, "onestack.msgs.MissionRequest", 0, RK::kQueue, 8, true, false},
+    {kMissionStatus, "onestack.msgs.MissionStatus", 0, RK::kLatest, 1, true, true},
+    {kRoute, "onestack.msgs.Route", 0, RK::kLatest, 1, true, true},
+    {kDrivingArea, "onestack.msgs.DrivingArea", 10, RK::kLatest, 1, true, false},
+    {kManeuverLimits, "onestack.msgs.ManeuverLimits", 10, RK::kLatest, 1, false, false},
+    {kPlannedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
+    {kGuardedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
+    {kControlCommand, "onestack.msgs.ControlCommand", 50, RK::kLatest, 1, true, false},
+    {kV2xMap, "onestack.msgs.V2xMap", 0, RK::kLatest, 1, true, true},
+    {kV2xSpat, "onestack.msgs.V2xSpat", 0, RK::kLatest, 1, true, false},
+    {kV2xCpm, "onestack.msgs.V2xCpm", 0, RK::kQueue, 16, true, false},
+    {kDiagnostics, "onestack.runtime.DiagnosticSummary", 1, RK::kLatest, 1, true, true},
+}};
+
+// The table entry for a topic name, or null.
+const TopicSpec* find_topic(std::string_view name);
+// Reader options for a fixed topic (latest for unknown topics).
+runtime::ReaderOptions reader_options(std::string_view name);
+// Checks a built pipeline against the table: message types of fixed topics must match.
+// Adds the table's rate expectations (rate >= half the nominal, silence <= 3 periods +
+// 100 ms) for every fixed topic the pipeline writes. Throws WiringError on a type clash.
+void apply_topic_table(runtime::Pipeline& pipeline);
+
+}  // namespace onestack::topics

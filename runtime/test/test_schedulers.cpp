@@ -1,0 +1,90 @@
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "test_components.hpp"
+
+using namespace onestack::runtime;
+using test::build;
+
+TEST_CASE("deterministic scheduler: periodic steps land exactly on simulated time") {
+  auto b = build(R"(
+components:
+  - {name: src, component: t_source, params: {rate_hz: 10}}
+  - {name: dst, component: t_sink, remap: {in: out}}
+  - {name: dst2, component: t_sink, remap: {in: out}}
+)");
+  auto& p = *b->pipeline;
+  std::vector<std::pair<Time, std::string>> seen;
+  p.set_publish_observer([&](const std::string& topic, Time stamp, std::uint64_t, const std::vector<std::byte>*) {
+    if (topic == "out") seen.emplace_back(stamp, topic);
+  });
+  test::Sink::received = 0;
+  auto sched = make_scheduler(p.config().scheduler);
+  RunStats st = sched->run(p, from_seconds(1.0));
+  // t = 0, 0.1, ..., 1.0: 11 publications; each triggers both sinks once.
+  CHECK(seen.size() == 11);
+  CHECK(test::Sink::received == 22);
+  CHECK(p.slot("dst")->steps() == 11);
+  CHECK(st.end_time == from_seconds(1.0));
+  CHECK(p.clock().now() == from_seconds(1.0));
+  CHECK(seen.front().first == Time{0});
+  CHECK(seen[1].first == std::chrono::milliseconds(100));
+}
+
+TEST_CASE("deterministic scheduler runs faster than real time") {
+  auto b = build(R"(
+components:
+  - {name: src, component: t_source, params: {rate_hz: 1000}}
+  - {name: dst, component: t_sink, remap: {in: out}}
+)");
+  auto sched = make_scheduler(b->pipeline->config().scheduler);
+  RunStats st = sched->run(*b->pipeline, from_seconds(60.0));
+  CHECK(b->pipeline->slot("src")->steps() == 60001);
+  CHECK(st.wall_seconds < 60.0);
+}
+
+TEST_CASE("realtime scheduler: on-message components run, never re-entered") {
+  auto b = build(R"(
+clock: system
+scheduler: {mode: realtime, threads: 2}
+components:
+  - {name: src, component: t_source, params: {rate_hz: 500}, priority: 5}
+  - {name: slow, component: t_sink, remap: {in: out}, params: {work_us: 3000, depth: 1000}}
+  - {name: fast, component: t_sink, remap: {in: out}, params: {depth: 1000}}
+)");
+  test::Sink::reentered = 0;
+  test::Sink::received = 0;
+  auto sched = make_scheduler(b->pipeline->config().scheduler);
+  CHECK(sched->mode() == "realtime");
+  RunStats st = sched->run(*b->pipeline, std::chrono::milliseconds(300));
+  auto& p = *b->pipeline;
+  CHECK(test::Sink::reentered == 0);
+  const auto published = p.topic("out")->stats().published;
+  CHECK(published > 50);
+  // Every message reaches the fast sink; the slow one coalesces triggers but still drains its queue.
+  const auto* fast_reader = p.topic("out")->readers()[1];
+  CHECK(fast_reader->received() == published);
+  CHECK(p.slot("slow")->steps() < published);
+  CHECK(p.slot("slow")->steps() > 10);
+  CHECK(st.wall_seconds >= 0.3);
+}
+
+TEST_CASE("realtime scheduler stops when asked from another thread") {
+  auto b = build(R"(
+clock: system
+scheduler: {mode: realtime, threads: 1}
+components:
+  - {name: src, component: t_source, params: {rate_hz: 100}}
+)");
+  auto& p = *b->pipeline;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    p.request_stop();
+  });
+  auto sched = make_scheduler(p.config().scheduler);
+  RunStats st = sched->run(p, Duration{0});
+  stopper.join();
+  CHECK(st.wall_seconds < 5.0);
+  CHECK(p.slot("src")->state() == ComponentState::kStopped);
+}

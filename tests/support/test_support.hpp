@@ -1,0 +1,49 @@
+#pragma once
+// Helpers for tests: where things are, running the onestack binary, loading plugins.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/runtime/plugin_loader.hpp"
+
+namespace onestack::test {
+
+inline std::filesystem::path source_dir() { return ONESTACK_SOURCE_DIR; }
+inline std::filesystem::path plugin_dir() { return ONESTACK_PLUGIN_DIR; }
+inline std::filesystem::path bad_plugin_dir() { return ONESTACK_BAD_PLUGIN_DIR; }
+inline std::filesystem::path shared_data_dir() { return source_dir() / ".." / "shared" / "data"; }
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout; stderr goes to `err`
+  std::string err;
+};
+
+// Runs the onestack binary with `args` (a shell-quoted string).
+inline CommandResult run_onestack(const std::string& args) {
+  CommandResult r;
+  const auto err_file = std::filesystem::temp_directory_path() / ("onestack_test_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string("\"") + ONESTACK_BINARY + "\" " + args + " 2>\"" + err_file.string() + "\"";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (FILE* e = fopen(err_file.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), e)) > 0) r.err.append(buf.data(), n);
+    fclose(e);
+  }
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+inline void load_project_plugins(runtime::PluginRegistry& reg) { reg.scan({plugin_dir()}); }
+
+}  // namespace onestack::test

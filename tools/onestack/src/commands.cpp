@@ -1,0 +1,242 @@
+#include "commands.hpp"
+
+#include <csignal>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "json_report.hpp"
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/runtime/plugin_loader.hpp"
+#include "onestack/runtime/scheduler.hpp"
+#include "onestack/runtime/version.hpp"
+#include "onestack/topics.hpp"
+
+namespace onestack::cli {
+
+using nlohmann::json;
+namespace rt = onestack::runtime;
+
+namespace {
+
+std::atomic<rt::Pipeline*> g_running{nullptr};
+
+extern "C" void on_signal(int) {
+  if (rt::Pipeline* p = g_running.load()) p->request_stop(0);
+}
+
+const char* kUsage =
+    "usage: onestack <command> [options]\n"
+    "  run PIPELINE.yaml [--duration SEC]   run a pipeline (Ctrl-C stops cleanly)\n"
+    "  check PIPELINE.yaml                  validate YAML, plugins, parameters, wiring\n"
+    "  plugins                              list plugins found and their components\n"
+    "  describe NAME                        parameters of a component (or of a plugin's components)\n"
+    "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
+
+void print_error(const Options& o, std::ostream& out, std::ostream& err, const std::exception& e) {
+  err << "error: " << e.what() << "\n";
+  if (o.json) out << json{{"ok", false}, {"error", error_json(e)}}.dump(2) << "\n";
+}
+
+// Loads plugins from --plugin-path, the pipeline's plugin_path, the environment and the prefix.
+void scan(rt::PluginRegistry& reg, const Options& o, const std::vector<std::filesystem::path>& from_yaml) {
+  std::vector<std::filesystem::path> extra = o.plugin_path;
+  extra.insert(extra.end(), from_yaml.begin(), from_yaml.end());
+  reg.scan(rt::PluginRegistry::default_search_path(extra));
+}
+
+std::unique_ptr<rt::Pipeline> build(const Options& o, rt::PluginRegistry& reg) {
+  if (o.args.empty()) throw rt::ConfigError({}, "missing PIPELINE.yaml");
+  rt::PipelineConfig cfg = rt::PipelineConfig::load(o.args[0]);
+  scan(reg, o, cfg.plugin_path);
+  auto p = std::make_unique<rt::Pipeline>(std::move(cfg), reg);
+  topics::apply_topic_table(*p);
+  return p;
+}
+
+std::string pad(const std::string& s, std::size_t n) { return s.size() >= n ? s + " " : s + std::string(n - s.size(), ' '); }
+
+}  // namespace
+
+int cmd_check(const Options& o, std::ostream& out, std::ostream& err) {
+  rt::PluginRegistry reg;
+  try {
+    auto p = build(o, reg);
+    if (o.json) {
+      json j = pipeline_json(*p);
+      j["ok"] = true;
+      out << j.dump(2) << "\n";
+    } else {
+      out << "ok: " << o.args[0] << " (" << p->slots().size() - 1 << " components, " << p->topics().size()
+          << " topics, scheduler " << p->config().scheduler.mode << ", clock " << p->config().clock << ")\n";
+      for (const auto& s : p->slots())
+        out << "  " << pad(s->name(), 24) << pad(s->factory_name(), 24) << pad(s->stage(), 14) << s->trigger().str()
+            << "\n";
+      for (const auto& w : p->report().warnings) out << "warning: " << w << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    print_error(o, out, err, e);
+    return 2;
+  }
+}
+
+int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
+  rt::PluginRegistry reg;
+  std::unique_ptr<rt::Pipeline> p;
+  try {
+    p = build(o, reg);
+  } catch (const std::exception& e) {
+    print_error(o, out, err, e);
+    return 2;
+  }
+  for (const auto& w : p->report().warnings) err << "warning: " << w << "\n";
+  auto sched = rt::make_scheduler(p->config().scheduler);
+  g_running.store(p.get());
+  auto old_int = std::signal(SIGINT, on_signal);
+  auto old_term = std::signal(SIGTERM, on_signal);
+  rt::RunStats stats;
+  try {
+    stats = sched->run(*p, rt::from_seconds(o.duration_s));
+  } catch (const std::exception& e) {
+    g_running.store(nullptr);
+    print_error(o, out, err, e);
+    return 2;
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  g_running.store(nullptr);
+  const rt::DiagnosticSummary diag = p->diagnostics(p->clock().now());
+  const int code = p->exit_code();
+  if (o.json) {
+    json j = pipeline_json(*p);
+    j["ok"] = code == 0;
+    j["exit_code"] = code;
+    j["events"] = stats.events;
+    j["missed_ticks"] = stats.missed_ticks;
+    j["wall_s"] = stats.wall_seconds;
+    j["end_time_s"] = rt::to_seconds(stats.end_time);
+    j["diagnostics"] = to_json(diag);
+    out << j.dump(2) << "\n";
+  } else {
+    out << "ran " << o.args[0] << ": " << stats.events << " steps in " << std::fixed << std::setprecision(3)
+        << stats.wall_seconds << " s wall, pipeline time " << rt::to_seconds(stats.end_time) << " s; overall "
+        << rt::to_string(diag.overall) << "\n";
+    for (const auto& c : diag.components)
+      out << "  " << pad(c.name, 24) << pad(rt::to_string(c.level), 7) << c.message << "\n";
+    if (code != 0) err << "error: pipeline stopped by a fault policy (exit " << code << ")\n";
+  }
+  return code;
+}
+
+int cmd_plugins(const Options& o, std::ostream& out, std::ostream& err) {
+  rt::PluginRegistry reg;
+  scan(reg, o, {});
+  if (o.json) {
+    json plugins = json::array();
+    for (const auto& p : reg.plugins()) plugins.push_back(to_json(p));
+    json searched = json::array();
+    for (const auto& s : reg.searched()) searched.push_back(s.string());
+    out << json{{"runtime_version", ONESTACK_VERSION}, {"search_path", searched}, {"plugins", plugins}}.dump(2) << "\n";
+    return 0;
+  }
+  out << "search path:\n";
+  for (const auto& s : reg.searched()) out << "  " << s.string() << "\n";
+  for (const auto& p : reg.plugins()) {
+    out << (p.accepted ? "plugin " : "REFUSED ") << p.name << "  (" << p.file.string() << ")\n";
+    if (!p.accepted) out << "  reason: " << p.refusal << "\n";
+    for (const auto* f : p.factories) out << "  " << pad(f->name, 28) << pad(f->stage, 14) << f->description << "\n";
+  }
+  return 0;
+}
+
+int cmd_describe(const Options& o, std::ostream& out, std::ostream& err) {
+  if (o.args.empty()) {
+    err << "error: describe needs a component or plugin name\n";
+    return 2;
+  }
+  rt::PluginRegistry reg;
+  scan(reg, o, {});
+  std::vector<std::pair<const rt::ComponentFactory*, const rt::PluginInfo*>> chosen;
+  for (const auto& p : reg.plugins())
+    for (const auto* f : p.factories)
+      if (o.args[0] == f->name || o.args[0] == p.name) chosen.emplace_back(f, &p);
+  if (chosen.empty()) {
+    try {
+      reg.find(o.args[0]);
+    } catch (const std::exception& e) {
+      print_error(o, out, err, e);
+    }
+    return 2;
+  }
+  json all = json::array();
+  for (const auto& [f, p] : chosen) {
+    const rt::ParamSchema schema = f->schema();
+    if (o.json) {
+      json params = json::array();
+      for (const auto& s : schema.specs()) params.push_back(to_json(s));
+      all.push_back({{"component", f->name}, {"stage", f->stage}, {"description", f->description},
+                     {"plugin", p->name}, {"file", p->file.string()}, {"params", params}});
+      continue;
+    }
+    out << f->name << "  [" << f->stage << "]  from " << p->name << " (" << p->file.string() << ")\n  "
+        << f->description << "\n";
+    if (schema.specs().empty()) out << "  (no parameters)\n";
+    for (const auto& s : schema.specs()) {
+      out << "  " << pad(s.name, 22) << pad(rt::to_string(s.type), 10) << "default " << rt::to_string(s.default_value);
+      if (!s.unit.empty()) out << " " << s.unit;
+      if (s.min || s.max)
+        out << "  range [" << (s.min ? std::to_string(*s.min) : "-inf") << ", "
+            << (s.max ? std::to_string(*s.max) : "inf") << "]";
+      out << "\n      " << s.description << "\n";
+    }
+  }
+  if (o.json) out << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  return 0;
+}
+
+int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  if (argc < 2) {
+    err << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+    out << kUsage;
+    return 0;
+  }
+  if (cmd == "--version") {
+    out << "onestack " << ONESTACK_VERSION << "\n";
+    return 0;
+  }
+  Options o;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--json") o.json = true;
+      else if (a == "--duration") {
+        const std::string v = value("--duration");
+        std::size_t used = 0;
+        o.duration_s = std::stod(v, &used);
+        if (used != v.size() || o.duration_s < 0) throw std::invalid_argument("--duration: '" + v + "' is not a number of seconds >= 0");
+      } else if (a == "--plugin-path") o.plugin_path.emplace_back(value("--plugin-path"));
+      else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
+      else o.args.push_back(a);
+    } catch (const std::exception& e) {
+      err << "error: " << e.what() << "\n" << kUsage;
+      return 2;
+    }
+  }
+  if (cmd == "run") return cmd_run(o, out, err);
+  if (cmd == "check") return cmd_check(o, out, err);
+  if (cmd == "plugins") return cmd_plugins(o, out, err);
+  if (cmd == "describe") return cmd_describe(o, out, err);
+  err << "error: unknown command '" << cmd << "'\n" << kUsage;
+  return 2;
+}
+
+}  // namespace onestack::cli

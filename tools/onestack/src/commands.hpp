@@ -1,0 +1,25 @@
+#pragma once
+// The onestack commands, callable from main() and from tests.
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace onestack::cli {
+
+struct Options {
+  bool json = false;
+  double duration_s = 0;  // 0 = until Ctrl-C
+  std::vector<std::filesystem::path> plugin_path;
+  std::vector<std::string> args;  // positional
+};
+
+// Each returns the process exit code; results go to `out`, errors to `err`.
+int cmd_run(const Options& o, std::ostream& out, std::ostream& err);
+int cmd_check(const Options& o, std::ostream& out, std::ostream& err);
+int cmd_plugins(const Options& o, std::ostream& out, std::ostream& err);
+int cmd_describe(const Options& o, std::ostream& out, std::ostream& err);
+
+int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+}  // namespace onestack::cli
