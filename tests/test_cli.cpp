@@ -1,1 +1,120 @@
+// The onestack binary, driven like a script would: --json output, exit codes, stderr.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
+#include "test_support.hpp"
+
+using namespace onestack;
+using nlohmann::json;
+
+namespace {
+std::string cfg(const std::string& name) { return "\"" + (test::source_dir() / "configs" / name).string() + "\""; }
+std::string bad(const std::string& name) { return "\"" + (test::source_dir() / "tests" / "bad_yaml" / name).string() + "\""; }
+}  // namespace
+
+TEST_CASE("onestack run --json reports components, topics and diagnostics") {
+  auto r = test::run_onestack("run " + cfg("example_pipeline.yaml") + " --duration 3 --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  json j = json::parse(r.out);
+  CHECK(j["ok"] == true);
+  CHECK(j["scheduler"] == "deterministic");
+  CHECK(j["end_time_s"].get<double>() == Approx(3.0));
+  std::map<std::string, json> comps;
+  for (auto& c : j["components"]) comps[c["name"]] = c;
+  CHECK(comps["counter"]["steps"] == 31);
+  CHECK(comps["controller"]["steps"] == 151);
+  CHECK(comps["speed_guard"]["stage"] == "guard");
+  CHECK(comps["blob_check"]["level"] == "OK");
+  std::map<std::string, json> topics;
+  for (auto& t : j["topics"]) topics[t["name"]] = t;
+  CHECK(topics["planning/trajectory"]["type"] == "onestack.msgs.Curvepoints");
+  CHECK(topics["counter/value"]["published"] == 31);
+  CHECK(j["diagnostics"]["overall"].is_string());
+}
+
+TEST_CASE("onestack check validates without running") {
+  auto r = test::run_onestack("check " + cfg("example_pipeline.yaml") + " --json");
+  REQUIRE(r.exit_code == 0);
+  json j = json::parse(r.out);
+  CHECK(j["ok"] == true);
+  for (auto& c : j["components"]) CHECK(c["steps"] == 0);
+}
+
+TEST_CASE("onestack check reports a bad file with its place, on stderr and in JSON") {
+  auto r = test::run_onestack("check " + bad("unknown_param.yaml") + " --json");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("unknown_param.yaml:8:7: unknown parameter 'noise'") != std::string::npos);
+  json j = json::parse(r.out);
+  CHECK(j["ok"] == false);
+  CHECK(j["error"]["line"] == 8);
+  CHECK(j["error"]["column"] == 7);
+}
+
+TEST_CASE("onestack plugins --json lists components with stage kinds") {
+  auto r = test::run_onestack("plugins --json");
+  REQUIRE(r.exit_code == 0);
+  json j = json::parse(r.out);
+  std::map<std::string, std::string> stage;
+  for (auto& p : j["plugins"])
+    for (auto& c : p["components"]) stage[c["name"]] = c["stage"];
+  CHECK(stage["example_line_planner"] == "planner");
+  CHECK(stage["example_echo_controller"] == "controller");
+  CHECK(stage["example_counter"] == "generic");
+  CHECK(j["search_path"].size() >= 1);
+}
+
+TEST_CASE("onestack plugins shows refused plugins with the reason") {
+  auto r = test::run_onestack("plugins --plugin-path \"" + test::bad_plugin_dir().string() + "\"");
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.find("REFUSED bad_abi") != std::string::npos);
+  CHECK(r.out.find("plugin compiler gcc-3") != std::string::npos);
+}
+
+TEST_CASE("onestack describe prints the parameter schema") {
+  auto r = test::run_onestack("describe example_counter --json");
+  REQUIRE(r.exit_code == 0);
+  json j = json::parse(r.out);
+  CHECK(j["component"] == "example_counter");
+  bool found = false;
+  for (auto& p : j["params"])
+    if (p["name"] == "increment") {
+      found = true;
+      CHECK(p["type"] == "int");
+      CHECK(p["default"] == 1);
+      CHECK(p["min"] == -1000.0);
+    }
+  CHECK(found);
+  auto unknown = test::run_onestack("describe no_such_thing");
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.err.find("unknown component 'no_such_thing'") != std::string::npos);
+}
+
+TEST_CASE("a fault policy 'stop' ends onestack run with a non-zero exit") {
+  auto r = test::run_onestack(std::string("run ") + "\"" + (test::source_dir() / "tests" / "configs" / "stop_on_fault.yaml").string() + "\"" + " --duration 5");
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("stopped by a fault policy") != std::string::npos);
+}
+
+TEST_CASE("onestack run stops cleanly on SIGINT") {
+  const std::string cmd = std::string("\"") + ONESTACK_BINARY + "\" run " + cfg("example_realtime.yaml") +
+                          " --json > /tmp/onestack_sigint.json 2>/dev/null & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  const int status = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(status) == 0);
+  std::ifstream in("/tmp/onestack_sigint.json");
+  json j = json::parse(in);
+  CHECK(j["ok"] == true);
+  for (auto& c : j["components"]) CHECK(c["state"] == "stopped");
+  std::filesystem::remove("/tmp/onestack_sigint.json");
+}
+
+TEST_CASE("bad command lines are refused with usage") {
+  CHECK(test::run_onestack("").exit_code == 2);
+  auto r = test::run_onestack("run x.yaml --duration abc");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--duration") != std::string::npos);
+  CHECK(test::run_onestack("frobnicate").exit_code == 2);
+  auto missing = test::run_onestack("run /nonexistent/p.yaml");
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err.find("/nonexistent/p.yaml: cannot open pipeline file") != std::string::npos);
+}

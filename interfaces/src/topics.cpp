@@ -24,9 +24,13 @@ void apply_topic_table(runtime::Pipeline& pipeline) {
   for (runtime::TopicBase* t : pipeline.topics()) {
     const TopicSpec* s = find_topic(t->name());
     if (!s) continue;
-    if (t->type().name != s->type)
-      throw runtime::WiringError("topic '" + t->name() + "' carries " + t->type().name +
-                                 ", but the topic table fixes it to " + std::string(s->type));
+    if (t->type().name != s->type) {
+      const std::string what = "topic '" + t->name() + "' carries " + t->type().name +
+                               ", but the topic table fixes it to " + std::string(s->type);
+      const runtime::ComponentSlot* writer = t->has_writer() ? pipeline.slot(t->writer()) : nullptr;
+      if (writer) throw runtime::ConfigError(writer->where(), what + " (written by '" + writer->name() + "')");
+      throw runtime::WiringError(what);
+    }
     if (s->rate_hz > 0 && t->has_writer() && t->name() != kDiagnostics) {
       runtime::TopicExpectation e;
       e.min_rate_hz = s->rate_hz / 2;

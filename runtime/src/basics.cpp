@@ -1,4 +1,5 @@
 // Small runtime pieces: clocks, errors, type ids, levels, trigger text.
+#include <cstdio>
 #include <ctime>
 #include <string>
 
@@ -79,7 +80,11 @@ DiagnosticStatus StatusReporter::snapshot() const {
 std::string Trigger::str() const {
   switch (kind) {
     case Kind::kNone: return "none";
-    case Kind::kPeriodic: return "periodic " + std::to_string(rate_hz) + " Hz";
+    case Kind::kPeriodic: {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", rate_hz);
+      return std::string("periodic ") + buf + " Hz";
+    }
     case Kind::kOnMessage: return "on message '" + port + "'";
   }
   return "?";

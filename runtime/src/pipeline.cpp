@@ -209,7 +209,12 @@ void Pipeline::check_wiring() {
   for (const auto& [name, t] : topics_)
     if (!t->has_writer()) {
       std::string readers;
-      for (const auto* r : t->readers()) readers += (readers.empty() ? "" : ", ") + r->owner();
+      bool all_optional = true;
+      for (const auto* r : t->readers()) {
+        readers += (readers.empty() ? "" : ", ") + r->owner();
+        all_optional = all_optional && r->options().optional;
+      }
+      if (all_optional) continue;
       report_.warnings.push_back("topic '" + name + "' has no writer in this pipeline (read by " + readers +
                                  "); it must come from outside (e.g. the DDS bridge)");
     }

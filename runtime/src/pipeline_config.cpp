@@ -152,7 +152,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
   cfg.extra_sections = extra_sections;
   YAML::Node root = load_yaml_string(text, file);
   cfg.root = root;
-  if (!root.IsMap()) throw ConfigError({file, 1, 1}, "a pipeline file must be a YAML map");
+  if (!root.IsMap()) throw ConfigError(location_of(root, file), "a pipeline file must be a YAML map");
   std::vector<std::string> allowed = {"pipeline", "clock", "scheduler", "plugin_path", "log_level",
                                       "diagnostics", "topics", "components"};
   allowed.insert(allowed.end(), extra_sections.begin(), extra_sections.end());

@@ -71,6 +71,7 @@ int cmd_check(const Options& o, std::ostream& out, std::ostream& err) {
           << " topics, scheduler " << p->config().scheduler.mode << ", clock " << p->config().clock << ")\n";
       for (const auto& s : p->slots())
         out << "  " << pad(s->name(), 24) << pad(s->factory_name(), 24) << pad(s->stage(), 14) << s->trigger().str()
+            << (s->trigger().kind == rt::Trigger::Kind::kOnMessage ? " <- " + s->input_topic(s->trigger().port) : "")
             << "\n";
       for (const auto& w : p->report().warnings) out << "warning: " << w << "\n";
     }

@@ -79,13 +79,14 @@ struct ControlCommand {
   static constexpr std::string_view kTypeName = "onestack.msgs.ControlCommand";
   enum class Mode : std::uint8_t { kCurvature, kAxleSteering };
   runtime::Time stamp{0};
-  Mode mode = Mode::kCurvature;
   double curvature = 0;          // 1/m (kCurvature)
   double front_steering = 0;     // rad (kAxleSteering)
   double rear_steering = 0;      // rad (kAxleSteering, dual-axle vehicles)
   double acceleration = 0;       // m/s^2
   double velocity = 0;           // m/s target
+  Mode mode = Mode::kCurvature;
   bool emergency_stop = false;
+  std::uint8_t reserved_[6]{};  // explicit padding: byte-comparable
 };
 
 }  // namespace onestack::msgs

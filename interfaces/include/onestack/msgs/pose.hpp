@@ -2,6 +2,7 @@
 // Localization output (paper Sec. II): the rigid-body transform world -> vehicle
 // reference frame plus velocity, broadcast to every component.
 #include <array>
+#include <cstdint>
 
 #include "onestack/msgs/geometry.hpp"
 #include "onestack/runtime/time.hpp"
@@ -17,6 +18,7 @@ struct Pose {
   std::array<double, 36> covariance{};  // x y z roll pitch yaw, row-major
   GeoPoint reference;               // geodetic origin of the world frame
   bool valid = false;
+  std::uint8_t reserved_[7]{};  // explicit padding: byte-comparable
 };
 
 }  // namespace onestack::msgs

@@ -14,6 +14,7 @@ struct GnssFix {
   enum class Status : std::int8_t { kNoFix = -1, kFix = 0, kSbas = 1, kRtkFloat = 2, kRtkFixed = 3 };
   runtime::Time stamp{0};
   Status status = Status::kNoFix;
+  std::uint8_t reserved_[7]{};  // explicit padding: byte-comparable
   GeoPoint position;
   std::array<double, 9> position_covariance{};  // ENU, m^2
   double heading = 0;        // rad, ENU (dual antenna / INS), NaN if unknown
@@ -39,6 +40,7 @@ struct VehicleState {
   double rear_steering = 0;       // rad (dual-axle steering only)
   double odometer = 0;            // m, travelled distance
   bool autonomous = false;        // driving mode engaged
+  std::uint8_t reserved_[7]{};
 };
 
 struct PointXYZI {

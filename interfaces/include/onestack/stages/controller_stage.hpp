@@ -35,7 +35,7 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
   void configure(runtime::Context& ctx) override {
     trajectory_ = this->template input<msgs::Curvepoints>(ctx, topics::kGuardedTrajectory);
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
-    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState);
+    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState, true);
     out_ = ctx.writer<msgs::ControlCommand>(topics::kControlCommand);
     this->configure_impl(ctx, runtime::Trigger::periodic(50));
   }

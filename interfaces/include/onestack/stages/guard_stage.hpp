@@ -39,9 +39,9 @@ class GuardComponent final : public StageAdapterBase<Impl> {
   void configure(runtime::Context& ctx) override {
     in_ = this->template input<msgs::Curvepoints>(ctx, topics::kPlannedTrajectory);
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
-    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState);
-    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects);
-    costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap);
+    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState, true);
+    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects, true);
+    costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap, true);
     out_ = ctx.writer<msgs::Curvepoints>(topics::kGuardedTrajectory, {.pool_slots = 4});
     this->configure_impl(ctx, runtime::Trigger::on_message(topics::kPlannedTrajectory));
   }

@@ -34,8 +34,8 @@ class LocalizationComponent final : public StageAdapterBase<Impl> {
  public:
   void configure(runtime::Context& ctx) override {
     gnss_ = this->template input<msgs::GnssFix>(ctx, topics::kGnss);
-    imu_ = this->template input<msgs::Imu>(ctx, topics::kImu);
-    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState);
+    imu_ = this->template input<msgs::Imu>(ctx, topics::kImu, true);
+    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState, true);
     out_ = ctx.writer<msgs::Pose>(topics::kPose);
     this->configure_impl(ctx, runtime::Trigger::periodic(50));
   }

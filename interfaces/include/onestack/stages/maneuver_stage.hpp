@@ -35,8 +35,8 @@ class ManeuverComponent final : public StageAdapterBase<Impl> {
   void configure(runtime::Context& ctx) override {
     route_ = this->template input<msgs::Route>(ctx, topics::kRoute);
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
-    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects);
-    spat_ = this->template input<msgs::V2xSpat>(ctx, topics::kV2xSpat);
+    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects, true);
+    spat_ = this->template input<msgs::V2xSpat>(ctx, topics::kV2xSpat, true);
     area_ = ctx.writer<msgs::DrivingArea>(topics::kDrivingArea, {.pool_slots = 4});
     limits_ = ctx.writer<msgs::ManeuverLimits>(topics::kManeuverLimits);
     this->configure_impl(ctx, runtime::Trigger::periodic(10));

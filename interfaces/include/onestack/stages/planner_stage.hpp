@@ -52,11 +52,11 @@ class PlannerComponent final : public StageAdapterBase<Impl> {
  public:
   void configure(runtime::Context& ctx) override {
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
-    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState);
-    area_ = this->template input<msgs::DrivingArea>(ctx, topics::kDrivingArea);
-    limits_ = this->template input<msgs::ManeuverLimits>(ctx, topics::kManeuverLimits);
-    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects);
-    costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap);
+    vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState, true);
+    area_ = this->template input<msgs::DrivingArea>(ctx, topics::kDrivingArea, true);
+    limits_ = this->template input<msgs::ManeuverLimits>(ctx, topics::kManeuverLimits, true);
+    objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects, true);
+    costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap, true);
     out_ = ctx.writer<msgs::Curvepoints>(topics::kPlannedTrajectory, {.pool_slots = 4});
     this->configure_impl(ctx, runtime::Trigger::periodic(10));
   }

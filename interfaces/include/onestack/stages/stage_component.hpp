@@ -36,10 +36,12 @@ class StageAdapterBase : public runtime::Component {
   void stop() override { impl_.stop(); }
 
  protected:
-  // Reads a fixed topic with the reader kind the topic table gives it.
+  // Reads a fixed topic with the reader kind the topic table gives it. Inputs the
+  // stage can do without are optional: no wiring warning when nothing writes them.
   template <runtime::Message T>
-  runtime::Reader<T>* input(runtime::Context& ctx, const char* topic) {
-    return ctx.reader<T>(topic, topics::reader_options(ctx.topic_for(topic)));
+  runtime::Reader<T>* input(runtime::Context& ctx, const char* topic, bool optional = false) {
+    auto opts = topics::reader_options(ctx.topic_for(topic));
+    return ctx.reader<T>(topic, optional ? opts.as_optional() : opts);
   }
   void configure_impl(runtime::Context& ctx, runtime::Trigger default_trigger) {
     ctx_ = &ctx;

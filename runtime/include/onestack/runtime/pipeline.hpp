@@ -30,6 +30,7 @@ class ComponentSlot {
  public:
   const std::string& name() const { return config_.name; }
   const std::string& factory_name() const { return config_.component; }
+  const SourceLocation& where() const { return config_.where; }  // in the pipeline file
   const std::string& stage() const { return stage_; }
   const Trigger& trigger() const { return trigger_; }
   int priority() const { return config_.priority; }

@@ -22,8 +22,14 @@ enum class ReaderKind { kLatest, kQueue };
 struct ReaderOptions {
   ReaderKind kind = ReaderKind::kLatest;
   std::size_t depth = 1;  // queue capacity (kQueue)
-  static ReaderOptions latest() { return {ReaderKind::kLatest, 1}; }
-  static ReaderOptions queue(std::size_t n) { return {ReaderKind::kQueue, n}; }
+  bool optional = false;  // the reader copes without a writer (no wiring warning)
+  static ReaderOptions latest() { return {ReaderKind::kLatest, 1, false}; }
+  static ReaderOptions queue(std::size_t n) { return {ReaderKind::kQueue, n, false}; }
+  ReaderOptions as_optional() const {
+    ReaderOptions o = *this;
+    o.optional = true;
+    return o;
+  }
 };
 
 // Called on publish for components triggered by a topic. Implemented by the scheduler.

@@ -1,0 +1,117 @@
+// The stage adapters around real stage plugins: fixed topics, generation numbers,
+// the Curvepoints contract, guard chaining by remap.
+#include <catch2/catch.hpp>
+
+#include "onestack/msgs/curvepoints.hpp"
+#include "onestack/msgs/planning.hpp"
+#include "onestack/runtime/scheduler.hpp"
+#include "onestack/topics.hpp"
+
+using namespace onestack;
+using namespace onestack::runtime;
+
+namespace {
+struct Run {
+  PluginRegistry reg;
+  std::unique_ptr<Pipeline> p;
+  std::vector<std::shared_ptr<const msgs::Curvepoints>> planned, guarded;
+  std::vector<std::shared_ptr<const msgs::ControlCommand>> commands;
+};
+
+std::unique_ptr<Run> run(const std::string& yaml, double seconds) {
+  auto r = std::make_unique<Run>();
+  r->reg.scan({ONESTACK_PLUGIN_DIR});
+  r->p = std::make_unique<Pipeline>(PipelineConfig::parse(yaml, "stages.yaml"), r->reg);
+  topics::apply_topic_table(*r->p);
+  auto* planned_topic = r->p->topic(topics::kPlannedTrajectory);
+  Reader<msgs::Curvepoints>* planned =
+      planned_topic ? static_cast<Topic<msgs::Curvepoints>*>(planned_topic)->add_reader("test", ReaderOptions::queue(1000)) : nullptr;
+  auto* guarded_topic = r->p->topic(topics::kGuardedTrajectory);
+  Reader<msgs::Curvepoints>* guarded =
+      guarded_topic ? static_cast<Topic<msgs::Curvepoints>*>(guarded_topic)->add_reader("test", ReaderOptions::queue(1000)) : nullptr;
+  auto* cmd_topic = r->p->topic(topics::kControlCommand);
+  Reader<msgs::ControlCommand>* cmds =
+      cmd_topic ? static_cast<Topic<msgs::ControlCommand>*>(cmd_topic)->add_reader("test", ReaderOptions::queue(1000)) : nullptr;
+  make_scheduler(r->p->config().scheduler)->run(*r->p, from_seconds(seconds));
+  if (planned)
+    while (auto m = planned->take()) r->planned.push_back(m);
+  if (guarded)
+    while (auto m = guarded->take()) r->guarded.push_back(m);
+  if (cmds)
+    while (auto m = cmds->take()) r->commands.push_back(m);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("planner adapter stamps a strictly increasing generation and the reference point") {
+  auto r = run(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: planner, component: example_line_planner, params: {points: 20, spacing: 1.0}}
+  - {name: guard, component: example_speed_cap_guard, params: {max_speed: 6}}
+  - {name: ctrl, component: example_echo_controller}
+)", 2.0);
+  REQUIRE(r->planned.size() == 21);
+  for (std::size_t i = 0; i < r->planned.size(); ++i) {
+    CHECK(r->planned[i]->generation == i + 1);
+    CHECK(r->planned[i]->num_valid == 20);
+    CHECK(r->planned[i]->car_index == 1);
+    CHECK(r->planned[i]->reference.latitude == 49.0);
+    CHECK(r->planned[i]->contract_violation().empty());
+  }
+  // The guard runs on every planned trajectory and caps the speed.
+  REQUIRE(r->guarded.size() == 21);
+  for (const auto& g : r->guarded)
+    for (const auto& pt : *g) CHECK(pt.velocity == 6.0);
+  CHECK(r->p->slot("guard")->status().snapshot().level == Level::kWarn);
+  // The controller commands the guarded speed, at 50 Hz.
+  REQUIRE(r->commands.size() == 101);
+  CHECK(r->commands.back()->velocity == 6.0);
+  CHECK_FALSE(r->commands.back()->emergency_stop);
+}
+
+TEST_CASE("a trajectory that breaks the contract is not published and raises ERROR") {
+  auto r = run(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: planner, component: example_line_planner, params: {break_contract: true}}
+)", 1.0);
+  CHECK(r->planned.empty());
+  const auto st = r->p->slot("planner")->status().snapshot();
+  CHECK(st.level == Level::kError);
+  CHECK(st.message.find("violates the Curvepoints contract") != std::string::npos);
+}
+
+TEST_CASE("two guards chain through a remapped topic") {
+  auto r = run(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: planner, component: example_line_planner, params: {speed: 10}}
+  - name: guard_a
+    component: example_speed_cap_guard
+    params: {max_speed: 8}
+    remap: {guards/trajectory: guards/stage_a}
+  - name: guard_b
+    component: example_speed_cap_guard
+    params: {max_speed: 4}
+    remap: {planning/trajectory: guards/stage_a}
+  - {name: ctrl, component: example_echo_controller}
+)", 1.0);
+  REQUIRE_FALSE(r->guarded.empty());
+  for (const auto& g : r->guarded) CHECK(g->points[0].velocity == 4.0);
+  CHECK(r->p->topic("guards/stage_a")->writer() == "guard_a");
+}
+
+TEST_CASE("the controller adapter commands a stop while it has no trajectory") {
+  auto r = run(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: ctrl, component: example_echo_controller}
+)", 0.2);
+  REQUIRE_FALSE(r->commands.empty());
+  for (const auto& c : r->commands) {
+    CHECK(c->emergency_stop);
+    CHECK(c->acceleration < 0);
+  }
+  CHECK(r->p->slot("ctrl")->status().snapshot().message == "waiting for guards/trajectory");
+}

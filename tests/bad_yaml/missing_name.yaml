@@ -1,0 +1,3 @@
+# expect: 3:5 component entry has no 'name'
+components:
+  - component: example_counter
