@@ -1,1 +1,5 @@
-
+# Benchmarks (not tests): run by hand, results recorded in docs/performance.md.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+add_executable(onestack_bench_hop runtime_hop_bench.cpp)
+target_link_libraries(onestack_bench_hop PRIVATE onestack::runtime fastrtps fastcdr)

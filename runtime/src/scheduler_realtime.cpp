@@ -92,13 +92,21 @@ class RealtimeScheduler final : public Scheduler {
         again_[i] = 1;
       } else if (!queued_[i]) {
         push_ready(i);
-        wake = sleepers_ > 0;
+        wake = claim_sleeper();
       }
     }
     if (wake) ready_cv_.notify_one();
   }
 
  private:
+  // True if a sleeping worker should be woken for one more ready component: only as
+  // many wake-ups as there are sleepers not already being woken (mutex held).
+  bool claim_sleeper() {
+    if (sleepers_ - waking_ <= 0) return false;
+    ++waking_;
+    return true;
+  }
+
   void push_ready(std::size_t i) {  // mutex held
     queued_[i] = 1;
     ready_.push_back(i);
@@ -121,6 +129,7 @@ class RealtimeScheduler final : public Scheduler {
           ++sleepers_;
           ready_cv_.wait(lock, [this] { return stop_ || !ready_.empty(); });
           --sleepers_;
+          if (waking_ > 0) --waking_;
         }
         continue;
       }
@@ -169,7 +178,7 @@ class RealtimeScheduler final : public Scheduler {
             missed_.fetch_add(static_cast<std::uint64_t>(missed));
             t.next += t.period * missed;
           }
-          if (sleepers_ > 0) ready_cv_.notify_one();
+          if (claim_sleeper()) ready_cv_.notify_one();
         }
         next = std::min(next, t.next);
       }
@@ -186,6 +195,7 @@ class RealtimeScheduler final : public Scheduler {
   std::vector<char> queued_, running_, again_;
   std::atomic<std::size_t> ready_count_{0};
   int sleepers_ = 0;
+  int waking_ = 0;  // notified sleepers that have not woken yet
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> executed_{0}, missed_{0};
 };

@@ -1,0 +1,408 @@
+// Publish -> reader latency and throughput: onestack's in-process topics on the realtime
+// scheduler versus Fast DDS intra-process delivery, same payloads, same run. Every hop
+// crosses threads: the publisher is its own thread, the readers run on the scheduler's
+// workers (onestack) or on their own WaitSet threads (Fast DDS).
+//
+//   onestack_bench_hop [--quick] [--json FILE]
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/runtime/plugin.hpp"
+#include "onestack/runtime/scheduler.hpp"
+
+namespace rt = onestack::runtime;
+namespace fdds = eprosima::fastdds::dds;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch()).count();
+}
+
+struct Payload {
+  static constexpr std::string_view kTypeName = "bench.Payload";
+  std::int64_t t_ns = 0;
+  std::uint64_t seq = 0;
+  std::vector<std::uint8_t> data;
+};
+
+struct Result {
+  std::string system;
+  std::size_t bytes = 0;
+  int readers = 0;
+  double median_us = 0, p99_us = 0, throughput_hz = 0;
+  std::size_t samples = 0;
+};
+
+void summarize(std::vector<double>& lat_us, Result& r) {
+  std::sort(lat_us.begin(), lat_us.end());
+  r.samples = lat_us.size();
+  if (lat_us.empty()) return;
+  r.median_us = lat_us[lat_us.size() / 2];
+  r.p99_us = lat_us[std::min(lat_us.size() - 1, lat_us.size() * 99 / 100)];
+}
+
+// ---------------------------------------------------------------- onestack
+struct HopShared {
+  std::vector<std::vector<double>> latencies;  // per reader, preallocated
+  std::vector<std::atomic<std::uint64_t>> seen;
+  explicit HopShared(int readers, std::size_t n) : latencies(readers), seen(readers) {
+    for (auto& l : latencies) l.reserve(n);
+  }
+};
+HopShared* g_hop = nullptr;
+
+class HopSource final : public rt::Component {
+ public:
+  void configure(rt::Context& ctx) override {
+    (void)ctx.writer<Payload>("bench", {.pool_slots = 8, .pool_max = 8});
+    ctx.set_default_trigger(rt::Trigger::periodic(0.001));  // the bench thread publishes
+  }
+  void step() override {}
+};
+
+class HopReader final : public rt::Component {
+ public:
+  static rt::ParamSchema schema() {
+    rt::ParamSchema s;
+    s.add_int("id", 0, "", "reader index", 0, 64);
+    return s;
+  }
+  void configure(rt::Context& ctx) override {
+    id_ = static_cast<int>(ctx.params().get_int("id"));
+    in_ = ctx.reader<Payload>("bench", rt::ReaderOptions::queue(64));
+    ctx.set_default_trigger(rt::Trigger::on_message("bench"));
+  }
+  void step() override {
+    while (auto m = in_->take()) {
+      const std::int64_t t = now_ns();
+      auto& l = g_hop->latencies[id_];
+      if (l.size() < l.capacity()) l.push_back(static_cast<double>(t - m->t_ns) * 1e-3);
+      g_hop->seen[id_].store(m->seq + 1, std::memory_order_release);
+    }
+  }
+
+ private:
+  int id_ = 0;
+  rt::Reader<Payload>* in_ = nullptr;
+};
+
+const rt::ComponentFactory kHopSource{"hop_source", "generic", "", []() { return rt::ParamSchema{}; },
+                                      []() -> rt::Component* { return new HopSource(); }};
+const rt::ComponentFactory kHopReader{"hop_reader", "generic", "", &rt::schema_of<HopReader>,
+                                      []() -> rt::Component* { return new HopReader(); }};
+
+bool wait_all(const std::vector<std::atomic<std::uint64_t>>& seen, std::uint64_t target, double timeout_s) {
+  const auto until = SteadyClock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    bool all = true;
+    for (const auto& s : seen) all = all && s.load(std::memory_order_acquire) >= target;
+    if (all) return true;
+    if (SteadyClock::now() > until) return false;
+    std::this_thread::yield();  // 2 cores: leave them to the readers
+  }
+}
+
+Result bench_onestack(std::size_t bytes, int readers, int iterations, int spin_us, std::chrono::microseconds gap) {
+  HopShared shared(readers, iterations);
+  g_hop = &shared;
+  rt::PluginRegistry reg;
+  reg.add_builtin(&kHopSource, "bench");
+  reg.add_builtin(&kHopReader, "bench");
+  std::string yaml = "clock: system\nscheduler: {mode: realtime, threads: 2, spin_us: " + std::to_string(spin_us) +
+                     "}\ndiagnostics: {rate_hz: 0.001}\ncomponents:\n  - {name: src, component: hop_source}\n";
+  for (int i = 0; i < readers; ++i)
+    yaml += "  - {name: r" + std::to_string(i) + ", component: hop_reader, params: {id: " + std::to_string(i) + "}}\n";
+  rt::Pipeline p(rt::PipelineConfig::parse(yaml, "bench.yaml"), reg);
+  auto* topic = static_cast<rt::Topic<Payload>*>(p.topic("bench"));
+  auto& pool = topic->pool();
+  {  // fill every slot once: payload contents are the application's work, not the hop's
+    std::vector<rt::Loan<Payload>> loans;
+    while (auto l = pool.loan()) {
+      l->data.assign(bytes, 0x5a);
+      loans.push_back(std::move(l));
+    }
+  }
+  auto sched = rt::make_scheduler(p.config().scheduler);
+  std::thread runner([&] { sched->run(p, rt::Duration{0}); });
+  while (!p.started()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  Result r{"onestack", bytes, readers};
+  // Latency: one message at a time, readers idle (and asleep past the spin) before each.
+  for (int i = 0; i < iterations; ++i) {
+    auto loan = pool.loan();
+    if (!loan) continue;
+    loan->seq = static_cast<std::uint64_t>(i);
+    loan->t_ns = now_ns();
+    topic->publish(std::move(loan).freeze(), p.clock().now());
+    if (!wait_all(shared.seen, static_cast<std::uint64_t>(i) + 1, 5.0)) break;
+    std::this_thread::sleep_for(gap);
+  }
+  std::vector<double> all;
+  for (auto& l : shared.latencies) all.insert(all.end(), l.begin(), l.end());
+  summarize(all, r);
+  // Throughput: publish back to back for 0.5 s; a message counts when every reader has it.
+  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
+  for (auto& s : shared.seen) s.store(base);
+  std::uint64_t sent = 0;
+  const auto t0 = SteadyClock::now();
+  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500)) {
+    auto loan = pool.loan();
+    if (!loan) continue;  // all slots still held by readers: back-pressure
+    loan->seq = base + sent;
+    loan->t_ns = now_ns();
+    topic->publish(std::move(loan).freeze(), p.clock().now());
+    ++sent;
+  }
+  wait_all(shared.seen, base + sent, 5.0);
+  std::uint64_t delivered = UINT64_MAX;
+  for (auto& s : shared.seen) delivered = std::min<std::uint64_t>(delivered, s.load() - base);
+  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  p.request_stop();
+  runner.join();
+  return r;
+}
+
+// ---------------------------------------------------------------- Fast DDS
+class PayloadType final : public fdds::TopicDataType {
+ public:
+  explicit PayloadType(std::size_t max_bytes) {
+    setName("bench::msg::dds_::Payload_");
+    m_typeSize = static_cast<std::uint32_t>(max_bytes + 64);
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    auto* p = static_cast<Payload*>(data);
+    eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(payload->data), payload->max_size);
+    eprosima::fastcdr::Cdr ser(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+    payload->encapsulation = ser.endianness() == eprosima::fastcdr::Cdr::BIG_ENDIANNESS ? CDR_BE : CDR_LE;
+    try {
+      ser.serialize_encapsulation();
+      ser << p->t_ns << p->seq << p->data;
+    } catch (...) {
+      return false;
+    }
+    payload->length = static_cast<std::uint32_t>(ser.getSerializedDataLength());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    auto* p = static_cast<Payload*>(data);
+    eprosima::fastcdr::FastBuffer fb(reinterpret_cast<char*>(payload->data), payload->length);
+    eprosima::fastcdr::Cdr deser(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+    try {
+      deser.read_encapsulation();
+      deser >> p->t_ns >> p->seq >> p->data;
+    } catch (...) {
+      return false;
+    }
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const std::size_t n = static_cast<Payload*>(data)->data.size();
+    return [n]() { return static_cast<std::uint32_t>(4 + 8 + 8 + 4 + n + 8); };
+  }
+  void* createData() override { return new Payload(); }
+  void deleteData(void* data) override { delete static_cast<Payload*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// A participant confined to this host: shared memory plus UDP on 127.0.0.1, no multicast.
+fdds::DomainParticipant* host_local_participant(int domain) {
+  fdds::DomainParticipantQos qos;
+  qos.name("onestack_bench");
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back("127.0.0.1");
+  qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  qos.transport().user_transports.push_back(udp);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.avoid_builtin_multicast = true;
+  builtin.metatrafficMulticastLocatorList.clear();
+  eprosima::fastrtps::rtps::Locator_t local;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
+  local.kind = LOCATOR_KIND_UDPv4;
+  builtin.initialPeersList.push_back(local);
+  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+}
+
+Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::microseconds gap) {
+  Result r{"fastdds", bytes, readers};
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* part = host_local_participant(77);
+  if (!part) {
+    std::fprintf(stderr, "fastdds: cannot create participant\n");
+    return r;
+  }
+  fdds::TypeSupport type(new PayloadType(bytes));
+  type.register_type(part);
+  fdds::Topic* topic = part->create_topic("rt/bench", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Publisher* pub = part->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* sub = part->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+  wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  wq.history().depth = 4;
+  wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (bytes > 60000) wq.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  fdds::DataWriter* writer = pub->create_datawriter(topic, wq);
+  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  rq.history().depth = 4;
+  rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  std::vector<fdds::DataReader*> dreaders;
+  for (int i = 0; i < readers; ++i) dreaders.push_back(sub->create_datareader(topic, rq));
+  if (!writer || std::find(dreaders.begin(), dreaders.end(), nullptr) != dreaders.end()) {
+    std::fprintf(stderr, "fastdds: cannot create endpoints for %zu bytes\n", bytes);
+    return r;
+  }
+  // Wait for matching.
+  const auto until = SteadyClock::now() + std::chrono::seconds(10);
+  fdds::PublicationMatchedStatus st;
+  while (SteadyClock::now() < until) {
+    writer->get_publication_matched_status(st);
+    if (st.current_count >= readers) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::vector<std::vector<double>> lat(readers);
+  for (auto& l : lat) l.reserve(iterations);
+  std::vector<std::atomic<std::uint64_t>> seen(readers);
+  std::atomic<bool> stop{false};
+  std::atomic<bool> measuring{true};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < readers; ++i)
+    threads.emplace_back([&, i] {
+      fdds::WaitSet ws;
+      fdds::StatusCondition& cond = dreaders[i]->get_statuscondition();
+      cond.set_enabled_statuses(fdds::StatusMask::data_available());
+      ws.attach_condition(cond);
+      Payload sample;
+      fdds::SampleInfo info;
+      fdds::ConditionSeq active;
+      while (!stop.load()) {
+        ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+        while (dreaders[i]->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+          if (!info.valid_data) continue;
+          const std::int64_t t = now_ns();
+          if (measuring.load() && lat[i].size() < lat[i].capacity())
+            lat[i].push_back(static_cast<double>(t - sample.t_ns) * 1e-3);
+          seen[i].store(sample.seq + 1, std::memory_order_release);
+        }
+      }
+    });
+  Payload msg;
+  msg.data.assign(bytes, 0x5a);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < iterations; ++i) {
+    msg.seq = static_cast<std::uint64_t>(i);
+    msg.t_ns = now_ns();
+    writer->write(&msg);
+    if (!wait_all(seen, static_cast<std::uint64_t>(i) + 1, 5.0)) {
+      std::fprintf(stderr, "fastdds: message %d not delivered\n", i);
+      break;
+    }
+    std::this_thread::sleep_for(gap);
+  }
+  std::vector<double> all;
+  for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
+  summarize(all, r);
+  measuring = false;
+  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
+  std::uint64_t sent = 0;
+  const auto t0 = SteadyClock::now();
+  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500)) {
+    msg.seq = base + sent;
+    msg.t_ns = now_ns();
+    if (writer->write(&msg)) ++sent;
+  }
+  std::uint64_t last = 0;
+  const auto settle = SteadyClock::now() + std::chrono::seconds(2);
+  while (SteadyClock::now() < settle) {  // keep-last: readers may skip some; wait until they go quiet
+    std::uint64_t m = UINT64_MAX;
+    for (auto& s : seen) m = std::min<std::uint64_t>(m, s.load());
+    if (m >= base + sent || m == last) break;
+    last = m;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Delivered = messages every reader took (keep-last may drop under overload, like latest readers).
+  std::uint64_t delivered = UINT64_MAX;
+  for (int i = 0; i < readers; ++i) delivered = std::min<std::uint64_t>(delivered, seen[i].load() - base);
+  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stop = true;
+  for (auto& t : threads) t.join();
+  for (auto* d : dreaders) sub->delete_datareader(d);
+  pub->delete_datawriter(writer);
+  part->delete_publisher(pub);
+  part->delete_subscriber(sub);
+  part->delete_topic(topic);
+  factory->delete_participant(part);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string json_file;
+  int spin_us = 50;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--json" && i + 1 < argc) json_file = argv[++i];
+    else if (a == "--spin-us" && i + 1 < argc) spin_us = std::stoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: onestack_bench_hop [--quick] [--spin-us N] [--json FILE]\n");
+      return 2;
+    }
+  }
+  const int iterations = quick ? 200 : 2000;
+  const auto gap = std::chrono::microseconds(200);
+  std::vector<Result> results;
+  std::printf("%-9s %9s %7s %11s %11s %14s\n", "system", "payload", "readers", "median_us", "p99_us", "throughput/s");
+  for (std::size_t bytes : {std::size_t{64}, std::size_t{64} << 10, std::size_t{4} << 20})
+    for (int readers : {1, 8}) {
+      for (int sys = 0; sys < 2; ++sys) {
+        Result r = sys == 0 ? bench_onestack(bytes, readers, iterations, spin_us, gap)
+                            : bench_dds(bytes, readers, quick ? 100 : std::min(iterations, bytes > 1'000'000 ? 300 : 2000), gap);
+        std::printf("%-9s %9zu %7d %11.2f %11.2f %14.0f\n", r.system.c_str(), r.bytes, r.readers, r.median_us, r.p99_us,
+                    r.throughput_hz);
+        std::fflush(stdout);
+        results.push_back(r);
+      }
+    }
+  if (!json_file.empty()) {
+    std::ofstream out(json_file);
+    out << "[\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const auto& r = results[i];
+      out << "  {\"system\": \"" << r.system << "\", \"bytes\": " << r.bytes << ", \"readers\": " << r.readers
+          << ", \"median_us\": " << r.median_us << ", \"p99_us\": " << r.p99_us << ", \"throughput_hz\": "
+          << r.throughput_hz << ", \"samples\": " << r.samples << "}" << (i + 1 < results.size() ? "," : "") << "\n";
+    }
+    out << "]\n";
+  }
+  return 0;
+}
