@@ -1,4 +1,24 @@
 add_library(onestack_interfaces SHARED src/topics.cpp)
+
+# The HD map library (model, Lanelet2 OSM loader, traffic rules, routing, driving area).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
+find_library(GEOGRAPHICLIB_LIBRARY NAMES Geographic GeographicLib REQUIRED)
+add_library(onestack_map SHARED
+  src/map/lanelet_map.cpp
+  src/map/osm_loader.cpp
+  src/map/traffic_rules.cpp
+  src/map/routing_graph.cpp
+  src/map/driving_area.cpp
+  src/map/map_queries.cpp)
+add_library(onestack::map ALIAS onestack_map)
+set_target_properties(onestack_map PROPERTIES EXPORT_NAME map
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(onestack_map PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(onestack_map PUBLIC onestack::runtime PRIVATE PkgConfig::PUGIXML ${GEOGRAPHICLIB_LIBRARY})
+install(TARGETS onestack_map EXPORT onestackTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_library(onestack::interfaces ALIAS onestack_interfaces)
 set_target_properties(onestack_interfaces PROPERTIES EXPORT_NAME interfaces
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

@@ -1,0 +1,45 @@
+#pragma once
+// Map queries: heading-aware nearest lanelets (localization checks, prediction's lane
+// association) and arc length / lateral offset along a polyline or a route.
+#include <vector>
+
+#include "onestack/map/routing_graph.hpp"
+
+namespace onestack::map {
+
+struct ArcCoordinates {
+  double s = 0;        // arc length along the polyline, m
+  double d = 0;        // lateral offset, positive to the left, m
+  double heading = 0;  // polyline heading at the projection, rad
+  std::size_t segment = 0;
+};
+
+ArcCoordinates project(const std::vector<msgs::Point2>& polyline, msgs::Point2 p);
+
+struct LaneletMatch {
+  std::size_t vertex = 0;  // routing-graph vertex (lanelet + direction)
+  Id lanelet = 0;
+  bool inverted = false;
+  bool inside = false;       // the point lies within the lanelet's polygon
+  double distance = 0;       // to the centerline, m
+  double heading_error = 0;  // |yaw - lane heading|, rad
+  double score = 0;          // distance + heading_weight * heading_error; lower is better
+  ArcCoordinates arc;
+};
+
+struct MatchOptions {
+  double max_distance = 5.0;    // m from the centerline
+  double heading_weight = 2.0;  // m per rad
+  std::size_t max_results = 5;
+};
+
+// Passable lanelets near (x, y) for a participant heading `yaw`, best first.
+std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& graph, msgs::Point2 p, double yaw,
+                                           const MatchOptions& options = {});
+
+// The concatenated centerline of a route (lane changes jump to the next lane).
+std::vector<msgs::Point2> route_centerline(const RoutingGraph& graph, const RoutePath& route);
+
+bool point_in_polygon(const std::vector<msgs::Point2>& ring, msgs::Point2 p);
+
+}  // namespace onestack::map

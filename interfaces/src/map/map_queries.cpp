@@ -1,0 +1,98 @@
+#include "onestack/map/map_queries.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace onestack::map {
+
+namespace {
+double wrap(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a < -M_PI) a += 2 * M_PI;
+  return a;
+}
+}  // namespace
+
+ArcCoordinates project(const std::vector<msgs::Point2>& line, msgs::Point2 p) {
+  ArcCoordinates best;
+  if (line.empty()) return best;
+  if (line.size() == 1) {
+    best.d = std::hypot(p.x - line[0].x, p.y - line[0].y);
+    return best;
+  }
+  double best_dist = INFINITY, s0 = 0;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const auto& a = line[i];
+    const auto& b = line[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+    if (len < 1e-12) continue;
+    double t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / (len * len);
+    t = std::clamp(t, 0.0, 1.0);
+    const double qx = a.x + t * dx, qy = a.y + t * dy;
+    const double dist = std::hypot(p.x - qx, p.y - qy);
+    if (dist < best_dist) {
+      best_dist = dist;
+      const double side = dx * (p.y - a.y) - dy * (p.x - a.x);
+      best.s = s0 + t * len;
+      best.d = side >= 0 ? dist : -dist;
+      best.heading = std::atan2(dy, dx);
+      best.segment = i;
+    }
+    s0 += len;
+  }
+  return best;
+}
+
+bool point_in_polygon(const std::vector<msgs::Point2>& ring, msgs::Point2 p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const auto& a = ring[i];
+    const auto& b = ring[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) inside = !inside;
+  }
+  return inside;
+}
+
+std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& g, msgs::Point2 p, double yaw, const MatchOptions& o) {
+  std::vector<LaneletMatch> out;
+  const auto& map = g.map();
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    const Vertex& vx = g.at(v);
+    const Lanelet& l = map.lanelets[vx.lanelet];
+    std::vector<msgs::Point2> center = l.centerline;
+    if (vx.inverted) std::reverse(center.begin(), center.end());
+    ArcCoordinates arc = project(center, p);
+    const double dist = std::abs(arc.d);
+    if (dist > o.max_distance) continue;
+    LaneletMatch m;
+    m.vertex = v;
+    m.lanelet = l.id;
+    m.inverted = vx.inverted;
+    m.arc = arc;
+    m.distance = dist;
+    m.heading_error = std::abs(wrap(yaw - arc.heading));
+    auto ring = map.polyline(g.left_bound(v));
+    auto right = map.polyline(g.right_bound(v));
+    ring.insert(ring.end(), right.rbegin(), right.rend());
+    m.inside = point_in_polygon(ring, p);
+    // Inside a lanelet, the lateral distance matters less than outside it.
+    m.score = (m.inside ? 0.5 : 1.0) * dist + o.heading_weight * m.heading_error;
+    out.push_back(m);
+  }
+  std::sort(out.begin(), out.end(), [](const LaneletMatch& a, const LaneletMatch& b) { return a.score < b.score; });
+  if (out.size() > o.max_results) out.resize(o.max_results);
+  return out;
+}
+
+std::vector<msgs::Point2> route_centerline(const RoutingGraph& g, const RoutePath& route) {
+  std::vector<msgs::Point2> out;
+  for (const auto& s : route.steps) {
+    std::vector<msgs::Point2> c = g.map().lanelets[s.vertex.lanelet].centerline;
+    if (s.vertex.inverted) std::reverse(c.begin(), c.end());
+    for (const auto& p : c)
+      if (out.empty() || std::hypot(out.back().x - p.x, out.back().y - p.y) > 1e-6) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace onestack::map
