@@ -2,6 +2,7 @@
 #include "onestack/runtime/pipeline.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -37,6 +38,12 @@ std::string Context::topic_for(const std::string& port) const {
   const auto& remap = impl_->slot->config_.remap;
   auto it = remap.find(port);
   return it == remap.end() ? port : it->second;
+}
+std::string Context::resolve_path(const std::string& path) const {
+  std::filesystem::path p(path);
+  if (p.empty() || p.is_absolute()) return path;
+  const std::filesystem::path base = impl_->pipeline->config().file.parent_path();
+  return (base / p).lexically_normal().string();
 }
 void Context::set_default_trigger(Trigger t) { impl_->slot->default_trigger_ = std::move(t); }
 TopicBase* Context::resolve(const std::string& port, const TypeId& type, bool as_writer, bool latched,

@@ -30,6 +30,7 @@ inline constexpr const char* kV2xMap = "v2x/map";
 inline constexpr const char* kV2xSpat = "v2x/spat";
 inline constexpr const char* kV2xCpm = "v2x/cpm";
 inline constexpr const char* kDiagnostics = runtime::kDiagnosticsTopic;
+inline constexpr const char* kMap = "map";
 
 struct TopicSpec {
   std::string_view name;  // a trailing '*' matches any suffix (per-sensor topics)
@@ -42,7 +43,8 @@ struct TopicSpec {
 };
 
 using RK = runtime::ReaderKind;
-inline constexpr std::array<TopicSpec, 20> kTopicTable{{
+inline constexpr std::array<TopicSpec, 21> kTopicTable{{
+    {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, false, true},
     {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
     {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, true, false},
     {kImu, "onestack.msgs.Imu", 100, RK::kQueue, 32, false, false},

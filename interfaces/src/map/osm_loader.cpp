@@ -135,9 +135,9 @@ class Loader {
     int zone = 0;
     bool northp = true;
     double ox = 0, oy = 0;
+    if (raw_.empty()) return;  // nothing to project
     if (!local) {
-      if (std::isnan(map_->origin.latitude) || (!opts_.origin && raw_.empty()))
-        throw MapError(name_ + ": no origin for the UTM projection");
+      if (std::isnan(map_->origin.latitude)) throw MapError(name_ + ": no origin for the UTM projection");
       double gamma = 0, k = 0;
       GeographicLib::UTMUPS::Forward(map_->origin.latitude, map_->origin.longitude, zone, northp, ox, oy, gamma, k);
     }
@@ -391,19 +391,35 @@ class Loader {
     map_->lanelets.push_back(std::move(l));
   }
 
+  // Bounds may be stored in either direction; as Lanelet2's loader does, invert the left
+  // bound unless the right bound's middle lies to its right, then the right bound unless
+  // the left bound's middle lies to its left.
   void orient_bounds(Lanelet& l) {
-    // Keep the file's directions (as Lanelet2 does); only an exactly reversed bound
-    // (both ends swapped) is flagged, since it makes the lanelet twisted.
-    const auto& a = map_->linestrings[l.left.index].points;
-    const auto& b = map_->linestrings[l.right.index].points;
-    auto d = [&](Index p, Index q) {
-      return std::hypot(map_->points[p].x - map_->points[q].x, map_->points[p].y - map_->points[q].y);
+    auto middle = [&](const LineRef& r) {
+      const auto pl = map_->polyline(r);
+      if (pl.size() > 2) return pl[pl.size() / 2];
+      return msgs::Point2{(pl.front().x + pl.back().x) / 2, (pl.front().y + pl.back().y) / 2};
     };
-    const double same = d(a.front(), b.front()) + d(a.back(), b.back());
-    const double swapped = d(a.front(), b.back()) + d(a.back(), b.front());
-    if (swapped < same * 0.5)
-      map_->issues.push_back({Severity::kWarning, "lanelet " + std::to_string(l.id), l.line,
-                              "left and right bounds point in opposite directions"});
+    if (!(signed_distance(map_->polyline(l.left), middle(l.right)) < 0)) l.left = l.left.invert();
+    if (!(signed_distance(map_->polyline(l.right), middle(l.left)) > 0)) l.right = l.right.invert();
+  }
+
+  // Distance from p to the polyline, positive when p is on its left.
+  static double signed_distance(const std::vector<msgs::Point2>& line, msgs::Point2 p) {
+    double best = INFINITY, sign = 1;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      const auto& a = line[i];
+      const auto& b = line[i + 1];
+      const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+      double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0;
+      t = std::clamp(t, 0.0, 1.0);
+      const double d = std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+      if (d < best) {
+        best = d;
+        sign = dx * (p.y - a.y) - dy * (p.x - a.x) >= 0 ? 1 : -1;
+      }
+    }
+    return sign * best;
   }
 
   void read_area(const pugi::xml_node& r) {

@@ -66,6 +66,8 @@ class Context {
   StatusReporter& status() const;
   // Topic name a port is wired to (the port name unless the YAML remaps it).
   std::string topic_for(const std::string& port) const;
+  // A path from a parameter, resolved relative to the pipeline file's directory.
+  std::string resolve_path(const std::string& path) const;
   // The trigger used when the YAML names none.
   void set_default_trigger(Trigger t);
 
