@@ -18,7 +18,8 @@ add_executable(onestack_integration_tests
   test_determinism.cpp
   test_cli.cpp
   test_configs.cpp
-  test_bad_yaml.cpp)
+  test_bad_yaml.cpp
+  test_map_cli.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version)
 catch_discover_tests(onestack_integration_tests)

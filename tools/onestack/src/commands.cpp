@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "json_report.hpp"
+#include "map_commands.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin_loader.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -31,6 +32,7 @@ const char* kUsage =
     "  check PIPELINE.yaml                  validate YAML, plugins, parameters, wiring\n"
     "  plugins                              list plugins found and their components\n"
     "  describe NAME                        parameters of a component (or of a plugin's components)\n"
+    "  map info|route|render MAP ...        HD map: counts and issues, routes, SVG (onestack map for usage)\n"
     "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
 
 void print_error(const Options& o, std::ostream& out, std::ostream& err, const std::exception& e) {
@@ -206,6 +208,7 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
     out << kUsage;
     return 0;
   }
+  if (cmd == "map") return map_main(argc, argv, out, err);
   if (cmd == "--version") {
     out << "onestack " << ONESTACK_VERSION << "\n";
     return 0;

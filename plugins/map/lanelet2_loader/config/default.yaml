@@ -1,1 +1,2 @@
-lanelet2_map_loader: {file: ../../../configs/maps/town_right.osm, projection: auto}
+# file is relative to the pipeline file that uses the loader
+lanelet2_map_loader: {file: maps/town_right.osm, projection: auto, fail_on_errors: false}
