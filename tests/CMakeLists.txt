@@ -29,3 +29,9 @@ add_test(NAME sdk_template_builds_out_of_tree
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.cmake)
 set_tests_properties(sdk_template_builds_out_of_tree PROPERTIES TIMEOUT 600)
+
+# Replays the loader's fuzz corpus (tests/fuzz/osm_corpus) as a regression test.
+add_executable(onestack_fuzz_replay_osm fuzz/fuzz_osm_loader.cpp)
+target_compile_definitions(onestack_fuzz_replay_osm PRIVATE ONESTACK_FUZZ_REPLAY)
+target_link_libraries(onestack_fuzz_replay_osm PRIVATE onestack::map)
+add_test(NAME osm_loader_fuzz_corpus COMMAND onestack_fuzz_replay_osm ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/osm_corpus)

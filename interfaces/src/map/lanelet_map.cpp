@@ -90,7 +90,9 @@ std::vector<msgs::Point2> compute_centerline(const std::vector<msgs::Point2>& le
     const bool can_right = j + 1 < right.size();
     const double dl = can_left ? dist(left[i + 1], right[j]) : INFINITY;
     const double dr = can_right ? dist(right[j + 1], left[i]) : INFINITY;
-    if (dl <= dr) ++i;
+    // Advance the side whose next point is closer; written so that NaN distances can
+    // never move past the end of a bound.
+    if (can_left && (!can_right || !(dr < dl))) ++i;
     else ++j;
     c.push_back(mid(left[i], right[j]));
   }

@@ -112,6 +112,11 @@ class Loader {
         continue;
       }
       if (!has_geo) r.lat = r.lon = NAN;
+      constexpr double kMaxLocal = 1e7;  // m; beyond any map a vehicle drives on
+      if (!std::isnan(r.lx) && (std::abs(r.lx) > kMaxLocal || std::abs(r.ly) > kMaxLocal)) {
+        issue(Severity::kError, "node " + std::to_string(id), n, "local_x/local_y beyond 10,000 km");
+        continue;
+      }
       if (point_ids_.count(id)) {
         issue(Severity::kError, "node " + std::to_string(id), n, "duplicate id");
         continue;
@@ -278,6 +283,13 @@ class Loader {
     resolve_regulatory_lanelets();
   }
 
+  struct PendingRole {
+    Index regelem;
+    bool yield;
+    Id lanelet;
+    pugi::xml_node node;
+  };
+
   void read_regulatory(const pugi::xml_node& r) {
     RegulatoryElement e;
     parse_id(r.attribute("id").value(), e.id);
@@ -285,6 +297,7 @@ class Loader {
     e.attributes = tags(r);
     e.subtype = std::string(e.attributes.get_or("subtype", ""));
     const std::string el = "regulatory element " + std::to_string(e.id);
+    std::vector<PendingRole> roles;  // kept only if the element is accepted
     if (e.subtype == "traffic_light") e.kind = RegulatoryKind::kTrafficLight;
     else if (e.subtype == "right_of_way") e.kind = RegulatoryKind::kRightOfWay;
     else if (e.subtype == "speed_limit") e.kind = RegulatoryKind::kSpeedLimit;
@@ -297,7 +310,7 @@ class Loader {
       } else if (m.role == "ref_line" || m.role == "cancel_line") {
         if (Index w = way(m, el); w != kNoIndex) e.ref_lines.push_back(w);
       } else if (m.role == "right_of_way" || m.role == "yield") {
-        pending_roles_.push_back({static_cast<Index>(map_->regulatory.size()), m.role == "yield", m.ref, m.node});
+        roles.push_back({static_cast<Index>(map_->regulatory.size()), m.role == "yield", m.ref, m.node});
       } else if (m.role != "light_bulbs" && m.role != "cancels") {
         issue(Severity::kWarning, el, m.node, "unknown member role '" + m.role + "'");
       }
@@ -311,6 +324,7 @@ class Loader {
     }
     regulatory_ids_.emplace(e.id, static_cast<Index>(map_->regulatory.size()));
     map_->regulatory.push_back(std::move(e));
+    pending_roles_.insert(pending_roles_.end(), roles.begin(), roles.end());
   }
 
   // Speed from a German sign code (de274-50, de274_1 with a speed tag) or a speed_limit tag.
@@ -484,13 +498,6 @@ class Loader {
     }
     return a.outer_polygon.size() >= 3;
   }
-
-  struct PendingRole {
-    Index regelem;
-    bool yield;
-    Id lanelet;
-    pugi::xml_node node;
-  };
 
   void resolve_regulatory_lanelets() {
     for (const auto& p : pending_roles_) {

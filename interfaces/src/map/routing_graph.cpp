@@ -164,7 +164,8 @@ std::optional<RoutePath> RoutingGraph::dijkstra(std::size_t from, std::size_t to
   dist[from] = 0;
   q.push({0, from});
   while (!q.empty()) {
-    auto [d, v] = q.top();
+    const double d = q.top().first;  // (no structured binding: lambdas below capture it)
+    const std::size_t v = q.top().second;
     q.pop();
     if (d > dist[v]) continue;
     if (v == to) break;
@@ -227,7 +228,8 @@ std::vector<std::size_t> RoutingGraph::reachable(std::size_t from, double max_co
   q.push({0, from});
   std::vector<std::size_t> out;
   while (!q.empty()) {
-    auto [d, v] = q.top();
+    const double d = q.top().first;  // (no structured binding: lambdas below capture it)
+    const std::size_t v = q.top().second;
     q.pop();
     if (d > dist[v]) continue;
     out.push_back(v);
