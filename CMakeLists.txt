@@ -43,6 +43,7 @@ endif()
 
 add_subdirectory(runtime)
 add_subdirectory(interfaces)
+add_subdirectory(vehicles)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 if(ONESTACK_BUILD_TESTS)

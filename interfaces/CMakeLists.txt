@@ -19,6 +19,17 @@ target_include_directories(onestack_map PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(onestack_map PUBLIC onestack::runtime PRIVATE PkgConfig::PUGIXML ${GEOGRAPHICLIB_LIBRARY})
 install(TARGETS onestack_map EXPORT onestackTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# Scenario files (shared by the simulator plugin, the judge and `onestack scenario`).
+add_library(onestack_scenario SHARED src/scenario/scenario.cpp)
+add_library(onestack::scenario ALIAS onestack_scenario)
+set_target_properties(onestack_scenario PROPERTIES EXPORT_NAME scenario
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(onestack_scenario PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(onestack_scenario PUBLIC onestack::runtime)
+install(TARGETS onestack_scenario EXPORT onestackTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_library(onestack::interfaces ALIAS onestack_interfaces)
 set_target_properties(onestack_interfaces PROPERTIES EXPORT_NAME interfaces
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

@@ -50,7 +50,7 @@ clock: system
 scheduler: {mode: realtime, threads: 2}
 components:
   - {name: src, component: t_source, params: {rate_hz: 500}, priority: 5}
-  - {name: slow, component: t_sink, remap: {in: out}, params: {work_us: 3000, depth: 1000}}
+  - {name: slow, component: t_sink, remap: {in: out}, params: {work_us: 10000, depth: 1000}}
   - {name: fast, component: t_sink, remap: {in: out}, params: {depth: 1000}}
 )");
   test::Sink::reentered = 0;
@@ -65,8 +65,11 @@ components:
   // Every message reaches the fast sink; the slow one coalesces triggers but still drains its queue.
   const auto* fast_reader = p.topic("out")->readers()[1];
   CHECK(fast_reader->received() == published);
+  // 10 ms per step: at most about 31 steps in 0.3 s, fewer than the messages it drained.
+  CHECK(p.slot("slow")->steps() <= 32);
   CHECK(p.slot("slow")->steps() < published);
-  CHECK(p.slot("slow")->steps() > 10);
+  CHECK(p.slot("slow")->steps() >= 5);
+  CHECK(p.topic("out")->readers()[0]->received() == published);
   CHECK(st.wall_seconds >= 0.3);
 }
 

@@ -54,8 +54,9 @@ bool append_message_bytes(const T& m, std::vector<std::byte>& out) {
     m.append_bytes(out);
     return true;
   } else if constexpr (std::is_trivially_copyable_v<T>) {
-    const auto* p = reinterpret_cast<const std::byte*>(&m);
-    out.insert(out.end(), p, p + sizeof(T));
+    const std::size_t offset = out.size();
+    out.resize(offset + sizeof(T));  // (resize + memcpy: GCC 12 misreads insert of a struct's bytes)
+    std::memcpy(out.data() + offset, &m, sizeof(T));
     return true;
   } else {
     return false;

@@ -1,0 +1,67 @@
+#pragma once
+// Scenario files (docs/scenarios.md): map, traffic rules, vehicles, ego start and goals,
+// actors (parked cars, IDM vehicles on lanelet routes, pedestrians on paths), traffic-light
+// phases, duration, seed and the pass criterion. Parsed strictly: every error names
+// file:line:column.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "onestack/msgs/geometry.hpp"
+
+namespace onestack::scenario {
+
+struct Pose2 {
+  double x = 0, y = 0, yaw = 0;  // yaw in rad
+};
+
+struct Actor {
+  enum class Type { kParkedCar, kVehicle, kPedestrian };
+  std::string id;
+  Type type = Type::kParkedCar;
+  Pose2 start;                       // parked car pose, or where a vehicle starts
+  std::vector<msgs::Point2> path;    // pedestrian: waypoints; vehicle: goal(s) routed on the map
+  double speed = 0;                  // desired speed, m/s
+  double trigger_s = 0;              // starts moving at this time
+  double length = 4.5, width = 1.8, height = 1.5;
+  // Intelligent driver model (vehicles)
+  double idm_time_gap = 1.5, idm_min_gap = 2.0, idm_accel = 1.0, idm_decel = 2.0;
+};
+
+struct LightPhase {
+  std::string state;  // red | amber | green | red_amber
+  double duration_s = 0;
+};
+
+struct LightProgram {
+  std::int64_t regulatory_id = 0;  // traffic-light regulatory element of the map
+  double offset_s = 0;
+  std::vector<LightPhase> phases;  // cycled
+  std::string state_at(double t) const;
+};
+
+struct Scenario {
+  std::string name, description, file;
+  std::filesystem::path map;       // resolved
+  std::string rules = "de";
+  std::vector<std::string> vehicles;  // names or paths as written
+  double duration_s = 30;
+  std::uint64_t seed = 1;
+  Pose2 ego_start;
+  double ego_speed = 0;
+  std::vector<msgs::Point2> goals;
+  std::vector<Actor> actors;
+  std::string default_light = "green";
+  std::vector<LightProgram> lights;
+  double min_score = 0.5;
+  bool must_complete = true;
+
+  static Scenario load(const std::filesystem::path& file);
+  static Scenario parse(const std::string& text, const std::string& file_name);
+  // Resolves a vehicle name (vehicles/<name>.yaml next to the project) or path.
+  std::filesystem::path vehicle_file(const std::string& vehicle) const;
+  std::string light_state(std::int64_t regulatory_id, double t) const;
+};
+
+}  // namespace onestack::scenario

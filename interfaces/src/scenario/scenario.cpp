@@ -1,0 +1,216 @@
+#include "onestack/scenario/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "onestack/runtime/pipeline_config.hpp"
+
+namespace onestack::scenario {
+
+namespace rt = onestack::runtime;
+namespace fs = std::filesystem;
+
+namespace {
+struct R {
+  std::string file;
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& m) const { throw rt::ConfigError(rt::location_of(n, file), m); }
+  double num(const YAML::Node& n, const std::string& what, double lo, double hi) const {
+    if (!n || !n.IsScalar()) fail(n, what + " must be a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, what + ": '" + n.Scalar() + "' is not a number");
+    }
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail(n, what + " = " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  std::string str(const YAML::Node& n, const std::string& what) const {
+    if (!n || !n.IsScalar()) fail(n, what + " must be a string");
+    return n.Scalar();
+  }
+  Pose2 pose(const YAML::Node& n, const std::string& what) const {
+    rt::require_map(n, file, what);
+    rt::check_keys(n, {"x", "y", "yaw_deg"}, file, what);
+    if (!n["x"] || !n["y"]) fail(n, what + " needs x and y");
+    Pose2 p{num(n["x"], "x", -1e6, 1e6), num(n["y"], "y", -1e6, 1e6), 0};
+    if (n["yaw_deg"]) p.yaw = num(n["yaw_deg"], "yaw_deg", -360, 360) * M_PI / 180;
+    return p;
+  }
+  msgs::Point2 point(const YAML::Node& n, const std::string& what) const {
+    rt::require_map(n, file, what);
+    rt::check_keys(n, {"x", "y"}, file, what);
+    if (!n["x"] || !n["y"]) fail(n, what + " needs x and y");
+    return {num(n["x"], "x", -1e6, 1e6), num(n["y"], "y", -1e6, 1e6)};
+  }
+  std::vector<msgs::Point2> points(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsSequence() || n.size() == 0) fail(n, what + " must be a non-empty list of {x, y}");
+    std::vector<msgs::Point2> out;
+    for (const auto& p : n) out.push_back(point(p, what));
+    return out;
+  }
+};
+}  // namespace
+
+std::string LightProgram::state_at(double t) const {
+  double cycle = 0;
+  for (const auto& p : phases) cycle += p.duration_s;
+  if (phases.empty() || cycle <= 0) return "green";
+  double u = std::fmod(t + offset_s, cycle);
+  if (u < 0) u += cycle;
+  for (const auto& p : phases) {
+    if (u < p.duration_s) return p.state;
+    u -= p.duration_s;
+  }
+  return phases.back().state;
+}
+
+std::string Scenario::light_state(std::int64_t id, double t) const {
+  for (const auto& l : lights)
+    if (l.regulatory_id == id) return l.state_at(t);
+  return default_light;
+}
+
+fs::path Scenario::vehicle_file(const std::string& v) const {
+  fs::path p(v);
+  if (p.extension() == ".yaml") return p.is_absolute() ? p : (fs::path(file).parent_path() / p).lexically_normal();
+  // A name: vehicles/<name>.yaml of the project the scenario lives in, or the install share dir.
+  for (fs::path dir = fs::absolute(fs::path(file)).parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (fs::exists(dir / "vehicles" / (v + ".yaml"))) return dir / "vehicles" / (v + ".yaml");
+  for (fs::path dir = fs::absolute(fs::path(file)).parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (fs::exists(dir / "share" / "onestack" / "vehicles" / (v + ".yaml"))) return dir / "share" / "onestack" / "vehicles" / (v + ".yaml");
+  throw rt::ConfigError({file, 0, 0}, "vehicle '" + v + "' not found (looked for vehicles/" + v + ".yaml above the scenario)");
+}
+
+Scenario Scenario::load(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw rt::ConfigError({file.string(), 0, 0}, "cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), file.string());
+}
+
+Scenario Scenario::parse(const std::string& text, const std::string& file) {
+  const R r{file};
+  const YAML::Node root = rt::load_yaml_string(text, file);
+  rt::require_map(root, file, "a scenario file");
+  rt::check_keys(root, {"scenario", "description", "map", "rules", "vehicles", "duration_s", "seed", "ego", "actors", "lights",
+                        "expect"},
+                 file, "the scenario file");
+  Scenario s;
+  s.file = file;
+  if (!root["scenario"]) r.fail(root, "the scenario file has no 'scenario' name");
+  s.name = r.str(root["scenario"], "scenario");
+  if (root["description"]) s.description = r.str(root["description"], "description");
+  if (!root["map"]) r.fail(root, "the scenario file has no 'map'");
+  s.map = (fs::path(file).parent_path() / r.str(root["map"], "map")).lexically_normal();
+  if (root["rules"]) {
+    s.rules = r.str(root["rules"], "rules");
+    if (s.rules != "de" && s.rules != "gb" && s.rules != "jp") r.fail(root["rules"], "rules: '" + s.rules + "' is not one of de, gb, jp");
+  }
+  if (const auto v = root["vehicles"]) {
+    if (!v.IsSequence() || v.size() == 0) r.fail(v, "vehicles must be a non-empty list");
+    for (const auto& x : v) s.vehicles.push_back(r.str(x, "vehicle"));
+  } else {
+    s.vehicles = {"cocar"};
+  }
+  if (root["duration_s"]) s.duration_s = r.num(root["duration_s"], "duration_s", 0.1, 3600);
+  if (root["seed"]) s.seed = static_cast<std::uint64_t>(r.num(root["seed"], "seed", 0, 1e15));
+  const YAML::Node ego = root["ego"];
+  if (!ego) r.fail(root, "the scenario file has no 'ego'");
+  rt::require_map(ego, file, "ego");
+  rt::check_keys(ego, {"start", "speed", "goals"}, file, "ego");
+  if (!ego["start"]) r.fail(ego, "ego has no 'start'");
+  s.ego_start = r.pose(ego["start"], "ego.start");
+  if (ego["speed"]) s.ego_speed = r.num(ego["speed"], "ego.speed", 0, 50);
+  if (!ego["goals"]) r.fail(ego, "ego has no 'goals'");
+  s.goals = r.points(ego["goals"], "ego.goals");
+  if (const auto actors = root["actors"]) {
+    if (!actors.IsSequence()) r.fail(actors, "actors must be a list");
+    for (const auto& a : actors) {
+      rt::require_map(a, file, "an actor");
+      rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "trigger_s", "length", "width", "height", "idm"}, file,
+                     "an actor");
+      Actor x;
+      if (!a["id"] || !a["type"]) r.fail(a, "an actor needs id and type");
+      x.id = r.str(a["id"], "actor id");
+      const std::string type = r.str(a["type"], "actor type");
+      if (type == "parked_car") x.type = Actor::Type::kParkedCar;
+      else if (type == "vehicle") x.type = Actor::Type::kVehicle;
+      else if (type == "pedestrian") x.type = Actor::Type::kPedestrian, x.length = 0.6, x.width = 0.6, x.height = 1.8;
+      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian");
+      if (x.type != Actor::Type::kPedestrian) {
+        if (!a["start"]) r.fail(a, "actor '" + x.id + "' needs a start pose");
+        x.start = r.pose(a["start"], "actor start");
+      }
+      if (x.type == Actor::Type::kPedestrian) {
+        if (!a["path"]) r.fail(a, "pedestrian '" + x.id + "' needs a path");
+        x.path = r.points(a["path"], "actor path");
+        x.start = {x.path.front().x, x.path.front().y, 0};
+      }
+      if (x.type == Actor::Type::kVehicle) {
+        if (!a["goals"]) r.fail(a, "vehicle '" + x.id + "' needs goals");
+        x.path = r.points(a["goals"], "actor goals");
+      }
+      if (a["speed"]) x.speed = r.num(a["speed"], "speed", 0, 50);
+      if (a["trigger_s"]) x.trigger_s = r.num(a["trigger_s"], "trigger_s", 0, 3600);
+      if (a["length"]) x.length = r.num(a["length"], "length", 0.1, 30);
+      if (a["width"]) x.width = r.num(a["width"], "width", 0.1, 5);
+      if (a["height"]) x.height = r.num(a["height"], "height", 0.1, 6);
+      if (const auto idm = a["idm"]) {
+        rt::require_map(idm, file, "idm");
+        rt::check_keys(idm, {"time_gap_s", "min_gap_m", "accel", "decel"}, file, "idm");
+        if (idm["time_gap_s"]) x.idm_time_gap = r.num(idm["time_gap_s"], "time_gap_s", 0.1, 10);
+        if (idm["min_gap_m"]) x.idm_min_gap = r.num(idm["min_gap_m"], "min_gap_m", 0, 50);
+        if (idm["accel"]) x.idm_accel = r.num(idm["accel"], "accel", 0.1, 10);
+        if (idm["decel"]) x.idm_decel = r.num(idm["decel"], "decel", 0.1, 10);
+      }
+      for (const auto& other : s.actors)
+        if (other.id == x.id) r.fail(a["id"], "actor id '" + x.id + "' is used twice");
+      s.actors.push_back(x);
+    }
+  }
+  if (const auto lights = root["lights"]) {
+    rt::require_map(lights, file, "lights");
+    rt::check_keys(lights, {"default", "programs"}, file, "lights");
+    auto state = [&](const YAML::Node& n) {
+      const std::string v = r.str(n, "light state");
+      if (v != "red" && v != "amber" && v != "green" && v != "red_amber")
+        r.fail(n, "light state: '" + v + "' is not one of red, amber, green, red_amber");
+      return v;
+    };
+    if (lights["default"]) s.default_light = state(lights["default"]);
+    if (const auto progs = lights["programs"]) {
+      if (!progs.IsSequence()) r.fail(progs, "lights.programs must be a list");
+      for (const auto& p : progs) {
+        rt::require_map(p, file, "a light program");
+        rt::check_keys(p, {"id", "offset_s", "phases"}, file, "a light program");
+        LightProgram lp;
+        lp.regulatory_id = static_cast<std::int64_t>(r.num(p["id"], "id", 0, 9.2e18));
+        if (p["offset_s"]) lp.offset_s = r.num(p["offset_s"], "offset_s", -3600, 3600);
+        if (!p["phases"] || !p["phases"].IsSequence()) r.fail(p, "a light program needs a list of phases");
+        for (const auto& ph : p["phases"]) {
+          rt::require_map(ph, file, "a phase");
+          rt::check_keys(ph, {"state", "duration_s"}, file, "a phase");
+          lp.phases.push_back({state(ph["state"]), r.num(ph["duration_s"], "duration_s", 0.1, 3600)});
+        }
+        s.lights.push_back(lp);
+      }
+    }
+  }
+  if (const auto e = root["expect"]) {
+    rt::require_map(e, file, "expect");
+    rt::check_keys(e, {"min_score", "must_complete"}, file, "expect");
+    if (e["min_score"]) s.min_score = r.num(e["min_score"], "min_score", 0, 1);
+    if (e["must_complete"]) {
+      const std::string v = r.str(e["must_complete"], "must_complete");
+      if (v != "true" && v != "false") r.fail(e["must_complete"], "must_complete must be true or false");
+      s.must_complete = v == "true";
+    }
+  }
+  return s;
+}
+
+}  // namespace onestack::scenario
