@@ -10,7 +10,8 @@ add_library(onestack_map SHARED
   src/map/traffic_rules.cpp
   src/map/routing_graph.cpp
   src/map/driving_area.cpp
-  src/map/map_queries.cpp)
+  src/map/map_queries.cpp
+  src/map/projector.cpp)
 add_library(onestack::map ALIAS onestack_map)
 set_target_properties(onestack_map PROPERTIES EXPORT_NAME map
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

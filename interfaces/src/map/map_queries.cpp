@@ -85,12 +85,25 @@ std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& g, msgs::Point2 p
 }
 
 std::vector<msgs::Point2> route_centerline(const RoutingGraph& g, const RoutePath& route) {
+  // A lane change moves across between 40 % of the lanelet it leaves and 60 % of the one it
+  // enters, so the line keeps going forward instead of jumping back to a lanelet's start.
   std::vector<msgs::Point2> out;
-  for (const auto& s : route.steps) {
-    std::vector<msgs::Point2> c = g.map().lanelets[s.vertex.lanelet].centerline;
-    if (s.vertex.inverted) std::reverse(c.begin(), c.end());
-    for (const auto& p : c)
-      if (out.empty() || std::hypot(out.back().x - p.x, out.back().y - p.y) > 1e-6) out.push_back(p);
+  for (std::size_t k = 0; k < route.steps.size(); ++k) {
+    const auto& st = route.steps[k];
+    std::vector<msgs::Point2> c = g.map().lanelets[st.vertex.lanelet].centerline;
+    if (st.vertex.inverted) std::reverse(c.begin(), c.end());
+    const bool entered = k > 0 && route.steps[k - 1].change_to_next != LaneChange::kNone;
+    const bool leaves = st.change_to_next != LaneChange::kNone;
+    double b = entered ? 0.6 : 0.0, e = leaves ? 0.4 : 1.0;
+    if (b > e) b = e = 0.5;
+    const double len = polyline_length(c);
+    double acc = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (i > 0) acc += std::hypot(c[i].x - c[i - 1].x, c[i].y - c[i - 1].y);
+      const double f = len > 0 ? acc / len : 0;
+      if (f + 1e-9 < b || f - 1e-9 > e) continue;
+      if (out.empty() || std::hypot(out.back().x - c[i].x, out.back().y - c[i].y) > 1e-6) out.push_back(c[i]);
+    }
   }
   return out;
 }

@@ -50,7 +50,9 @@ struct Route {
   std::string mission_id;
   std::uint64_t revision = 0;
   std::vector<RouteSegment> segments;
-  double length = 0;  // m
+  double length = 0;  // m, sum of the segments' centerline lengths
+  bool has_goal = false;
+  Point2 goal;        // where the route ends: the mission's last goal (world frame)
 };
 
 // Where the vehicle may drive: left and right boundary polylines (in driving

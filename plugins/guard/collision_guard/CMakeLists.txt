@@ -1,0 +1,1 @@
+onestack_add_plugin(collision_guard SOURCES src/collision_guard.cpp)

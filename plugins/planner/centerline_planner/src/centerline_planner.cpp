@@ -1,0 +1,311 @@
+// Centerline planner: follows the route's lane centerline inside the driving area with a
+// speed profile that respects curvature (lateral acceleration), the lane and maneuver
+// speed limits, red-light stop lines, objects ahead (stop or follow at a time gap), and
+// passes a standing obstacle through a permitted neighbouring lane when the driving area
+// allows it. The paper's PSO planner (Sec. II-F) replaces it in a later plugin.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "onestack/map/map_queries.hpp"
+#include "onestack/map/routing_graph.hpp"
+#include "onestack/stages/planner_stage.hpp"
+#include "onestack/vehicles/vehicle.hpp"
+
+namespace onestack::plugins {
+namespace rt = onestack::runtime;
+using msgs::Point2;
+
+class CenterlinePlanner final : public stages::PlannerStage {
+ public:
+  static rt::ParamSchema schema() {
+    rt::ParamSchema s;
+    s.add_string("vehicle", "", "vehicle file (dimensions, limits)")
+        .add_string("rules", "de", "traffic rules location", {"de", "gb", "jp"})
+        .add_double("spacing", 0.5, "m", "distance between trajectory points", 0.1, 5)
+        .add_double("horizon_time", 8.0, "s", "trajectory length at the current speed", 1, 30)
+        .add_double("min_horizon", 40, "m", "shortest trajectory", 5, 250)
+        .add_double("max_lateral_accel", 2.0, "m/s^2", "curve speed limit", 0.2, 10)
+        .add_double("accel", 1.5, "m/s^2", "comfortable acceleration", 0.1, 10)
+        .add_double("decel", 2.5, "m/s^2", "comfortable deceleration", 0.1, 10)
+        .add_double("time_gap", 1.8, "s", "following distance per m/s of the lead", 0, 10)
+        .add_double("min_gap", 4.0, "m", "standstill distance to an object ahead", 0.5, 50)
+        .add_double("stop_margin", 1.0, "m", "stop this far before a stop line", 0, 20)
+        .add_double("corridor", 1.6, "m", "lateral half width in which objects block the path", 0.5, 10)
+        .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane");
+    return s;
+  }
+
+  void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
+    const auto& p = ctx.params();
+    if (const std::string v = p.get_string("vehicle"); !v.empty()) {
+      vehicle_ = vehicles::VehicleDescription::load(ctx.resolve_path(v));
+      front_ = vehicle_->wheelbase + vehicle_->front_overhang;
+      if (vehicle_->reference == vehicles::ReferencePoint::kAxlesCenter) front_ = vehicle_->length / 2;
+      half_width_ = vehicle_->width / 2;
+      v_max_ = vehicle_->max_speed;
+      max_curvature_ = vehicle_->max_curvature();
+    }
+    rules_ = p.get_string("rules");
+    ds_ = p.get_double("spacing");
+    horizon_time_ = p.get_double("horizon_time");
+    min_horizon_ = p.get_double("min_horizon");
+    a_lat_ = p.get_double("max_lateral_accel");
+    accel_ = p.get_double("accel");
+    decel_ = p.get_double("decel");
+    time_gap_ = p.get_double("time_gap");
+    min_gap_ = p.get_double("min_gap");
+    stop_margin_ = p.get_double("stop_margin");
+    corridor_ = p.get_double("corridor");
+    pass_ = p.get_bool("pass_obstacles");
+    map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
+    route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
+  }
+
+  bool plan(const stages::PlannerInputs& in, msgs::Curvepoints& out) override {
+    if (!graph_) {
+      map_ = map_in_->latest();
+      if (!map_) return false;
+      graph_.emplace(*map_, map::TrafficRules(rules_, map::Participant::kVehicle));
+    }
+    auto route = route_in_->latest();
+    if (!route || route->segments.empty()) {
+      ctx_->status().warn("no route");
+      return false;
+    }
+    if (route->revision != revision_) rebuild(*route);
+    if (line_.size() < 2) return false;
+    const Point2 here{in.pose->pose.position.x, in.pose->pose.position.y};
+    const double v0 = std::max(0.0, in.vehicle ? in.vehicle->speed : in.pose->linear_velocity.x);
+    const auto c = map::project(line_, here);
+    // Samples along the lane centerline from one spacing behind the vehicle.
+    const double s_begin = std::max(0.0, c.s - ds_);
+    const double length = std::max(min_horizon_, v0 * horizon_time_);
+    const double s_end = std::min(s_.back(), s_begin + length);
+    std::vector<Point2> pts;
+    std::vector<double> ss, limit;
+    for (double s = s_begin; s <= s_end + 1e-9; s += ds_) {
+      pts.push_back(at(s));
+      ss.push_back(s);
+      limit.push_back(0.97 * limit_at(s));  // a small margin below the legal limit
+    }
+    if (pts.size() < 3) return finish_stop(in, out, here);
+    // Objects: standing ones in the corridor may be passed; everything else is followed.
+    std::vector<double> offset(pts.size(), 0.0);
+    double stop_s = INFINITY, lead_v = 0;
+    if (in.objects) {
+      for (const auto& o : in.objects->objects) {
+        const double r = std::hypot(o.extent.x, o.extent.y) / 2;
+        // Where the object is now and where it will be within the horizon.
+        std::vector<Point2> where{{o.position.x, o.position.y}};
+        for (const auto& tr : o.predictions)
+          for (const auto& p : tr.points)
+            if (p.t <= 4.0) where.push_back({p.x, p.y});
+        double best = INFINITY, best_d = 0;
+        bool now_blocking = false;
+        for (std::size_t w = 0; w < where.size(); ++w) {
+          const auto oc = map::project(line_, where[w]);
+          if (oc.s < c.s - 2 || oc.s > s_end + 20) continue;
+          const double lateral = std::abs(oc.d) - o.extent.y / 2 - half_width_;
+          if (lateral > corridor_ - half_width_ + 0.3) continue;
+          if (oc.s < best) best = oc.s, best_d = oc.d;
+          now_blocking = now_blocking || w == 0;
+        }
+        if (!std::isfinite(best)) continue;
+        const bool standing = std::abs(o.velocity) < 0.3 && o.classification != msgs::ObjectClass::kPedestrian;
+        if (standing && now_blocking && pass_ && in.area && try_pass(pts, ss, offset, best, o.extent.x, best_d, in.area.get()))
+          continue;
+        const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
+        const double s_stop = best - r - front_ - gap;
+        if (s_stop < stop_s) stop_s = s_stop, lead_v = std::max(0.0, o.velocity);
+      }
+    }
+    if (goal_s_ < stop_s) stop_s = goal_s_, lead_v = 0;  // stop at the mission's goal (or the route's end)
+    if (in.limits && in.limits->stop_distance >= 0) {
+      const double s_line = c.s + in.limits->stop_distance - front_ - stop_margin_;
+      if (s_line < stop_s) stop_s = s_line, lead_v = 0;
+    }
+    // Shift by the passing offsets and resample to exact spacing (the Curvepoints contract).
+    std::vector<Point2> path(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double h = heading(ss[i]);
+      path[i] = {pts[i].x - std::sin(h) * offset[i], pts[i].y + std::cos(h) * offset[i]};
+    }
+    auto res = resample(path);
+    const std::size_t n = std::min<std::size_t>(res.size(), msgs::Curvepoints::kCapacity);
+    if (n < 3) return finish_stop(in, out, here);
+    std::vector<double> head(n), curv(n, 0), v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
+      head[i] = std::atan2(res[b].y - res[a].y, res[b].x - res[a].x);
+    }
+    for (std::size_t i = 1; i + 1 < n; ++i) curv[i] = std::remainder(head[i + 1] - head[i - 1], 2 * M_PI) / (2 * ds_);
+    curv[0] = curv[1];
+    curv[n - 1] = curv[n - 2];
+    // Smooth curvature a little (finite differences on a polyline are noisy).
+    std::vector<double> k2 = curv;
+    for (std::size_t i = 2; i + 2 < n; ++i) k2[i] = (curv[i - 2] + curv[i - 1] + curv[i] + curv[i + 1] + curv[i + 2]) / 5;
+    curv = k2;
+    // Arc length of the resampled points, measured from the vehicle's projection.
+    const double s0 = s_begin - c.s;  // <= 0: the first point is history
+    std::size_t car = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double si = s0 + i * ds_;
+      if (si <= 0) car = i;
+      const double li = limit[std::min(i, limit.size() - 1)];
+      double vi = std::min({li, v_max_, in.limits ? in.limits->max_speed : v_max_});
+      if (std::abs(curv[i]) > 1e-4) vi = std::min(vi, std::sqrt(a_lat_ / std::abs(curv[i])));
+      const double to_stop = (c.s + si) - stop_s;
+      if (to_stop >= 0) vi = std::min(vi, lead_v);
+      v[i] = std::max(0.0, vi);
+    }
+    // Stops: the speed must reach the stop speed at the stop point (backward pass), and the
+    // profile starts from the current speed (forward pass).
+    if (std::isfinite(stop_s)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double dist = stop_s - (c.s + s0 + i * ds_);
+        if (dist >= 0) v[i] = std::min(v[i], std::sqrt(lead_v * lead_v + 2 * decel_ * dist));
+      }
+    }
+    for (std::size_t i = n - 1; i-- > 0;) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * decel_ * ds_));
+    v[car] = std::min(v[car], v0);  // the forward pass starts from the current speed
+    for (std::size_t i = car; i + 1 < n; ++i) v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * accel_ * ds_));
+    for (std::size_t i = car; i-- > 0;) v[i] = v[i + 1];
+    out.spacing = ds_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = i + 1 < n ? (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2 * ds_) : 0;
+      out.push_back({res[i].x, res[i].y, head[i], std::clamp(curv[i], -max_curvature_, max_curvature_), v[i], a});
+    }
+    out.car_index = static_cast<std::uint32_t>(car);
+    ctx_->status().report(rt::Level::kOk, std::isfinite(stop_s) ? "stopping / following" : "following the lane",
+                          {{"stop_in_m", std::isfinite(stop_s) ? std::to_string(stop_s - c.s) : "-"}});
+    return true;
+  }
+
+ private:
+  bool finish_stop(const stages::PlannerInputs& in, msgs::Curvepoints& out, Point2 here) {
+    // End of the route: a short standstill trajectory straight ahead.
+    const double yaw = in.pose->pose.orientation.yaw();
+    out.spacing = ds_;
+    for (int i = 0; i < 4; ++i) out.push_back({here.x + i * ds_ * std::cos(yaw), here.y + i * ds_ * std::sin(yaw), yaw, 0, 0, 0});
+    out.car_index = 0;
+    ctx_->status().ok("end of route");
+    return true;
+  }
+
+  // Tries to move the path sideways past a standing obstacle at arc length s_obj.
+  bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
+                double obj_len, double obj_d, const msgs::DrivingArea* area) {
+    std::vector<Point2> ring = area->left;
+    ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
+    if (ring.size() < 3) return false;
+    const double clearance = 0.5;
+    for (double side : {1.0, -1.0}) {
+      const double shift = side * 3.5;
+      // needs to clear the obstacle: |obj_d - shift| large enough
+      if (std::abs(obj_d - shift) < half_width_ + clearance + 0.9) continue;
+      std::vector<double> trial = offset;
+      const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
+      const double ramp = 18;
+      bool ok = true;
+      for (std::size_t i = 0; i < pts.size() && ok; ++i) {
+        double f = 0;
+        if (ss[i] >= hold0 - ramp && ss[i] < hold0) f = 0.5 - 0.5 * std::cos(M_PI * (ss[i] - (hold0 - ramp)) / ramp);
+        else if (ss[i] >= hold0 && ss[i] <= hold1) f = 1;
+        else if (ss[i] > hold1 && ss[i] <= hold1 + ramp) f = 0.5 + 0.5 * std::cos(M_PI * (ss[i] - hold1) / ramp);
+        if (f == 0) continue;
+        trial[i] = std::abs(trial[i]) > std::abs(shift * f) ? trial[i] : shift * f;
+        const double h = heading(ss[i]);
+        const double o = trial[i] + side * half_width_;
+        if (!map::point_in_polygon(ring, {pts[i].x - std::sin(h) * o, pts[i].y + std::cos(h) * o})) ok = false;
+      }
+      if (ok) {
+        offset = trial;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void rebuild(const msgs::Route& route) {
+    revision_ = route.revision;
+    map::RoutePath path;
+    std::vector<double> lane_limit;
+    for (const auto& seg : route.segments) {
+      const auto v = graph_->vertex(seg.lanelet_id);
+      if (!v) continue;
+      path.steps.push_back({graph_->at(*v), seg.change_after == msgs::RouteSegment::Change::kLeft    ? map::LaneChange::kToLeft
+                                            : seg.change_after == msgs::RouteSegment::Change::kRight ? map::LaneChange::kToRight
+                                                                                                     : map::LaneChange::kNone});
+    }
+    line_ = map::route_centerline(*graph_, path);
+    s_.assign(line_.size(), 0);
+    for (std::size_t i = 1; i < line_.size(); ++i) s_[i] = s_[i - 1] + std::hypot(line_[i].x - line_[i - 1].x, line_[i].y - line_[i - 1].y);
+    goal_s_ = line_.empty() ? 0 : s_.back() - 1.0;
+    if (route.has_goal && !line_.empty()) goal_s_ = std::min(goal_s_, map::project(line_, route.goal).s);
+    // Speed limit along the line: the limit of the nearest route lanelet at each point.
+    limits_.assign(line_.size(), v_max_);
+    for (std::size_t i = 0; i < line_.size(); ++i) {
+      double best = INFINITY;
+      for (const auto& st : path.steps) {
+        const auto& l = map_->lanelets[st.vertex.lanelet];
+        const double d = std::abs(map::project(l.centerline, line_[i]).d);
+        if (d < best) best = d, limits_[i] = graph_->rules().speed_limit(*map_, l);
+      }
+    }
+  }
+
+  std::size_t index_at(double s) const {
+    std::size_t i = std::upper_bound(s_.begin(), s_.end(), s) - s_.begin();
+    return std::clamp<std::size_t>(i, 1, line_.size() - 1);
+  }
+  Point2 at(double s) const {
+    const std::size_t i = index_at(s);
+    const double seg = std::max(1e-9, s_[i] - s_[i - 1]);
+    const double t = std::clamp((s - s_[i - 1]) / seg, 0.0, 1.0);
+    return {line_[i - 1].x + t * (line_[i].x - line_[i - 1].x), line_[i - 1].y + t * (line_[i].y - line_[i - 1].y)};
+  }
+  double heading(double s) const {
+    const std::size_t i = index_at(s);
+    return std::atan2(line_[i].y - line_[i - 1].y, line_[i].x - line_[i - 1].x);
+  }
+  double limit_at(double s) const { return limits_[std::min(index_at(s), limits_.size() - 1)]; }
+
+  std::vector<Point2> resample(const std::vector<Point2>& p) const {
+    std::vector<Point2> out{p.front()};
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      Point2 a = out.back();
+      const Point2 b = p[i];
+      double d = std::hypot(b.x - a.x, b.y - a.y);
+      while (d >= ds_) {
+        const double t = ds_ / d;
+        a = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+        out.push_back(a);
+        d = std::hypot(b.x - a.x, b.y - a.y);
+      }
+    }
+    return out;
+  }
+
+  rt::Context* ctx_ = nullptr;
+  std::optional<vehicles::VehicleDescription> vehicle_;
+  double front_ = 3.7, half_width_ = 0.95, v_max_ = 16.7, max_curvature_ = 0.25;
+  std::string rules_;
+  double ds_ = 0.5, horizon_time_ = 8, min_horizon_ = 40, a_lat_ = 2, accel_ = 1.5, decel_ = 2.5, time_gap_ = 1.8,
+         min_gap_ = 4, stop_margin_ = 1, corridor_ = 1.6;
+  bool pass_ = true;
+  rt::Reader<map::LaneletMap>* map_in_ = nullptr;
+  rt::Reader<msgs::Route>* route_in_ = nullptr;
+  std::shared_ptr<const map::LaneletMap> map_;
+  std::optional<map::RoutingGraph> graph_;
+  std::uint64_t revision_ = ~0ull;
+  std::vector<Point2> line_;
+  std::vector<double> s_, limits_;
+  double goal_s_ = 0;
+};
+
+}  // namespace onestack::plugins
+
+ONESTACK_PLUGIN("centerline_planner", ONESTACK_STAGE(onestack::plugins::CenterlinePlanner, "centerline_planner",
+                                                      "follows the route centerline with a speed profile"))

@@ -1,0 +1,1 @@
+onestack_add_plugin(constant_velocity_prediction SOURCES src/constant_velocity.cpp)

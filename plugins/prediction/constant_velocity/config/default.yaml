@@ -1,0 +1,1 @@
+constant_velocity_prediction: {horizon: 5.0, step: 0.25}
