@@ -22,4 +22,4 @@ components:
   - {name: planner, component: centerline_planner, params: {vehicle: ../vehicles/cocar.yaml}}
   - {name: guard, component: collision_guard}
   - {name: controller, component: pure_pursuit, params: {vehicle: ../vehicles/cocar.yaml}, priority: 10}
-  - {name: judge, component: sim_judge, params: {scenario: scenarios/lane_follow_curve.yaml, vehicle: ../vehicles/cocar.yaml, report_dir: ../build/reports/manual}}
+  - {name: judge, component: sim_judge, params: {scenario: scenarios/lane_follow_curve.yaml, vehicle: ../vehicles/cocar.yaml, report_dir: ../scenario-reports/manual}}

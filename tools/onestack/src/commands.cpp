@@ -7,6 +7,7 @@
 
 #include "json_report.hpp"
 #include "map_commands.hpp"
+#include "scenario_commands.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin_loader.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -33,6 +34,7 @@ const char* kUsage =
     "  plugins                              list plugins found and their components\n"
     "  describe NAME                        parameters of a component (or of a plugin's components)\n"
     "  map info|route|render MAP ...        HD map: counts and issues, routes, SVG (onestack map for usage)\n"
+    "  scenario run FILE...|DIR [--jobs N]  closed-loop scenarios on the simulator, scores and reports\n"
     "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
 
 void print_error(const Options& o, std::ostream& out, std::ostream& err, const std::exception& e) {
@@ -209,6 +211,7 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return 0;
   }
   if (cmd == "map") return map_main(argc, argv, out, err);
+  if (cmd == "scenario") return scenario_main(argc, argv, out, err);
   if (cmd == "--version") {
     out << "onestack " << ONESTACK_VERSION << "\n";
     return 0;

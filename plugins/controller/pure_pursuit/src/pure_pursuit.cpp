@@ -23,8 +23,13 @@ class PurePursuit final : public stages::ControllerStage {
         .add_double("speed_gain", 0.8, "1/s", "acceleration per m/s of speed error", 0, 10)
         .add_double("delay", -1, "s", "actuator delay to look ahead for (-1: from the vehicle file)", -1, 2)
         .add_double("max_accel", 2.0, "m/s^2", "acceleration command limit", 0.1, 10)
-        .add_double("max_decel", 5.0, "m/s^2", "deceleration command limit", 0.1, 15);
+        .add_double("max_decel", 5.0, "m/s^2", "deceleration command limit", 0.1, 15)
+        .add_double("max_jerk", 3.0, "m/s^3", "comfort limit on the acceleration command's rate (not applied to hard braking)", 0.1, 50);
     return s;
+  }
+  void start() override {
+    last_ = rt::Time{0};
+    last_a_ = 0;
   }
   void configure(rt::Context& ctx) override {
     const auto& p = ctx.params();
@@ -34,6 +39,7 @@ class PurePursuit final : public stages::ControllerStage {
     delay_ = p.get_double("delay");
     max_accel_ = p.get_double("max_accel");
     max_decel_ = p.get_double("max_decel");
+    max_jerk_ = p.get_double("max_jerk");
     if (const std::string v = p.get_string("vehicle"); !v.empty()) {
       const auto d = vehicles::VehicleDescription::load(ctx.resolve_path(v));
       if (delay_ < 0) delay_ = d.actuator_delay;
@@ -84,13 +90,20 @@ class PurePursuit final : public stages::ControllerStage {
     c.velocity = v_target;
     double a = a_ff + gain_ * (v_target - v);
     if (v_target < 0.05 && v < 0.3) a = -max_decel_ * 0.5;  // hold at standstill
-    c.acceleration = std::clamp(a, -max_decel_, max_accel_);
+    a = std::clamp(a, -max_decel_, max_accel_);
+    // Comfort: limit the command's rate of change, except when braking hard is asked for.
+    const double dt = last_.count() > 0 ? rt::to_seconds(in.now - last_) : 0.0;
+    if (dt > 0 && dt < 0.5 && a > -3.0) a = std::clamp(a, last_a_ - max_jerk_ * dt, last_a_ + max_jerk_ * dt);
+    last_ = in.now;
+    last_a_ = a;
+    c.acceleration = a;
     return c;
   }
 
  private:
   double lookahead_time_ = 0.9, min_lookahead_ = 3, gain_ = 0.8, delay_ = -1, max_accel_ = 2, max_decel_ = 5;
-  double max_curvature_ = 0.3, curvature_rate_ = 0;
+  double max_curvature_ = 0.3, curvature_rate_ = 0, max_jerk_ = 3, last_a_ = 0;
+  rt::Time last_{0};
 };
 
 }  // namespace onestack::plugins

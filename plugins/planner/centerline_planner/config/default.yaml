@@ -1,1 +1,1 @@
-centerline_planner: {vehicle: "", rules: de, spacing: 0.5, horizon_time: 8.0, min_horizon: 40, max_lateral_accel: 2.0, accel: 1.5, decel: 2.5, time_gap: 1.8, min_gap: 4.0, stop_margin: 1.0, corridor: 1.6, pass_obstacles: true}
+centerline_planner: {vehicle: "", rules: de, spacing: 0.5, horizon_time: 8.0, min_horizon: 40, max_lateral_accel: 2.0, accel: 1.5, decel: 2.5, time_gap: 1.8, min_gap: 4.0, stop_margin: 2.5, corridor: 1.6, pass_obstacles: true, pass_ramp: 25}

@@ -30,9 +30,10 @@ class CenterlinePlanner final : public stages::PlannerStage {
         .add_double("decel", 2.5, "m/s^2", "comfortable deceleration", 0.1, 10)
         .add_double("time_gap", 1.8, "s", "following distance per m/s of the lead", 0, 10)
         .add_double("min_gap", 4.0, "m", "standstill distance to an object ahead", 0.5, 50)
-        .add_double("stop_margin", 1.0, "m", "stop this far before a stop line", 0, 20)
+        .add_double("stop_margin", 2.5, "m", "stop this far before a stop line", 0, 20)
         .add_double("corridor", 1.6, "m", "lateral half width in which objects block the path", 0.5, 10)
-        .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane");
+        .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane")
+        .add_double("pass_ramp", 25, "m", "length of each lateral transition when passing", 5, 100);
     return s;
   }
 
@@ -46,6 +47,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
       half_width_ = vehicle_->width / 2;
       v_max_ = vehicle_->max_speed;
       max_curvature_ = vehicle_->max_curvature();
+      delay_ = vehicle_->actuator_delay;
+      jerk_ = vehicle_->max_jerk;
     }
     rules_ = p.get_string("rules");
     ds_ = p.get_double("spacing");
@@ -59,6 +62,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
     stop_margin_ = p.get_double("stop_margin");
     corridor_ = p.get_double("corridor");
     pass_ = p.get_bool("pass_obstacles");
+    pass_ramp_ = p.get_double("pass_ramp");
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
   }
@@ -98,32 +102,47 @@ class CenterlinePlanner final : public stages::PlannerStage {
       for (const auto& o : in.objects->objects) {
         const double r = std::hypot(o.extent.x, o.extent.y) / 2;
         // Where the object is now and where it will be within the horizon.
+        // Pedestrians get a wider corridor and a longer look: they change their minds.
+        const bool walker = o.classification == msgs::ObjectClass::kPedestrian;
+        const double widen = walker ? 1.0 : 0.0, look = walker ? 6.0 : 4.0;
         std::vector<Point2> where{{o.position.x, o.position.y}};
         for (const auto& tr : o.predictions)
           for (const auto& p : tr.points)
-            if (p.t <= 4.0) where.push_back({p.x, p.y});
+            if (p.t <= look) where.push_back({p.x, p.y});
         double best = INFINITY, best_d = 0;
         bool now_blocking = false;
+        const bool standing = std::abs(o.velocity) < 0.3 && o.classification != msgs::ObjectClass::kPedestrian;
+        // Standing obstacles stay relevant while the vehicle passes them (the offset must hold).
+        const double behind = standing ? o.extent.x + pass_ramp_ + front_ : 2.0;
         for (std::size_t w = 0; w < where.size(); ++w) {
           const auto oc = map::project(line_, where[w]);
-          if (oc.s < c.s - 2 || oc.s > s_end + 20) continue;
+          if (oc.s < c.s - behind || oc.s > s_end + 20) continue;
           const double lateral = std::abs(oc.d) - o.extent.y / 2 - half_width_;
-          if (lateral > corridor_ - half_width_ + 0.3) continue;
+          if (lateral > corridor_ - half_width_ + 0.3 + widen) continue;
           if (oc.s < best) best = oc.s, best_d = oc.d;
           now_blocking = now_blocking || w == 0;
         }
         if (!std::isfinite(best)) continue;
-        const bool standing = std::abs(o.velocity) < 0.3 && o.classification != msgs::ObjectClass::kPedestrian;
         if (standing && now_blocking && pass_ && in.area && try_pass(pts, ss, offset, best, o.extent.x, best_d, in.area.get()))
           continue;
+        if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
-        const double s_stop = best - r - front_ - gap;
-        if (s_stop < stop_s) stop_s = s_stop, lead_v = std::max(0.0, o.velocity);
+        const double s_stop = best - r - front_ - gap - v0 * (delay_ + decel_ / (2 * jerk_));
+        if (s_stop < stop_s) stop_s = s_stop, lead_v = walker ? 0.0 : std::max(0.0, o.velocity);
+        if (walker) {  // hold the stop a while after the pedestrian seems clear (no creeping into them)
+          hold_until_ = in.now + std::chrono::seconds(2);
+          hold_s_ = std::min(hold_s_, s_stop);
+        }
       }
     }
+    if (in.now < hold_until_ && hold_s_ < stop_s) stop_s = hold_s_, lead_v = 0;
+    if (in.now >= hold_until_) hold_s_ = INFINITY;
     if (goal_s_ < stop_s) stop_s = goal_s_, lead_v = 0;  // stop at the mission's goal (or the route's end)
+    // The vehicle answers late: actuator delay, and the jerk limit ramps the deceleration up.
+    // Stop that much earlier, so that the executed stop lands where the plan put it.
+    const double reaction = v0 * (delay_ + decel_ / (2 * jerk_));
     if (in.limits && in.limits->stop_distance >= 0) {
-      const double s_line = c.s + in.limits->stop_distance - front_ - stop_margin_;
+      const double s_line = c.s + in.limits->stop_distance - front_ - stop_margin_ - reaction;
       if (s_line < stop_s) stop_s = s_line, lead_v = 0;
     }
     // Shift by the passing offsets and resample to exact spacing (the Curvepoints contract).
@@ -207,7 +226,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       if (std::abs(obj_d - shift) < half_width_ + clearance + 0.9) continue;
       std::vector<double> trial = offset;
       const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
-      const double ramp = 18;
+      const double ramp = pass_ramp_;
       bool ok = true;
       for (std::size_t i = 0; i < pts.size() && ok; ++i) {
         double f = 0;
@@ -290,11 +309,12 @@ class CenterlinePlanner final : public stages::PlannerStage {
 
   rt::Context* ctx_ = nullptr;
   std::optional<vehicles::VehicleDescription> vehicle_;
-  double front_ = 3.7, half_width_ = 0.95, v_max_ = 16.7, max_curvature_ = 0.25;
+  double front_ = 3.7, half_width_ = 0.95, v_max_ = 16.7, max_curvature_ = 0.25, delay_ = 0.1, jerk_ = 5.0;
   std::string rules_;
   double ds_ = 0.5, horizon_time_ = 8, min_horizon_ = 40, a_lat_ = 2, accel_ = 1.5, decel_ = 2.5, time_gap_ = 1.8,
-         min_gap_ = 4, stop_margin_ = 1, corridor_ = 1.6;
+         min_gap_ = 4, stop_margin_ = 2.5, corridor_ = 1.6;
   bool pass_ = true;
+  double pass_ramp_ = 25;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<msgs::Route>* route_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;
@@ -303,6 +323,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
   std::vector<Point2> line_;
   std::vector<double> s_, limits_;
   double goal_s_ = 0;
+  rt::Time hold_until_{0};
+  double hold_s_ = INFINITY;
 };
 
 }  // namespace onestack::plugins

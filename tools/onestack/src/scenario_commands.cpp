@@ -1,0 +1,228 @@
+#include "scenario_commands.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/runtime/plugin_loader.hpp"
+#include "onestack/runtime/scheduler.hpp"
+#include "onestack/scenario/scenario.hpp"
+#include "onestack/topics.hpp"
+
+namespace onestack::cli {
+
+namespace fs = std::filesystem;
+namespace rt = onestack::runtime;
+using nlohmann::json;
+
+namespace {
+
+const char* kUsage =
+    "usage: onestack scenario run FILE.yaml... | DIR [--jobs N] [--out DIR] [--pipeline PIPELINE.yaml]\n"
+    "                             [--vehicle NAME] [--json] [--plugin-path DIR]\n"
+    "  runs each scenario once per vehicle it lists, on the deterministic scheduler; writes\n"
+    "  DIR/<scenario>/<vehicle>/{result.json,report.html} and DIR/index.html (default DIR: scenario-reports)\n";
+
+struct Job {
+  fs::path scenario_file;
+  scenario::Scenario scenario;
+  std::string vehicle;
+  fs::path vehicle_file, report_dir;
+  json result;
+  std::string error;
+  double wall_s = 0;
+};
+
+// The pipeline template: --pipeline, else closed_loop.yaml in configs/ above the scenario.
+fs::path find_pipeline(const fs::path& scenario) {
+  for (fs::path d = fs::absolute(scenario).parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path()) {
+    if (fs::exists(d / "closed_loop.yaml")) return d / "closed_loop.yaml";
+    if (fs::exists(d / "configs" / "closed_loop.yaml")) return d / "configs" / "closed_loop.yaml";
+  }
+  throw std::invalid_argument("no closed_loop.yaml found above " + scenario.string() + " (give --pipeline)");
+}
+
+void set_param(rt::ComponentConfig& c, const std::string& key, const std::string& value) {
+  if (!c.params || !c.params.IsMap()) c.params = YAML::Node(YAML::NodeType::Map);
+  c.params[key] = value;
+}
+
+void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    rt::PipelineConfig cfg = rt::PipelineConfig::load(pipeline_file);
+    for (auto& c : cfg.components) {
+      const rt::ComponentFactory* f = reg.try_find(c.component);
+      if (!f) continue;  // Pipeline reports it with its place
+      const rt::ParamSchema schema = f->schema();
+      if (schema.find("scenario")) set_param(c, "scenario", fs::absolute(job.scenario_file).string());
+      if (schema.find("vehicle")) set_param(c, "vehicle", job.vehicle_file.string());
+      if (schema.find("rules")) set_param(c, "rules", job.scenario.rules);
+      if (schema.find("report_dir")) set_param(c, "report_dir", fs::absolute(job.report_dir).string());
+      if (c.component == "lanelet2_map_loader") set_param(c, "file", fs::absolute(job.scenario.map).string());
+    }
+    fs::remove(job.report_dir / "result.json");
+    rt::Pipeline p(std::move(cfg), reg);
+    topics::apply_topic_table(p);
+    rt::make_scheduler(p.config().scheduler)->run(p, rt::from_seconds(job.scenario.duration_s));
+    std::ifstream in(job.report_dir / "result.json");
+    if (!in) throw std::runtime_error("the pipeline has no judge (sim_judge) writing " + (job.report_dir / "result.json").string());
+    job.result = json::parse(in);
+  } catch (const std::exception& e) {
+    job.error = e.what();
+  }
+  job.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string bar(std::size_t done, std::size_t total) {
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * done / total) : width;
+  return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] " + std::to_string(done) + "/" + std::to_string(total);
+}
+
+}  // namespace
+
+int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  if (argc < 3 || std::string(argv[2]) != "run") {
+    err << kUsage;
+    return 2;
+  }
+  std::vector<fs::path> inputs, plugin_path;
+  fs::path out_dir = "scenario-reports", pipeline;
+  std::string only_vehicle;
+  int jobs = 1;
+  bool as_json = false;
+  try {
+    for (int i = 3; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--jobs") {
+        const std::string v = value();
+        std::size_t used = 0;
+        try {
+          jobs = std::stoi(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs must be 1..64");
+      } else if (a == "--out") out_dir = value();
+      else if (a == "--pipeline") pipeline = value();
+      else if (a == "--vehicle") only_vehicle = value();
+      else if (a == "--plugin-path") plugin_path.emplace_back(value());
+      else if (a == "--json") as_json = true;
+      else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
+      else inputs.emplace_back(a);
+    }
+    if (inputs.empty()) throw std::invalid_argument("no scenario given");
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  std::vector<Job> work;
+  try {
+    std::vector<fs::path> files;
+    for (const auto& in : inputs) {
+      if (fs::is_directory(in)) {
+        for (const auto& e : fs::directory_iterator(in))
+          if (e.path().extension() == ".yaml") files.push_back(e.path());
+      } else {
+        files.push_back(in);
+      }
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      scenario::Scenario s = scenario::Scenario::load(f);
+      for (const auto& v : s.vehicles) {
+        if (!only_vehicle.empty() && v != only_vehicle) continue;
+        Job j;
+        j.scenario_file = f;
+        j.scenario = s;
+        j.vehicle = v;
+        j.vehicle_file = fs::absolute(s.vehicle_file(v));
+        j.report_dir = out_dir / s.name / fs::path(v).stem();
+        work.push_back(std::move(j));
+      }
+    }
+    if (work.empty()) throw std::invalid_argument("no scenario runs (check --vehicle)");
+    if (pipeline.empty()) pipeline = find_pipeline(work.front().scenario_file);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return 2;
+  }
+  rt::PluginRegistry reg;
+  reg.scan(rt::PluginRegistry::default_search_path(plugin_path));
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex m;
+  auto worker = [&] {
+    for (std::size_t k = next++; k < work.size(); k = next++) {
+      run_job(work[k], pipeline, reg);
+      std::lock_guard lock(m);
+      ++done;
+      const auto& j = work[k];
+      err << "\r" << bar(done, work.size()) << "  " << j.scenario.name << " / " << j.vehicle << "            " << std::flush;
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  for (int i = 0; i < std::min<int>(jobs, static_cast<int>(work.size())); ++i) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  err << "\n";
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Table, summary and index.
+  int failed = 0;
+  json summary = json::array();
+  std::ostringstream table;
+  table << std::left << std::setw(28) << "scenario" << std::setw(14) << "vehicle" << std::setw(8) << "score" << std::setw(10)
+        << "complete" << std::setw(8) << "result" << "infractions\n";
+  for (const auto& j : work) {
+    const bool ok = j.error.empty() && j.result.value("passed", false);
+    failed += !ok;
+    std::string infr;
+    if (j.error.empty())
+      for (const auto& f : j.result["infractions"]) infr += (infr.empty() ? "" : ", ") + f["kind"].get<std::string>();
+    else
+      infr = "ERROR: " + j.error;
+    table << std::left << std::setw(28) << j.scenario.name << std::setw(14) << j.vehicle << std::setw(8)
+          << (j.error.empty() ? std::to_string(j.result["score"].get<double>()).substr(0, 5) : "-") << std::setw(10)
+          << (j.error.empty() ? std::to_string(100 * j.result["route_completion"].get<double>()).substr(0, 5) + "%" : "-")
+          << std::setw(8) << (ok ? "PASS" : "FAIL") << (infr.empty() ? "-" : infr) << "\n";
+    summary.push_back({{"scenario", j.scenario.name}, {"vehicle", j.vehicle}, {"passed", ok}, {"error", j.error},
+                       {"wall_s", j.wall_s}, {"simulated_s", j.scenario.duration_s},
+                       {"report", (j.report_dir / "report.html").string()}, {"result", j.result}});
+  }
+  fs::create_directories(out_dir);
+  std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
+  {
+    std::ofstream idx(out_dir / "index.html");
+    idx << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>onestack scenarios</title><style>body{font-family:sans-serif}"
+           "td,th{padding:3px 10px;border-bottom:1px solid #ddd}</style></head><body><h1>onestack scenarios</h1><table>"
+           "<tr><th>scenario</th><th>vehicle</th><th>score</th><th>result</th></tr>";
+    for (const auto& j : work) {
+      const bool ok = j.error.empty() && j.result.value("passed", false);
+      idx << "<tr><td><a href='" << fs::path(j.scenario.name) / fs::path(j.vehicle).stem() / "report.html" << "'>" << j.scenario.name
+          << "</a></td><td>" << j.vehicle << "</td><td>" << (j.error.empty() ? j.result["score"].dump() : "-") << "</td><td>"
+          << (ok ? "PASS" : "FAIL") << "</td></tr>";
+    }
+    idx << "</table></body></html>\n";
+  }
+  if (as_json) {
+    out << json{{"runs", summary}, {"failed", failed}, {"wall_s", wall}}.dump(2) << "\n";
+  } else {
+    out << table.str() << work.size() - failed << " passed, " << failed << " failed  (" << std::fixed << std::setprecision(1) << wall
+        << " s wall)\nreports: " << fs::absolute(out_dir / "index.html").string() << "\n";
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace onestack::cli
