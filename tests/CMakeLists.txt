@@ -10,7 +10,7 @@ target_compile_definitions(onestack_test_support INTERFACE
   ONESTACK_PLUGIN_DIR="${ONESTACK_PLUGIN_OUTPUT_DIR}"
   ONESTACK_BAD_PLUGIN_DIR="${ONESTACK_BAD_PLUGIN_DIR}"
   ONESTACK_BINARY="$<TARGET_FILE:onestack>")
-target_link_libraries(onestack_test_support INTERFACE Catch2::Catch2 onestack::interfaces onestack_example_msgs nlohmann_json::nlohmann_json)
+target_link_libraries(onestack_test_support INTERFACE Catch2::Catch2 onestack::interfaces onestack::scenario onestack_example_msgs nlohmann_json::nlohmann_json)
 
 add_executable(onestack_integration_tests
   support/catch_main.cpp
@@ -19,9 +19,12 @@ add_executable(onestack_integration_tests
   test_cli.cpp
   test_configs.cpp
   test_bad_yaml.cpp
-  test_map_cli.cpp)
+  test_map_cli.cpp
+  test_scenarios.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
-add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version)
+add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
+  sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
+  collision_guard pure_pursuit)
 catch_discover_tests(onestack_integration_tests)
 
 # The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.

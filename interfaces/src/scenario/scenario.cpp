@@ -73,7 +73,7 @@ std::string Scenario::light_state(std::int64_t id, double t) const {
   return default_light;
 }
 
-fs::path Scenario::vehicle_file(const std::string& v) const {
+fs::path Scenario::vehicle_file(const std::string& v, const std::vector<fs::path>& extra_dirs) const {
   fs::path p(v);
   if (p.extension() == ".yaml") return p.is_absolute() ? p : (fs::path(file).parent_path() / p).lexically_normal();
   // A name: vehicles/<name>.yaml of the project the scenario lives in, or the install share dir.
@@ -81,7 +81,11 @@ fs::path Scenario::vehicle_file(const std::string& v) const {
     if (fs::exists(dir / "vehicles" / (v + ".yaml"))) return dir / "vehicles" / (v + ".yaml");
   for (fs::path dir = fs::absolute(fs::path(file)).parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
     if (fs::exists(dir / "share" / "onestack" / "vehicles" / (v + ".yaml"))) return dir / "share" / "onestack" / "vehicles" / (v + ".yaml");
-  throw rt::ConfigError({file, 0, 0}, "vehicle '" + v + "' not found (looked for vehicles/" + v + ".yaml above the scenario)");
+  for (const auto& dir : extra_dirs)
+    if (fs::exists(dir / (v + ".yaml"))) return dir / (v + ".yaml");
+  std::string where;
+  for (const auto& dir : extra_dirs) where += ", " + dir.string();
+  throw rt::ConfigError({file, 0, 0}, "vehicle '" + v + "' not found (looked for vehicles/" + v + ".yaml above the scenario" + where + ")");
 }
 
 Scenario Scenario::load(const fs::path& file) {

@@ -141,6 +141,15 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       }
     }
     std::sort(files.begin(), files.end());
+    // Vehicle names also resolve next to the pipeline and in the install tree.
+    std::vector<fs::path> vehicle_dirs;
+    if (!pipeline.empty()) vehicle_dirs.push_back(fs::absolute(pipeline).parent_path().parent_path() / "vehicles");
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      vehicle_dirs.push_back((exe.parent_path() / ".." / "share" / "onestack" / "vehicles").lexically_normal());
+      vehicle_dirs.push_back((exe.parent_path() / ".." / ".." / ".." / "vehicles").lexically_normal());  // build tree
+    }
     for (const auto& f : files) {
       scenario::Scenario s = scenario::Scenario::load(f);
       for (const auto& v : s.vehicles) {
@@ -149,7 +158,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         j.scenario_file = f;
         j.scenario = s;
         j.vehicle = v;
-        j.vehicle_file = fs::absolute(s.vehicle_file(v));
+        j.vehicle_file = fs::absolute(s.vehicle_file(v, vehicle_dirs));
         j.report_dir = out_dir / s.name / fs::path(v).stem();
         work.push_back(std::move(j));
       }

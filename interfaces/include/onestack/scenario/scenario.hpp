@@ -59,8 +59,9 @@ struct Scenario {
 
   static Scenario load(const std::filesystem::path& file);
   static Scenario parse(const std::string& text, const std::string& file_name);
-  // Resolves a vehicle name (vehicles/<name>.yaml next to the project) or path.
-  std::filesystem::path vehicle_file(const std::string& vehicle) const;
+  // Resolves a vehicle name (vehicles/<name>.yaml above the scenario file, then in each of
+  // `extra_dirs`) or a path (relative to the scenario file).
+  std::filesystem::path vehicle_file(const std::string& vehicle, const std::vector<std::filesystem::path>& extra_dirs = {}) const;
   std::string light_state(std::int64_t regulatory_id, double t) const;
 };
 

@@ -150,7 +150,10 @@ void SimWorld::step() {
     place(a);
   }
   auto list = objects_out_.loan();
-  if (!list) return;
+  if (!list) {
+    ctx_->status().warn("object-list pool exhausted: a reader holds every slot");
+    return;
+  }
   list->stamp = ctx_->now();
   list->objects.clear();
   for (std::size_t i = 0; i < actors_.size(); ++i) {

@@ -1,0 +1,25 @@
+# Simulation-speed benchmark: the closed loop plus ray-cast LiDARs (five Lux-class on the car).
+# build/release/bin/onestack run benchmarks/sim_car_lidar.yaml --duration 60 --json
+pipeline: closed_loop
+clock: simulated
+scheduler: {mode: deterministic}
+log_level: warn
+diagnostics: {rate_hz: 1}
+components:
+  - {name: map, component: lanelet2_map_loader, params: {file: ../configs/maps/town_right.osm}}
+  # simulator
+  - {name: sim_vehicle, component: sim_vehicle, params: {scenario: ../configs/scenarios/parked_car_block.yaml, vehicle: ../vehicles/cocar.yaml}}
+  - {name: sim_world, component: sim_world, params: {scenario: ../configs/scenarios/parked_car_block.yaml}}
+  - {name: sim_lidar, component: sim_lidar, params: {scenario: ../configs/scenarios/parked_car_block.yaml, vehicle: ../vehicles/cocar.yaml}}
+  - {name: sim_gnss_imu, component: sim_gnss_imu, params: {scenario: ../configs/scenarios/parked_car_block.yaml, vehicle: ../vehicles/cocar.yaml}}
+  - {name: mission_request, component: sim_mission_request, params: {scenario: ../configs/scenarios/parked_car_block.yaml}}
+  # the driving stack: one line per stage
+  - {name: localization, component: ekf_gnss_odom, params: {vehicle: ../vehicles/cocar.yaml}}
+  - {name: perception, component: ground_truth_perception}
+  - {name: prediction, component: constant_velocity_prediction}
+  - {name: mission, component: route_mission}
+  - {name: maneuver, component: route_area}
+  - {name: planner, component: centerline_planner, params: {vehicle: ../vehicles/cocar.yaml}}
+  - {name: guard, component: collision_guard}
+  - {name: controller, component: pure_pursuit, params: {vehicle: ../vehicles/cocar.yaml}, priority: 10}
+  - {name: judge, component: sim_judge, params: {scenario: ../configs/scenarios/parked_car_block.yaml, vehicle: ../vehicles/cocar.yaml, report_dir: ""}}

@@ -1,0 +1,99 @@
+// The scenario suite in closed loop: every shipped scenario passes for the car and the
+// shuttle, runs are reproducible, and bad scenario files name their place.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "onestack/runtime/error.hpp"
+#include "onestack/scenario/scenario.hpp"
+#include "test_support.hpp"
+
+using namespace onestack;
+using nlohmann::json;
+
+namespace {
+std::string read(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+const std::filesystem::path kOut = std::filesystem::temp_directory_path() / "onestack_scenario_test";
+}  // namespace
+
+TEST_CASE("every shipped scenario passes, for the car and for the shuttle") {
+  const auto dir = test::source_dir() / "configs" / "scenarios";
+  auto r = test::run_onestack("scenario run \"" + dir.string() + "\" --jobs 2 --out \"" + (kOut / "suite").string() + "\"");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  json summary = json::parse(read(kOut / "suite" / "summary.json"));
+  CHECK(summary.size() >= 14);
+  std::set<std::string> vehicles, scenarios;
+  for (const auto& run : summary) {
+    INFO(run["scenario"] << " / " << run["vehicle"] << ": " << run["error"]);
+    CHECK(run["passed"] == true);
+    CHECK(run["result"]["multipliers"]["no_at_fault_collision"] == 1);
+    CHECK(std::filesystem::exists(run["report"].get<std::string>()));
+    vehicles.insert(run["vehicle"]);
+    scenarios.insert(run["scenario"]);
+  }
+  CHECK(vehicles == std::set<std::string>{"cocar", "ez10_shuttle"});
+  for (const char* s : {"lane_follow_curve", "red_light_stop", "pedestrian_crosswalk", "parked_car_block", "slower_lead",
+                        "unprotected_turn", "lane_follow_curve_left", "red_light_stop_left"})
+    CHECK(scenarios.count(s));
+  CHECK(std::filesystem::exists(kOut / "suite" / "index.html"));
+  CHECK(r.out.find(" passed, 0 failed") != std::string::npos);
+}
+
+TEST_CASE("a scenario run is reproducible byte for byte") {
+  const auto file = test::source_dir() / "configs" / "scenarios" / "unprotected_turn.yaml";
+  for (const char* out : {"a", "b"}) {
+    auto r = test::run_onestack("scenario run \"" + file.string() + "\" --vehicle cocar --out \"" + (kOut / out).string() + "\"");
+    REQUIRE(r.exit_code == 0);
+  }
+  const std::string a = read(kOut / "a" / "unprotected_turn" / "cocar" / "result.json");
+  const std::string b = read(kOut / "b" / "unprotected_turn" / "cocar" / "result.json");
+  CHECK(a.size() > 500);
+  CHECK(a == b);
+  CHECK(read(kOut / "a" / "unprotected_turn" / "cocar" / "report.html") ==
+        read(kOut / "b" / "unprotected_turn" / "cocar" / "report.html"));
+}
+
+TEST_CASE("the judge fails a run that breaks the rules") {
+  // The same red-light scenario with the light never turning green and a short duration:
+  // the route cannot be completed, and the run must be reported as failed, not crash.
+  const auto tmp = kOut / "stuck.yaml";
+  std::filesystem::create_directories(kOut);
+  std::ofstream(tmp) << "scenario: stuck\nmap: " << (test::source_dir() / "configs/maps/town_right.osm").string()
+                     << "\nvehicles: [cocar]\nduration_s: 30\nego: {start: {x: -200, y: -5.25, yaw_deg: 0}, goals: [{x: 100, y: -5.25}]}\n"
+                        "lights: {default: red}\n";
+  auto r = test::run_onestack("scenario run \"" + tmp.string() + "\" --out \"" + (kOut / "stuck").string() +
+                              "\" --pipeline \"" + (test::source_dir() / "configs" / "closed_loop.yaml").string() + "\" --json");
+  CHECK(r.exit_code == 1);
+  json j = json::parse(r.out);
+  CHECK(j["failed"] == 1);
+  const auto& res = j["runs"][0]["result"];
+  CHECK(res["passed"] == false);
+  CHECK(res["measures"]["red_light_violations"] == 0);  // it waited at the line
+  CHECK(res["route_completion"].get<double>() < 0.95);
+}
+
+TEST_CASE("bad scenario files fail with file:line:column") {
+  auto error = [](const std::string& text) {
+    try {
+      scenario::Scenario::parse(text, "s.yaml");
+    } catch (const runtime::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string ok = "scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}]}\n";
+  CHECK(error(ok).empty());
+  CHECK(error(ok + "wheather: rain\n").rfind("s.yaml:4:1: unknown key 'wheather' in the scenario file", 0) == 0);
+  CHECK(error(ok + "actors: [{id: a, type: tank, start: {x: 0, y: 0}}]\n") ==
+        "s.yaml:4:24: actor type: 'tank' is not one of parked_car, vehicle, pedestrian");
+  CHECK(error(ok + "duration_s: -5\n").rfind("s.yaml:4:13: duration_s = -5 is out of range", 0) == 0);
+  CHECK(error(ok + "actors: [{id: p, type: pedestrian}]\n") == "s.yaml:4:10: pedestrian 'p' needs a path");
+  CHECK(error(ok + "lights: {programs: [{id: 1, phases: [{state: blue, duration_s: 3}]}]}\n") ==
+        "s.yaml:4:46: light state: 'blue' is not one of red, amber, green, red_amber");
+  CHECK(error("scenario: x\nego: {start: {x: 0, y: 0}, goals: []}\n").rfind("s.yaml:", 0) == 0);
+}
