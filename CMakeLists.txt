@@ -34,6 +34,7 @@ find_package(nlohmann_json REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(OnestackPlugin)
+include(OnestackLibrary)
 
 if(ONESTACK_BUILD_TESTS)
   enable_testing()

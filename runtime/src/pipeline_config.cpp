@@ -1,6 +1,7 @@
 // Strict parsing of pipeline files.
 #include "onestack/runtime/pipeline_config.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -59,6 +60,25 @@ YAML::Node load_yaml_file(const std::filesystem::path& file) {
   std::stringstream ss;
   ss << in.rdbuf();
   return load_yaml_string(ss.str(), file.string());
+}
+
+double yaml_number(const YAML::Node& n, const std::string& file, const std::string& what, double lo, double hi) {
+  if (!n || !n.IsScalar()) throw ConfigError(location_of(n, file), what + " must be a number");
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' is not a number");
+  }
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw ConfigError(location_of(n, file), what + " = " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " +
+                                                std::to_string(hi) + "]");
+  return v;
+}
+
+std::string yaml_string(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n || !n.IsScalar()) throw ConfigError(location_of(n, file), what + " must be a string");
+  return n.Scalar();
 }
 
 namespace {

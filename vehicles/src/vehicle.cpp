@@ -28,21 +28,9 @@ struct Reader {
     return n;
   }
   double number(const YAML::Node& n, const std::string& what, double lo, double hi) const {
-    if (!n.IsScalar()) fail(n, what + " must be a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, what + ": '" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi)
-      fail(n, what + " = " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return v;
+    return rt::yaml_number(n, file, what, lo, hi);
   }
-  std::string text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a string");
-    return n.Scalar();
-  }
+  std::string text(const YAML::Node& n, const std::string& what) const { return rt::yaml_string(n, file, what); }
 };
 
 }  // namespace

@@ -84,6 +84,25 @@ std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& g, msgs::Point2 p
   return out;
 }
 
+RoutePath route_path(const RoutingGraph& g, const msgs::Route& route, std::size_t* missing) {
+  RoutePath path;
+  std::size_t lost = 0;
+  for (const auto& seg : route.segments) {
+    const auto v = g.vertex(seg.lanelet_id);
+    if (!v) {
+      ++lost;
+      continue;
+    }
+    const LaneChange change = seg.change_after == msgs::RouteSegment::Change::kLeft    ? LaneChange::kToLeft
+                              : seg.change_after == msgs::RouteSegment::Change::kRight ? LaneChange::kToRight
+                                                                                       : LaneChange::kNone;
+    path.steps.push_back({g.at(*v), change});
+    path.length += g.map().lanelets[g.at(*v).lanelet].length;
+  }
+  if (missing) *missing = lost;
+  return path;
+}
+
 std::vector<msgs::Point2> route_centerline(const RoutingGraph& g, const RoutePath& route) {
   // A lane change moves across between 40 % of the lanelet it leaves and 60 % of the one it
   // enters, so the line keeps going forward instead of jumping back to a lanelet's start.

@@ -16,21 +16,9 @@ struct R {
   std::string file;
   [[noreturn]] void fail(const YAML::Node& n, const std::string& m) const { throw rt::ConfigError(rt::location_of(n, file), m); }
   double num(const YAML::Node& n, const std::string& what, double lo, double hi) const {
-    if (!n || !n.IsScalar()) fail(n, what + " must be a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, what + ": '" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi)
-      fail(n, what + " = " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return v;
+    return rt::yaml_number(n, file, what, lo, hi);
   }
-  std::string str(const YAML::Node& n, const std::string& what) const {
-    if (!n || !n.IsScalar()) fail(n, what + " must be a string");
-    return n.Scalar();
-  }
+  std::string str(const YAML::Node& n, const std::string& what) const { return rt::yaml_string(n, file, what); }
   Pose2 pose(const YAML::Node& n, const std::string& what) const {
     rt::require_map(n, file, what);
     rt::check_keys(n, {"x", "y", "yaw_deg"}, file, what);

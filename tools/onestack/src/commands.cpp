@@ -200,6 +200,19 @@ int cmd_describe(const Options& o, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+double parse_number(const std::string& option, const std::string& text, double lo, double hi) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !(v >= lo && v <= hi))
+    throw std::invalid_argument(option + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
 int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (argc < 2) {
     err << kUsage;
@@ -225,12 +238,8 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
     };
     try {
       if (a == "--json") o.json = true;
-      else if (a == "--duration") {
-        const std::string v = value("--duration");
-        std::size_t used = 0;
-        o.duration_s = std::stod(v, &used);
-        if (used != v.size() || o.duration_s < 0) throw std::invalid_argument("--duration: '" + v + "' is not a number of seconds >= 0");
-      } else if (a == "--plugin-path") o.plugin_path.emplace_back(value("--plugin-path"));
+      else if (a == "--duration") o.duration_s = parse_number("--duration", value("--duration"), 0, 1e9);
+      else if (a == "--plugin-path") o.plugin_path.emplace_back(value("--plugin-path"));
       else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
       else o.args.push_back(a);
     } catch (const std::exception& e) {

@@ -22,4 +22,7 @@ int cmd_describe(const Options& o, std::ostream& out, std::ostream& err);
 
 int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err);
 
+// The whole of `text` as a number in [lo, hi]; std::invalid_argument naming `option` otherwise.
+double parse_number(const std::string& option, const std::string& text, double lo, double hi);
+
 }  // namespace onestack::cli

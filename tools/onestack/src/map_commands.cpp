@@ -1,5 +1,7 @@
 #include "map_commands.hpp"
 
+#include "commands.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -312,16 +314,8 @@ int map_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--rules") o.rules = value();
       else if (a == "--participant") o.participant = value();
       else if (a == "--cost") o.cost = value();
-      else if (a == "--lane-change-cost") {
-        const std::string v = value();
-        std::size_t used = 0;
-        try {
-          o.lane_change_cost = std::stod(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || used == 0) throw std::invalid_argument("--lane-change-cost: '" + v + "' is not a number");
-      } else if (a == "--no-lane-changes") o.no_lane_changes = true;
+      else if (a == "--lane-change-cost") o.lane_change_cost = parse_number(a, value(), 0, 1e6);
+      else if (a == "--no-lane-changes") o.no_lane_changes = true;
       else if (a == "-o" || a == "--output") o.output = value();
       else if (a == "--route") o.route = value();
       else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);

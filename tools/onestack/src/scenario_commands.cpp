@@ -1,5 +1,7 @@
 #include "scenario_commands.hpp"
 
+#include "commands.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -107,16 +109,8 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
         return argv[++i];
       };
-      if (a == "--jobs") {
-        const std::string v = value();
-        std::size_t used = 0;
-        try {
-          jobs = std::stoi(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs must be 1..64");
-      } else if (a == "--out") out_dir = value();
+      if (a == "--jobs") jobs = static_cast<int>(parse_number(a, value(), 1, 64));
+      else if (a == "--out") out_dir = value();
       else if (a == "--pipeline") pipeline = value();
       else if (a == "--vehicle") only_vehicle = value();
       else if (a == "--plugin-path") plugin_path.emplace_back(value());

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "onestack/map/routing_graph.hpp"
+#include "onestack/msgs/planning.hpp"
 
 namespace onestack::map {
 
@@ -37,7 +38,11 @@ struct MatchOptions {
 std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& graph, msgs::Point2 p, double yaw,
                                            const MatchOptions& options = {});
 
-// The concatenated centerline of a route (lane changes jump to the next lane).
+// The routing-graph path of a route message (lanelets the graph does not know are skipped
+// and counted in `missing`).
+RoutePath route_path(const RoutingGraph& graph, const msgs::Route& route, std::size_t* missing = nullptr);
+
+// The concatenated centerline of a route (lane changes cross between 40 % and 60 %).
 std::vector<msgs::Point2> route_centerline(const RoutingGraph& graph, const RoutePath& route);
 
 bool point_in_polygon(const std::vector<msgs::Point2>& ring, msgs::Point2 p);

@@ -92,18 +92,12 @@ class RouteArea final : public stages::ManeuverStage {
 
   void rebuild(const msgs::Route& route) {
     revision_ = route.revision;
-    path_ = {};
-    for (const auto& seg : route.segments) {
-      const auto v = graph_->vertex(seg.lanelet_id);
-      if (!v) {
-        ctx_->status().error("route lanelet " + std::to_string(seg.lanelet_id) + " is not drivable here");
-        path_ = {};
-        return;
-      }
-      map::RoutePath::Step st{graph_->at(*v), seg.change_after == msgs::RouteSegment::Change::kLeft ? map::LaneChange::kToLeft
-                                              : seg.change_after == msgs::RouteSegment::Change::kRight ? map::LaneChange::kToRight
-                                                                                                       : map::LaneChange::kNone};
-      path_.steps.push_back(st);
+    std::size_t missing = 0;
+    path_ = map::route_path(*graph_, route, &missing);
+    if (missing) {
+      ctx_->status().error(std::to_string(missing) + " route lanelets are not drivable here");
+      path_ = {};
+      return;
     }
     bounds_ = map::driving_area(*graph_, path_, {.widen_to_neighbours = widen_});
     centerline_ = map::route_centerline(*graph_, path_);

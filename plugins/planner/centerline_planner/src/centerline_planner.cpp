@@ -249,15 +249,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
 
   void rebuild(const msgs::Route& route) {
     revision_ = route.revision;
-    map::RoutePath path;
-    std::vector<double> lane_limit;
-    for (const auto& seg : route.segments) {
-      const auto v = graph_->vertex(seg.lanelet_id);
-      if (!v) continue;
-      path.steps.push_back({graph_->at(*v), seg.change_after == msgs::RouteSegment::Change::kLeft    ? map::LaneChange::kToLeft
-                                            : seg.change_after == msgs::RouteSegment::Change::kRight ? map::LaneChange::kToRight
-                                                                                                     : map::LaneChange::kNone});
-    }
+    const map::RoutePath path = map::route_path(*graph_, route);
     line_ = map::route_centerline(*graph_, path);
     s_.assign(line_.size(), 0);
     for (std::size_t i = 1; i < line_.size(); ++i) s_[i] = s_[i - 1] + std::hypot(line_[i].x - line_[i - 1].x, line_[i].y - line_[i - 1].y);

@@ -123,12 +123,7 @@ void Judge::step() {
   }
   if (route_line_.empty()) {
     if (auto r = route_in_->latest(); r && !r->segments.empty()) {
-      map::RoutePath path;
-      for (const auto& seg : r->segments)
-        if (auto v = graph_->vertex(seg.lanelet_id))
-          path.steps.push_back({graph_->at(*v), seg.change_after == msgs::RouteSegment::Change::kNone ? map::LaneChange::kNone
-                                                                                                        : map::LaneChange::kToLeft});
-      route_line_ = map::route_centerline(*graph_, path);
+      route_line_ = map::route_centerline(*graph_, map::route_path(*graph_, *r));
       route_length_ = r->has_goal ? map::project(route_line_, r->goal).s : map::polyline_length(route_line_);
     }
   }

@@ -71,6 +71,10 @@ void require_map(const YAML::Node& node, const std::string& file, const std::str
 void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
                 const std::string& file, const std::string& what);
 YAML::Node load_yaml_file(const std::filesystem::path& file);
+// A finite number in [lo, hi], or ConfigError at the node ("what = v is out of range ...").
+double yaml_number(const YAML::Node& node, const std::string& file, const std::string& what, double lo, double hi);
+// A scalar as text, or ConfigError "what must be a string".
+std::string yaml_string(const YAML::Node& node, const std::string& file, const std::string& what);
 YAML::Node load_yaml_string(const std::string& text, const std::string& file_name);
 
 }  // namespace onestack::runtime
