@@ -24,7 +24,7 @@ class PurePursuit final : public stages::ControllerStage {
         .add_double("delay", -1, "s", "actuator delay to look ahead for (-1: from the vehicle file)", -1, 2)
         .add_double("max_accel", 2.0, "m/s^2", "acceleration command limit", 0.1, 10)
         .add_double("max_decel", 5.0, "m/s^2", "deceleration command limit", 0.1, 15)
-        .add_double("max_jerk", 3.0, "m/s^3", "comfort limit on the acceleration command's rate (not applied to hard braking)", 0.1, 50);
+        .add_double("max_jerk", 2.5, "m/s^3", "comfort limit on the acceleration command's rate (not applied to braking harder than 4 m/s^2)", 0.1, 50);
     return s;
   }
   void start() override {
@@ -89,11 +89,11 @@ class PurePursuit final : public stages::ControllerStage {
     c.curvature = kappa;
     c.velocity = v_target;
     double a = a_ff + gain_ * (v_target - v);
-    if (v_target < 0.05 && v < 0.3) a = -max_decel_ * 0.5;  // hold at standstill
+    if (v_target < 0.05 && v < 0.3) a = -1.0;  // hold at standstill (gently: no jerk when the wheels stop)
     a = std::clamp(a, -max_decel_, max_accel_);
     // Comfort: limit the command's rate of change, except when braking hard is asked for.
     const double dt = last_.count() > 0 ? rt::to_seconds(in.now - last_) : 0.0;
-    if (dt > 0 && dt < 0.5 && a > -3.0) a = std::clamp(a, last_a_ - max_jerk_ * dt, last_a_ + max_jerk_ * dt);
+    if (dt > 0 && dt < 0.5 && a > -4.0) a = std::clamp(a, last_a_ - max_jerk_ * dt, last_a_ + max_jerk_ * dt);
     last_ = in.now;
     last_a_ = a;
     c.acceleration = a;
@@ -102,7 +102,7 @@ class PurePursuit final : public stages::ControllerStage {
 
  private:
   double lookahead_time_ = 0.9, min_lookahead_ = 3, gain_ = 0.8, delay_ = -1, max_accel_ = 2, max_decel_ = 5;
-  double max_curvature_ = 0.3, curvature_rate_ = 0, max_jerk_ = 3, last_a_ = 0;
+  double max_curvature_ = 0.3, curvature_rate_ = 0, max_jerk_ = 2.5, last_a_ = 0;
   rt::Time last_{0};
 };
 

@@ -128,6 +128,9 @@ class CenterlinePlanner final : public stages::PlannerStage {
         if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
         const double s_stop = best - r - front_ - gap - v0 * (delay_ + decel_ / (2 * jerk_));
+        // A pedestrian only predicted to come, when we can no longer stop before the crossing
+        // point: clearing it is safer than stopping on the crosswalk.
+        if (walker && !now_blocking && s_stop < c.s - 0.5) continue;
         if (s_stop < stop_s) stop_s = s_stop, lead_v = walker ? 0.0 : std::max(0.0, o.velocity);
         if (walker) {  // hold the stop a while after the pedestrian seems clear (no creeping into them)
           hold_until_ = in.now + std::chrono::seconds(2);
@@ -137,10 +140,10 @@ class CenterlinePlanner final : public stages::PlannerStage {
     }
     if (in.now < hold_until_ && hold_s_ < stop_s) stop_s = hold_s_, lead_v = 0;
     if (in.now >= hold_until_) hold_s_ = INFINITY;
-    if (goal_s_ < stop_s) stop_s = goal_s_, lead_v = 0;  // stop at the mission's goal (or the route's end)
     // The vehicle answers late: actuator delay, and the jerk limit ramps the deceleration up.
     // Stop that much earlier, so that the executed stop lands where the plan put it.
     const double reaction = v0 * (delay_ + decel_ / (2 * jerk_));
+    if (goal_s_ - reaction < stop_s) stop_s = goal_s_ - reaction, lead_v = 0;  // the mission's goal (or the route's end)
     if (in.limits && in.limits->stop_distance >= 0) {
       const double s_line = c.s + in.limits->stop_distance - front_ - stop_margin_ - reaction;
       if (s_line < stop_s) stop_s = s_line, lead_v = 0;

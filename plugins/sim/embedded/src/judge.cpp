@@ -38,12 +38,16 @@ bool segments_cross(Point2 a, Point2 b, Point2 c, Point2 d) {
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
 
-std::array<Point2, 4> box(double x, double y, double yaw, double l, double w) {
+}  // namespace
+
+std::array<msgs::Point2, 4> Judge::box(double x, double y, double yaw, double l, double w) {
   const double c = std::cos(yaw), s = std::sin(yaw), hl = l / 2, hw = w / 2;
-  auto at = [&](double a, double b) { return Point2{x + a * c - b * s, y + a * s + b * c}; };
+  auto at = [&](double a, double b) { return msgs::Point2{x + a * c - b * s, y + a * s + b * c}; };
   return {at(hl, hw), at(hl, -hw), at(-hl, -hw), at(-hl, hw)};
 }
 
+namespace {
+using msgs::Point2;
 // Separating axis test for two convex quadrilaterals.
 bool overlap(const std::array<Point2, 4>& a, const std::array<Point2, 4>& b) {
   for (const auto* poly : {&a, &b})
@@ -95,6 +99,7 @@ void Judge::start() {
   samples_.clear();
   infractions_.clear();
   actor_paths_.clear();
+  first_boxes_.clear();
   route_line_.clear();
 }
 
@@ -141,8 +146,11 @@ void Judge::step() {
   samples_.push_back(s);
   if (auto objs = objects_in_->latest()) {
     if (actor_paths_.size() < objs->objects.size()) actor_paths_.resize(objs->objects.size());
-    for (const auto& o : objs->objects)
-      if (o.id >= 1 && o.id <= actor_paths_.size()) actor_paths_[o.id - 1].push_back({o.position.x, o.position.y});
+    for (const auto& o : objs->objects) {
+      if (o.id < 1 || o.id > actor_paths_.size()) continue;
+      if (actor_paths_[o.id - 1].empty()) first_boxes_.push_back(box(o.position.x, o.position.y, o.heading, o.extent.x, o.extent.y));
+      actor_paths_[o.id - 1].push_back({o.position.x, o.position.y});
+    }
   }
 }
 
@@ -249,7 +257,15 @@ void Judge::write_reports() const {
     }
     return out;
   };
-  const auto lon = smooth([](const Sample& s) { return s.a; });
+  // Longitudinal acceleration from the speed (as nuPlan does from ego states), so a vehicle
+  // holding its brake at standstill counts as 0, not as the brake command.
+  std::vector<double> dv(samples_.size(), 0.0);
+  for (std::size_t i = 1; i < samples_.size(); ++i) {
+    const double dt = samples_[i].t - samples_[i - 1].t;
+    dv[i] = dt > 0 ? (samples_[i].v - samples_[i - 1].v) / dt : 0;
+  }
+  if (dv.size() > 1) dv[0] = dv[1];
+  const auto lon = smooth([&](const Sample& s) { return dv[static_cast<std::size_t>(&s - samples_.data())]; });
   const auto lat = smooth([](const Sample& s) { return s.v * s.yaw_rate; });
   const auto yr = smooth([](const Sample& s) { return s.yaw_rate; });
   double max_lon = 0, min_lon = 0, max_lat = 0, max_jerk_lon = 0, max_jerk = 0, max_yr = 0, max_yacc = 0;
@@ -359,6 +375,11 @@ void Judge::write_reports() const {
   };
   polyline(route_line_, "stroke:#2e8b57;stroke-width:6;stroke-opacity:0.35");
   for (const auto& p : actor_paths_) polyline(p, "stroke:#e07b00;stroke-width:2");
+  for (const auto& a : first_boxes_) {  // where each actor started
+    h << "<polygon points='";
+    for (const auto& c : a) h << px(c.x) << "," << py(c.y) << " ";
+    h << "' style='fill:#e07b00;fill-opacity:0.6;stroke:#a05000'/>\n";
+  }
   std::vector<Point2> ego;
   for (const auto& s : samples_) ego.push_back({s.x, s.y});
   polyline(ego, "stroke:#1f5fd1;stroke-width:2.5");

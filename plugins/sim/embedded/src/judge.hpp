@@ -1,5 +1,6 @@
 #pragma once
 // The judge: scores a closed-loop run the way nuPlan scores closed-loop driving.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@ class Judge final : public rt::Component {
   std::vector<Sample> samples_;
   std::vector<Infraction> infractions_;
   std::vector<std::vector<msgs::Point2>> actor_paths_;
+  std::vector<std::array<msgs::Point2, 4>> first_boxes_;
+  static std::array<msgs::Point2, 4> box(double x, double y, double yaw, double l, double w);
   struct StopLine {
     std::int64_t id;
     msgs::Point2 a, b;
