@@ -330,3 +330,37 @@ TEST_CASE("centerline pairs the closer next bound point") {
   CHECK(c[3].x == Approx(10));
   CHECK(polyline_length(c) == Approx(10));
 }
+
+TEST_CASE("route centerline crosses over at a lane change instead of jumping back") {
+  auto m = town(false);
+  RoutingGraph g(*m, TrafficRules("de", Participant::kVehicle));
+  // West arm, outer eastbound lane, to the north arm: needs a change to the inner lane.
+  const auto a = nearest_lanelets(g, {-200, -5.25}, 0).front().vertex;
+  const auto b = nearest_lanelets(g, {1.75, 60}, M_PI / 2).front().vertex;
+  auto route = g.shortest_path(a, b);
+  REQUIRE(route);
+  REQUIRE(route->lane_changes() == 1);
+  const auto line = route_centerline(g, *route);
+  REQUIRE(line.size() > 10);
+  for (std::size_t i = 2; i < line.size(); ++i) {
+    const double h1 = std::atan2(line[i - 1].y - line[i - 2].y, line[i - 1].x - line[i - 2].x);
+    const double h2 = std::atan2(line[i].y - line[i - 1].y, line[i].x - line[i - 1].x);
+    CHECK(std::abs(std::remainder(h2 - h1, 2 * M_PI)) < M_PI / 2);  // never turns back
+  }
+  // And the message round trip keeps lanelets and changes.
+  msgs::Route msg;
+  for (const auto& s : route->steps)
+    msg.segments.push_back({m->lanelets[s.vertex.lanelet].id,
+                            s.change_to_next == LaneChange::kToLeft ? msgs::RouteSegment::Change::kLeft
+                                                                    : s.change_to_next == LaneChange::kToRight ? msgs::RouteSegment::Change::kRight
+                                                                                                               : msgs::RouteSegment::Change::kNone,
+                            0});
+  std::size_t missing = 99;
+  auto back = route_path(g, msg, &missing);
+  CHECK(missing == 0);
+  REQUIRE(back.steps.size() == route->steps.size());
+  for (std::size_t i = 0; i < back.steps.size(); ++i) {
+    CHECK(back.steps[i].vertex == route->steps[i].vertex);
+    CHECK(back.steps[i].change_to_next == route->steps[i].change_to_next);
+  }
+}
