@@ -1,1 +1,8 @@
 onestack_add_plugin(pure_pursuit SOURCES src/pure_pursuit.cpp LIBRARIES onestack::vehicles)
+if(ONESTACK_BUILD_TESTS)
+  add_executable(test_pure_pursuit test/test_pure_pursuit.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+  target_include_directories(test_pure_pursuit PRIVATE src)
+  target_link_libraries(test_pure_pursuit PRIVATE onestack::vehicles Catch2::Catch2)
+  target_compile_definitions(test_pure_pursuit PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_pure_pursuit)
+endif()

@@ -1,1 +1,7 @@
 onestack_add_plugin(collision_guard SOURCES src/collision_guard.cpp)
+if(ONESTACK_BUILD_TESTS)
+  add_executable(test_collision_guard test/test_collision_guard.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+  target_include_directories(test_collision_guard PRIVATE src)
+  target_link_libraries(test_collision_guard PRIVATE onestack::interfaces Catch2::Catch2)
+  catch_discover_tests(test_collision_guard)
+endif()
