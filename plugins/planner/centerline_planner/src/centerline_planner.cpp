@@ -162,13 +162,18 @@ class CenterlinePlanner final : public stages::PlannerStage {
       const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
       head[i] = std::atan2(res[b].y - res[a].y, res[b].x - res[a].x);
     }
-    for (std::size_t i = 1; i + 1 < n; ++i) curv[i] = std::remainder(head[i + 1] - head[i - 1], 2 * M_PI) / (2 * ds_);
-    curv[0] = curv[1];
-    curv[n - 1] = curv[n - 2];
-    // Smooth curvature a little (finite differences on a polyline are noisy).
-    std::vector<double> k2 = curv;
-    for (std::size_t i = 2; i + 2 < n; ++i) k2[i] = (curv[i - 2] + curv[i - 1] + curv[i] + curv[i + 1] + curv[i + 2]) / 5;
-    curv = k2;
+    // Curvature over a 4 m baseline: the heading change between the chords 2 m behind and
+    // 2 m ahead. Point-to-point differences see every small kink where lanelets join and
+    // would dent the curve speed limit there.
+    const std::size_t half = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(2.0 / ds_)));
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t a = i >= half ? i - half : 0, b = std::min(n - 1, i + half);
+      if (b <= a + 1) continue;
+      const double h0 = std::atan2(res[i].y - res[a].y, res[i].x - res[a].x);
+      const double h1 = std::atan2(res[b].y - res[i].y, res[b].x - res[i].x);
+      const double arc = 0.5 * (static_cast<double>(b - a)) * ds_;
+      if (i > a && b > i) curv[i] = std::remainder(h1 - h0, 2 * M_PI) / arc;
+    }
     // Arc length of the resampled points, measured from the vehicle's projection.
     const double s0 = s_begin - c.s;  // <= 0: the first point is history
     std::size_t car = 0;

@@ -270,12 +270,14 @@ void Judge::write_reports() const {
   const auto yr = smooth([](const Sample& s) { return s.yaw_rate; });
   double max_lon = 0, min_lon = 0, max_lat = 0, max_jerk_lon = 0, max_jerk = 0, max_yr = 0, max_yacc = 0;
   std::vector<double> jerk(samples_.size(), 0);
+  // Only full smoothing windows count: truncated windows at the ends distort derivatives.
   for (std::size_t i = 0; i < samples_.size(); ++i) {
+    if (i < w || i + w >= samples_.size()) continue;
     max_lon = std::max(max_lon, lon[i]);
     min_lon = std::min(min_lon, lon[i]);
     max_lat = std::max(max_lat, std::abs(lat[i]));
     max_yr = std::max(max_yr, std::abs(yr[i]));
-    if (i > 0) {
+    if (i > w) {
       const double dt = samples_[i].t - samples_[i - 1].t;
       if (dt <= 0) continue;
       const double jl = (lon[i] - lon[i - 1]) / dt, jt = (lat[i] - lat[i - 1]) / dt;
