@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -109,7 +110,11 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
         return argv[++i];
       };
-      if (a == "--jobs") jobs = static_cast<int>(parse_number(a, value(), 1, 64));
+      if (a == "--jobs") {
+        const double n = parse_number(a, value(), 1, 64);
+        if (n != std::floor(n)) throw std::invalid_argument("--jobs must be a whole number");
+        jobs = static_cast<int>(n);
+      }
       else if (a == "--out") out_dir = value();
       else if (a == "--pipeline") pipeline = value();
       else if (a == "--vehicle") only_vehicle = value();
