@@ -1,6 +1,8 @@
 // Lanelet2 OSM XML -> LaneletMap.
 #include "onestack/map/osm_loader.hpp"
 
+#include "onestack/map/map_queries.hpp"
+
 #include <GeographicLib/UTMUPS.hpp>
 #include <pugixml.hpp>
 
@@ -414,26 +416,8 @@ class Loader {
       if (pl.size() > 2) return pl[pl.size() / 2];
       return msgs::Point2{(pl.front().x + pl.back().x) / 2, (pl.front().y + pl.back().y) / 2};
     };
-    if (!(signed_distance(map_->polyline(l.left), middle(l.right)) < 0)) l.left = l.left.invert();
-    if (!(signed_distance(map_->polyline(l.right), middle(l.left)) > 0)) l.right = l.right.invert();
-  }
-
-  // Distance from p to the polyline, positive when p is on its left.
-  static double signed_distance(const std::vector<msgs::Point2>& line, msgs::Point2 p) {
-    double best = INFINITY, sign = 1;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-      const auto& a = line[i];
-      const auto& b = line[i + 1];
-      const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-      double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0;
-      t = std::clamp(t, 0.0, 1.0);
-      const double d = std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
-      if (d < best) {
-        best = d;
-        sign = dx * (p.y - a.y) - dy * (p.x - a.x) >= 0 ? 1 : -1;
-      }
-    }
-    return sign * best;
+    if (!(map::project(map_->polyline(l.left), middle(l.right)).d < 0)) l.left = l.left.invert();
+    if (!(map::project(map_->polyline(l.right), middle(l.left)).d > 0)) l.right = l.right.invert();
   }
 
   void read_area(const pugi::xml_node& r) {
