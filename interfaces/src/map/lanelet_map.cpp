@@ -41,6 +41,21 @@ std::vector<msgs::Point2> LaneletMap::polyline(const LineRef& r) const {
   return out;
 }
 
+std::vector<msgs::Point2> LaneletMap::polygon(const LineRef& left, const LineRef& right) const {
+  std::vector<msgs::Point2> ring = polyline(left);
+  const auto r = polyline(right);
+  ring.insert(ring.end(), r.rbegin(), r.rend());
+  return ring;
+}
+
+std::optional<std::pair<msgs::Point2, msgs::Point2>> LaneletMap::stop_line(const RegulatoryElement& e) const {
+  if (e.kind != RegulatoryKind::kTrafficLight || e.ref_lines.empty()) return std::nullopt;
+  const auto& ls = linestrings[e.ref_lines.front()];
+  const auto& a = points[ls.points.front()];
+  const auto& b = points[ls.points.back()];
+  return std::pair{msgs::Point2{a.x, a.y}, msgs::Point2{b.x, b.y}};
+}
+
 Index LaneletMap::front(const LineRef& r) const {
   const auto& ls = linestrings[r.index].points;
   return r.inverted ? ls.back() : ls.front();

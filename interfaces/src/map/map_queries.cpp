@@ -71,10 +71,7 @@ std::vector<LaneletMatch> nearest_lanelets(const RoutingGraph& g, msgs::Point2 p
     m.arc = arc;
     m.distance = dist;
     m.heading_error = std::abs(wrap(yaw - arc.heading));
-    auto ring = map.polyline(g.left_bound(v));
-    auto right = map.polyline(g.right_bound(v));
-    ring.insert(ring.end(), right.rbegin(), right.rend());
-    m.inside = point_in_polygon(ring, p);
+    m.inside = point_in_polygon(map.polygon(g.left_bound(v), g.right_bound(v)), p);
     // Inside a lanelet, the lateral distance matters less than outside it.
     m.score = (m.inside ? 0.5 : 1.0) * dist + o.heading_weight * m.heading_error;
     out.push_back(m);

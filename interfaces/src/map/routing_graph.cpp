@@ -99,9 +99,7 @@ RoutingGraph::RoutingGraph(const LaneletMap& map, const TrafficRules& rules, Rou
   for (Index i = 0; i < n; ++i) {
     if (forward_[i] == kNone && backward_[i] == kNone) continue;
     const Lanelet& ll = map.lanelets[i];
-    Item it{i, {INFINITY, INFINITY, -INFINITY, -INFINITY}, map.polyline(ll.left)};
-    auto right = map.polyline(ll.right);
-    it.ring.insert(it.ring.end(), right.rbegin(), right.rend());
+    Item it{i, {INFINITY, INFINITY, -INFINITY, -INFINITY}, map.polygon(ll.left, ll.right)};
     for (const auto& p : it.ring) {
       it.box.x0 = std::min(it.box.x0, p.x), it.box.y0 = std::min(it.box.y0, p.y);
       it.box.x1 = std::max(it.box.x1, p.x), it.box.y1 = std::max(it.box.y1, p.y);

@@ -217,9 +217,7 @@ int render(const MapOptions& o, std::ostream& out) {
     svg.polyline(a.outer_polygon, a.subtype == "parking" ? "fill:#9cc3e6;stroke:#5b8db8;stroke-width:1"
                                                         : "fill:#d9e8c8;stroke:none", true);
   for (const auto& l : map->lanelets) {
-    auto ring = map->polyline(l.left);
-    auto right = map->polyline(l.right);
-    ring.insert(ring.end(), right.rbegin(), right.rend());
+    const auto ring = map->polygon(l.left, l.right);
     const std::string fill = l.subtype == "crosswalk" ? "#f2f2f2" : l.subtype == "road" || l.subtype == "highway" ? "#8a8f96"
                              : l.subtype == "bicycle_lane" ? "#b0665a" : "#b9b2a3";
     svg.polyline(ring, "fill:" + fill + ";stroke:none", true);

@@ -130,6 +130,10 @@ class LaneletMap {
   const Point& point(Index i) const { return points[i]; }
   // Points of a linestring in the direction of use.
   std::vector<msgs::Point2> polyline(const LineRef& r) const;
+  // The ring between two bounds: the left bound, then the right bound backwards.
+  std::vector<msgs::Point2> polygon(const LineRef& left, const LineRef& right) const;
+  // Ends of a traffic light's (first) stop line; nullopt for other elements or none given.
+  std::optional<std::pair<msgs::Point2, msgs::Point2>> stop_line(const RegulatoryElement& e) const;
   Index point_index(Id id) const { return find(point_ids_, id); }
   Index linestring_index(Id id) const { return find(linestring_ids_, id); }
   Index lanelet_index(Id id) const { return find(lanelet_ids_, id); }

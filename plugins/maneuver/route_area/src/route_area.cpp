@@ -110,11 +110,10 @@ class RouteArea final : public stages::ManeuverStage {
       const auto& l = map_->lanelets[st.vertex.lanelet];
       for (map::Index r : l.regulatory) {
         const auto& e = map_->regulatory[r];
-        if (e.kind != map::RegulatoryKind::kTrafficLight || e.ref_lines.empty()) continue;
-        const auto& ls = map_->linestrings[e.ref_lines.front()];
-        const auto& a = map_->points[ls.points.front()];
-        const auto& b = map_->points[ls.points.back()];
-        stops_.push_back({map::project(centerline_, {(a.x + b.x) / 2, (a.y + b.y) / 2}).s, e.id});
+        const auto sl = map_->stop_line(e);
+        if (!sl) continue;
+        const msgs::Point2 mid{(sl->first.x + sl->second.x) / 2, (sl->first.y + sl->second.y) / 2};
+        stops_.push_back({map::project(centerline_, mid).s, e.id});
       }
       if (st.change_to_next == map::LaneChange::kNone) s += l.length;
     }

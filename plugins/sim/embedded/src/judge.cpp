@@ -20,18 +20,6 @@ namespace onestack::sim {
 namespace {
 using msgs::Point2;
 
-double seg_dist(Point2 p, Point2 a, Point2 b) {
-  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-  const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0;
-  return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
-}
-
-double dist_to_ring(const std::vector<Point2>& r, Point2 p) {
-  double d = INFINITY;
-  for (std::size_t i = 0; i < r.size(); ++i) d = std::min(d, seg_dist(p, r[i], r[(i + 1) % r.size()]));
-  return d;
-}
-
 bool segments_cross(Point2 a, Point2 b, Point2 c, Point2 d) {
   auto cr = [](Point2 o, Point2 p, Point2 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); };
   const double d1 = cr(c, d, a), d2 = cr(c, d, b), d3 = cr(a, b, c), d4 = cr(a, b, d);
@@ -111,20 +99,14 @@ void Judge::step() {
     map::TrafficRules rules(scenario_.rules, map::Participant::kVehicle);
     for (const auto& l : map_->lanelets) {
       if (!rules.can_pass(*map_, l) && !rules.can_pass(*map_, l, true)) continue;
-      auto ring = map_->polyline(l.left);
-      auto right = map_->polyline(l.right);
-      ring.insert(ring.end(), right.rbegin(), right.rend());
-      drivable_.push_back(ring);
+      drivable_.push_back(map_->polygon(l.left, l.right));
     }
     for (const auto& a : map_->areas)
       if (a.subtype == "parking") drivable_.push_back(a.outer_polygon);
+    // Closed rings: map::project then measures the distance to every edge.
+    for (auto& ring : drivable_) ring.push_back(ring.front());
     for (const auto& r : map_->regulatory)
-      if (r.kind == map::RegulatoryKind::kTrafficLight && !r.ref_lines.empty()) {
-        const auto& ls = map_->linestrings[r.ref_lines.front()];
-        const auto& p = map_->points[ls.points.front()];
-        const auto& q = map_->points[ls.points.back()];
-        stop_lines_.push_back({r.id, {p.x, p.y}, {q.x, q.y}});
-      }
+      if (auto sl = map_->stop_line(r)) stop_lines_.push_back({r.id, sl->first, sl->second});
   }
   if (route_line_.empty()) {
     if (auto r = route_in_->latest(); r && !r->segments.empty()) {
@@ -165,7 +147,7 @@ void Judge::evaluate(const Sample& s, const msgs::Pose&) {
         inside = true;
         break;
       }
-      d = std::min(d, dist_to_ring(poly, c));
+      d = std::min(d, std::abs(map::project(poly, c).d));
     }
     if (!inside && d > max_outside_) {
       if (max_outside_ <= 0.3 && d > 0.3) infractions_.push_back({s.t, c.x, c.y, "drivable_area", "corner " + num(d, 2) + " m outside"});
@@ -363,9 +345,7 @@ void Judge::write_reports() const {
     << "' style='background:#eef0e6'>\n";
   if (map_)
     for (const auto& l : map_->lanelets) {
-      auto ring = map_->polyline(l.left);
-      auto right = map_->polyline(l.right);
-      ring.insert(ring.end(), right.rbegin(), right.rend());
+      const auto ring = map_->polygon(l.left, l.right);
       h << "<polygon points='";
       for (const auto& p : ring) h << px(p.x) << "," << py(p.y) << " ";
       h << "' style='fill:" << (l.subtype == "crosswalk" ? "#ddd" : "#9aa0a6") << ";stroke:#777;stroke-width:0.5'/>\n";

@@ -71,13 +71,8 @@ void SimWorld::build_actors() {
     place(a);
     actors_.push_back(std::move(a));
   }
-  for (const auto& r : map_->regulatory) {
-    if (r.kind != map::RegulatoryKind::kTrafficLight || r.ref_lines.empty()) continue;
-    const auto& ls = map_->linestrings[r.ref_lines.front()];
-    const auto& p0 = map_->points[ls.points.front()];
-    const auto& p1 = map_->points[ls.points.back()];
-    lights_.push_back({r.id, {p0.x, p0.y}, {p1.x, p1.y}});
-  }
+  for (const auto& r : map_->regulatory)
+    if (auto sl = map_->stop_line(r)) lights_.push_back({r.id, sl->first, sl->second});
   built_ = true;
 }
 
