@@ -18,3 +18,4 @@ install(DIRECTORY include/onestack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES
 if(ONESTACK_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+add_subdirectory(dds)

@@ -31,6 +31,7 @@ inline constexpr const char* kV2xSpat = "v2x/spat";
 inline constexpr const char* kV2xCpm = "v2x/cpm";
 inline constexpr const char* kDiagnostics = runtime::kDiagnosticsTopic;
 inline constexpr const char* kMap = "map";
+inline constexpr const char* kOperatorCommand = "operator/command";
 
 struct TopicSpec {
   std::string_view name;  // a trailing '*' matches any suffix (per-sensor topics)
@@ -43,7 +44,7 @@ struct TopicSpec {
 };
 
 using RK = runtime::ReaderKind;
-inline constexpr std::array<TopicSpec, 21> kTopicTable{{
+inline constexpr std::array<TopicSpec, 22> kTopicTable{{
     {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, false, true},
     {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
     {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, true, false},
@@ -65,6 +66,7 @@ inline constexpr std::array<TopicSpec, 21> kTopicTable{{
     {kV2xSpat, "onestack.msgs.V2xSpat", 0, RK::kLatest, 1, true, false},
     {kV2xCpm, "onestack.msgs.V2xCpm", 0, RK::kQueue, 16, true, false},
     {kDiagnostics, "onestack.runtime.DiagnosticSummary", 1, RK::kLatest, 1, true, true},
+    {kOperatorCommand, "onestack.msgs.OperatorCommand", 0, RK::kQueue, 8, true, false},
 }};
 
 // The table entry for a topic name, or null.

@@ -1,0 +1,40 @@
+#pragma once
+// Fast DDS participants confined to this host unless told otherwise: shared memory plus
+// UDPv4 on 127.0.0.1, no multicast locators, 127.0.0.1 as the only initial peer. Naming
+// network interfaces (their IPv4 addresses) adds them to the UDP whitelist and enables
+// multicast discovery on them.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
+
+namespace onestack::dds {
+
+struct TransportOptions {
+  bool shared_memory = true;
+  std::vector<std::string> interfaces;  // IPv4 addresses; empty = host-local only
+};
+
+struct ParticipantOptions {
+  int domain = 0;
+  std::string name = "onestack";
+  TransportOptions transport;
+};
+
+// The participant, or throws runtime::Error naming the domain and the reason.
+eprosima::fastdds::dds::DomainParticipant* create_participant(const ParticipantOptions& options);
+// Deletes every entity of the participant, then the participant (null is fine).
+void delete_participant(eprosima::fastdds::dds::DomainParticipant* participant);
+
+// "rt/<name>": the DDS topic name ROS 2 gives the ROS topic /<name>.
+std::string ros_topic(std::string_view onestack_topic);
+// The onestack name of a DDS topic ("" when it does not start with "rt/").
+std::string onestack_topic(std::string_view dds_topic);
+// Domain ids DDS allows with the default port mapping (0..232).
+inline constexpr int kMaxDomain = 232;
+
+}  // namespace onestack::dds

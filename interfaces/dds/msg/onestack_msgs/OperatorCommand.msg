@@ -1,0 +1,9 @@
+# An operator's command to the stack: PAUSE brings the vehicle to a comfortable stop and
+# holds it, STOP brakes at once and holds, RESUME releases either.
+uint8 PAUSE=0
+uint8 RESUME=1
+uint8 STOP=2
+std_msgs/Header header
+uint8 command
+string source                   # who sent it (host, tool, operator)
+string reason

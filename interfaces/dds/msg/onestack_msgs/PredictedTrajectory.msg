@@ -1,0 +1,2 @@
+float64 probability
+PredictedPoint[] points

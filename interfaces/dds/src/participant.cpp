@@ -1,0 +1,78 @@
+#include "onestack/dds/participant.hpp"
+
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace onestack::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+bool parse_ipv4(const std::string& s, unsigned char out[4]) {
+  unsigned a, b, c, d;
+  char tail;
+  if (std::sscanf(s.c_str(), "%u.%u.%u.%u%c", &a, &b, &c, &d, &tail) != 4) return false;
+  if (a > 255 || b > 255 || c > 255 || d > 255) return false;
+  out[0] = static_cast<unsigned char>(a), out[1] = static_cast<unsigned char>(b);
+  out[2] = static_cast<unsigned char>(c), out[3] = static_cast<unsigned char>(d);
+  return true;
+}
+
+}  // namespace
+
+fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
+  if (options.domain < 0 || options.domain > kMaxDomain)
+    throw std::invalid_argument("DDS domain " + std::to_string(options.domain) + " is outside 0.." +
+                                std::to_string(kMaxDomain));
+  fdds::DomainParticipantQos qos;
+  qos.name(options.name);
+  qos.transport().use_builtin_transports = false;
+  if (options.transport.shared_memory)
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back("127.0.0.1");
+  for (const auto& ip : options.transport.interfaces) {
+    unsigned char bytes[4];
+    if (!parse_ipv4(ip, bytes))
+      throw std::invalid_argument("DDS interface '" + ip + "' is not an IPv4 address (a.b.c.d)");
+    udp->interfaceWhiteList.push_back(ip);
+  }
+  qos.transport().user_transports.push_back(udp);
+  auto& builtin = qos.wire_protocol().builtin;
+  if (options.transport.interfaces.empty()) {
+    // Host-local: unicast discovery to 127.0.0.1 only, no multicast locators at all.
+    builtin.avoid_builtin_multicast = true;
+    builtin.metatrafficMulticastLocatorList.clear();
+    rtps::Locator_t local;
+    rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
+    local.kind = LOCATOR_KIND_UDPv4;
+    builtin.initialPeersList.push_back(local);
+  }
+  auto* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+  if (!participant)
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain));
+  return participant;
+}
+
+void delete_participant(fdds::DomainParticipant* participant) {
+  if (!participant) return;
+  participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+std::string ros_topic(std::string_view onestack_topic) { return "rt/" + std::string(onestack_topic); }
+
+std::string onestack_topic(std::string_view dds_topic) {
+  if (dds_topic.substr(0, 3) != "rt/") return "";
+  return std::string(dds_topic.substr(3));
+}
+
+}  // namespace onestack::dds
