@@ -1,5 +1,6 @@
 #include "onestack/dds/participant.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -66,6 +67,17 @@ void delete_participant(fdds::DomainParticipant* participant) {
   if (!participant) return;
   participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+int domain_from_environment() {
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  if (*end != '\0' || v < 0 || v > kMaxDomain)
+    throw std::invalid_argument(std::string("ROS_DOMAIN_ID='") + env + "' is not a domain id in 0.." +
+                                std::to_string(kMaxDomain));
+  return static_cast<int>(v);
 }
 
 std::string ros_topic(std::string_view onestack_topic) { return "rt/" + std::string(onestack_topic); }

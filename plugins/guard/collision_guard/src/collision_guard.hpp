@@ -40,11 +40,11 @@ class CollisionGuard final : public stages::GuardStage {
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
     if (state_ == State::kTriggered && violation) {
-      profile(out, v0, -brake_);
+      stages::cap_velocity_profile(out, v0, -brake_);
       return true;
     }
     if (state_ == State::kTriggered || state_ == State::kRecovering) {
-      const bool capped = profile(out, v0, recover_);
+      const bool capped = stages::cap_velocity_profile(out, v0, recover_);
       if (!capped) state_ = State::kNominal;
     }
     return false;
@@ -52,25 +52,6 @@ class CollisionGuard final : public stages::GuardStage {
 
  private:
   enum class State { kTriggered, kRecovering, kNominal };
-
-  // Replaces velocities from the car index on by sqrt(v0^2 + 2 a s) where that is lower;
-  // returns true if any point was lowered.
-  static bool profile(msgs::Curvepoints& t, double v0, double a) {
-    bool lowered = false;
-    for (std::uint32_t i = t.car_index; i < t.num_valid; ++i) {
-      const double s = (i - t.car_index) * t.spacing;
-      const double cap = std::sqrt(std::max(0.0, v0 * v0 + 2 * a * s));
-      if (cap < t.points[i].velocity - 1e-6) {
-        t.points[i].velocity = cap;
-        lowered = true;
-      }
-    }
-    for (std::uint32_t i = 0; i + 1 < t.num_valid; ++i) {
-      const double v1 = t.points[i].velocity, v2 = t.points[i + 1].velocity;
-      t.points[i].acceleration = (v2 * v2 - v1 * v1) / (2 * t.spacing);
-    }
-    return lowered;
-  }
 
   bool collides(const msgs::Curvepoints& t, const msgs::ObjectList& objects) const {
     double time = 0;

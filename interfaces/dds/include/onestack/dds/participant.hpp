@@ -34,6 +34,8 @@ void delete_participant(eprosima::fastdds::dds::DomainParticipant* participant);
 std::string ros_topic(std::string_view onestack_topic);
 // The onestack name of a DDS topic ("" when it does not start with "rt/").
 std::string onestack_topic(std::string_view dds_topic);
+// $ROS_DOMAIN_ID when set (throws if it is not a whole number in 0..232), else 0.
+int domain_from_environment();
 // Domain ids DDS allows with the default port mapping (0..232).
 inline constexpr int kMaxDomain = 232;
 

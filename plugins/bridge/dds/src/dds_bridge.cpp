@@ -1,0 +1,482 @@
+// The DDS edge (docs/dds.md): exports selected in-process topics over Fast DDS in ROS 2
+// layouts and names, and brings mission requests and operator commands in. The pipeline
+// side only moves shared pointers into bounded drop-oldest queues; conversion and DDS
+// writes run on the bridge's own thread, so a slow or stalled external reader never
+// touches a step's timing.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "onestack/dds/convert.hpp"
+#include "onestack/dds/guarded_type.hpp"
+#include "onestack/dds/participant.hpp"
+#include "onestack/runtime/plugin.hpp"
+#include "onestack/topics.hpp"
+#include "topic_spec.hpp"
+
+namespace onestack::plugins::dds_bridge {
+namespace rt = onestack::runtime;
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+fdds::DataWriterQos writer_qos(const BridgedTopic& t) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = t.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 10'000'000);
+  q.durability().kind = t.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;  // a stalled reader never blocks the writer
+  q.history().depth = t.depth;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  q.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;  // large samples are fragmented off-thread
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(const BridgedTopic& t) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = t.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = t.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = t.depth;
+  return q;
+}
+
+// A DDS topic of the bridge's participant (types are registered once per name).
+class DdsSide {
+ public:
+  DdsSide(fdds::DomainParticipant* p) : participant_(p) {
+    publisher_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create the DDS publisher/subscriber");
+  }
+  fdds::Topic* topic(const std::string& name, fdds::TopicDataType* type) {
+    fdds::TypeSupport support(type);
+    const std::string type_name = support.get_type_name();
+    if (!participant_->find_type(type_name)) support.register_type(participant_);
+    if (auto* existing = participant_->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) return existing;
+    auto* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("cannot create DDS topic '" + name + "' of type " + type_name);
+    return t;
+  }
+  fdds::DataWriter* writer(const std::string& name, fdds::TopicDataType* type, const BridgedTopic& spec) {
+    auto* w = publisher_->create_datawriter(topic(name, type), writer_qos(spec));
+    if (!w) throw std::runtime_error("cannot create a DDS writer on '" + name + "'");
+    return w;
+  }
+  fdds::DataReader* reader(const std::string& name, fdds::TopicDataType* type, const BridgedTopic& spec,
+                           fdds::DataReaderListener* listener) {
+    auto* r = subscriber_->create_datareader(topic(name, type), reader_qos(spec), listener,
+                                             fdds::StatusMask::data_available());
+    if (!r) throw std::runtime_error("cannot create a DDS reader on '" + name + "'");
+    return r;
+  }
+
+ private:
+  fdds::DomainParticipant* participant_;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+struct Counters {
+  std::atomic<std::uint64_t> queued{0}, dropped{0}, written{0}, failed{0};
+};
+
+class Outbound {
+ public:
+  virtual ~Outbound() = default;
+  virtual void poll() = 0;        // pipeline strand: reader -> queue (pointer moves only)
+  virtual bool flush_one() = 0;   // bridge thread: queue -> convert -> DDS
+  virtual std::size_t matched() const = 0;
+  const BridgedTopic& spec() const { return spec_; }
+  Counters counters;
+
+ protected:
+  BridgedTopic spec_;
+};
+
+template <rt::Message T>
+class OutboundTopic final : public Outbound {
+ public:
+  using Write = std::function<bool(fdds::DataWriter*, const T&)>;
+  OutboundTopic(rt::Context& ctx, const BridgedTopic& spec, std::size_t queue_depth)
+      : capacity_(queue_depth) {
+    spec_ = spec;
+    const std::size_t depth = std::max<std::size_t>(topics::reader_options(spec.topic).depth, queue_depth);
+    reader_ = ctx.reader<T>(spec.topic, rt::ReaderOptions::queue(depth).as_optional());
+  }
+  template <class PubSub, class Convert>
+  void add_output(DdsSide& dds, const std::string& name, Convert convert) {
+    fdds::DataWriter* w = dds.writer(name, new PubSub(), spec_);
+    outputs_.push_back({w, [convert](fdds::DataWriter* writer, const T& m) {
+                          auto sample = convert(m);
+                          return writer->write(&sample);
+                        }});
+  }
+  void poll() override {
+    while (auto m = reader_->take()) {
+      {
+        std::lock_guard l(m_);
+        if (queue_.size() >= capacity_) {
+          queue_.pop_front();
+          counters.dropped.fetch_add(1, std::memory_order_relaxed);
+        }
+        queue_.push_back(std::move(m));
+      }
+      counters.queued.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  bool flush_one() override {
+    std::shared_ptr<const T> m;
+    {
+      std::lock_guard l(m_);
+      if (queue_.empty()) return false;
+      m = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    for (auto& [writer, write] : outputs_) {
+      if (write(writer, *m)) counters.written.fetch_add(1, std::memory_order_relaxed);
+      else counters.failed.fetch_add(1, std::memory_order_relaxed);
+    }
+    return true;
+  }
+  std::size_t matched() const override {
+    std::size_t n = 0;
+    for (const auto& o : outputs_) {
+      fdds::PublicationMatchedStatus s;
+      o.first->get_publication_matched_status(s);
+      n += static_cast<std::size_t>(s.current_count);
+    }
+    return n;
+  }
+
+ private:
+  rt::Reader<T>* reader_ = nullptr;
+  std::vector<std::pair<fdds::DataWriter*, Write>> outputs_;
+  std::mutex m_;
+  std::deque<std::shared_ptr<const T>> queue_;
+  std::size_t capacity_;
+};
+
+class Inbound {
+ public:
+  virtual ~Inbound() = default;
+  virtual void publish_pending(rt::Time now) = 0;  // pipeline strand
+  const BridgedTopic& spec() const { return spec_; }
+  std::atomic<std::uint64_t> accepted{0}, rejected{0}, overflow{0};
+  std::string last_reason() const {
+    std::lock_guard l(reason_m_);
+    return last_reason_;
+  }
+  dds::DecodeFailures decode_failures;
+
+ protected:
+  void reject(std::string why) {
+    rejected.fetch_add(1, std::memory_order_relaxed);
+    std::lock_guard l(reason_m_);
+    last_reason_ = std::move(why);
+  }
+  BridgedTopic spec_;
+  mutable std::mutex reason_m_;
+  std::string last_reason_;
+};
+
+template <class Dds, class PubSub, rt::Message Msg>
+class InboundTopic final : public Inbound, public fdds::DataReaderListener {
+ public:
+  InboundTopic(rt::Context& ctx, DdsSide& dds, const BridgedTopic& spec, dds::InboundLimits limits,
+               dds::Precheck precheck, std::size_t inbox)
+      : ctx_(ctx), limits_(limits), capacity_(inbox) {
+    spec_ = spec;
+    writer_ = ctx.writer<Msg>(spec.topic);
+    reader_ = dds.reader(spec.dds_name, new dds::GuardedType<PubSub>(&decode_failures, precheck), spec, this);
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    Dds sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      Msg msg;
+      std::string why = dds::from_dds(sample, msg, limits_);
+      if (!why.empty()) {
+        reject(why);
+        ctx_.log().warn("{}: rejected a sample: {}", spec_.dds_name, why);
+        continue;
+      }
+      std::lock_guard l(m_);
+      if (inbox_.size() >= capacity_) {
+        inbox_.pop_front();
+        overflow.fetch_add(1, std::memory_order_relaxed);
+      }
+      inbox_.push_back(std::move(msg));
+    }
+  }
+  void publish_pending(rt::Time now) override {
+    std::deque<Msg> ready;
+    {
+      std::lock_guard l(m_);
+      ready.swap(inbox_);
+    }
+    for (auto& m : ready) {
+      m.stamp = now;  // the pipeline's clock, not the sender's
+      writer_.publish(std::move(m));
+      accepted.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  fdds::DataReader* reader() const { return reader_; }
+
+ private:
+  rt::Context& ctx_;
+  dds::InboundLimits limits_;
+  std::size_t capacity_;
+  rt::Writer<Msg> writer_;
+  fdds::DataReader* reader_ = nullptr;
+  std::mutex m_;
+  std::deque<Msg> inbox_;
+};
+
+}  // namespace
+
+class DdsBridge final : public rt::Component {
+ public:
+  static rt::ParamSchema schema() {
+    rt::ParamSchema s;
+    s.add_int("domain", -1, "", "DDS domain id; -1: $ROS_DOMAIN_ID, else 0", -1, dds::kMaxDomain)
+        .add_string_list("outbound", {},
+                         "topics exported, each '<topic> [reliable|best_effort] [transient_local|volatile] "
+                         "[depth=N] [as=<dds name>]'")
+        .add_string_list("inbound", {}, "topics taken in (mission/request, operator/command), same options")
+        .add_int("queue_depth", 4, "", "per exported topic: messages held for the bridge thread (oldest dropped)",
+                 1, 1024)
+        .add_int("inbox_depth", 32, "", "per inbound topic: samples held until the next step", 1, 1024)
+        .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000)
+        .add_bool("shared_memory", true, "use the shared-memory transport")
+        .add_string_list("interfaces", {},
+                         "IPv4 addresses of network interfaces to use besides 127.0.0.1 (empty: this host only)")
+        .add_int("max_goals", 64, "", "mission requests with more goals are rejected", 1, 10000)
+        .add_string("participant", "onestack", "DDS participant name");
+    return s;
+  }
+
+  ~DdsBridge() override {
+    stop_thread();
+    // Entities first: no listener runs on an inbound topic once its reader is gone.
+    dds::delete_participant(participant_);
+    inbound_.clear();
+    outbound_.clear();
+  }
+
+  void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
+    const auto& p = ctx.params();
+    const auto out = p.get<std::vector<std::string>>("outbound");
+    const auto in = p.get<std::vector<std::string>>("inbound");
+    if (out.empty() && in.empty()) throw std::runtime_error("nothing to bridge: 'outbound' and 'inbound' are empty");
+    std::vector<BridgedTopic> out_specs, in_specs;
+    for (std::size_t i = 0; i < out.size(); ++i) out_specs.push_back(parse_bridged_topic(out[i], "outbound", i));
+    for (std::size_t i = 0; i < in.size(); ++i) in_specs.push_back(parse_bridged_topic(in[i], "inbound", i));
+
+    dds::ParticipantOptions po;
+    po.domain = static_cast<int>(p.get_int("domain"));
+    if (po.domain < 0) po.domain = dds::domain_from_environment();
+    po.name = p.get_string("participant");
+    po.transport.shared_memory = p.get_bool("shared_memory");
+    po.transport.interfaces = p.get<std::vector<std::string>>("interfaces");
+    participant_ = dds::create_participant(po);
+    dds_ = std::make_unique<DdsSide>(participant_);
+
+    const auto qdepth = static_cast<std::size_t>(p.get_int("queue_depth"));
+    for (const auto& spec : out_specs) outbound_.push_back(make_outbound(ctx, spec, qdepth));
+    dds::InboundLimits limits;
+    limits.max_goals = static_cast<std::size_t>(p.get_int("max_goals"));
+    const auto inbox = static_cast<std::size_t>(p.get_int("inbox_depth"));
+    for (const auto& spec : in_specs) inbound_.push_back(make_inbound(ctx, spec, limits, inbox));
+    ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
+    ctx.log().info("DDS bridge on domain {} ({}): {} out, {} in", po.domain,
+                   po.transport.interfaces.empty() ? "this host only" : "with network interfaces", outbound_.size(),
+                   inbound_.size());
+  }
+
+  void start() override {
+    running_ = true;
+    thread_ = std::thread([this] { run(); });
+  }
+
+  void step() override {
+    for (auto& o : outbound_) o->poll();
+    {
+      std::lock_guard l(wake_m_);
+      pending_ = true;
+    }
+    wake_.notify_one();
+    const rt::Time now = ctx_->now();
+    for (auto& i : inbound_) i->publish_pending(now);
+    report(now);
+  }
+
+  void stop() override { stop_thread(); }
+
+ private:
+  std::unique_ptr<Outbound> make_outbound(rt::Context& ctx, const BridgedTopic& spec, std::size_t depth) {
+    const auto* table = topics::find_topic(spec.topic);
+    if (!table)
+      throw std::invalid_argument("outbound '" + spec.topic + "': not a topic of the topic table (interfaces/topics.hpp)");
+    const std::string_view type = table->type;
+    auto& d = *dds_;
+    const std::string& name = spec.dds_name;
+    if (type == msgs::Pose::kTypeName) {
+      auto o = std::make_unique<OutboundTopic<msgs::Pose>>(ctx, spec, depth);
+      o->add_output<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(d, name, [](const msgs::Pose& m) { return dds::to_pose_stamped(m); });
+      // The same pose as nav_msgs/Odometry on a sibling topic: ".../pose" -> ".../odometry".
+      std::string odom = name;
+      const auto slash = odom.rfind('/');
+      odom = odom.substr(0, slash + 1) + "odometry";
+      o->add_output<nav_msgs::msg::dds_::Odometry_PubSubType>(d, odom, [](const msgs::Pose& m) { return dds::to_odometry(m); });
+      return o;
+    }
+    auto simple = [&]<class T, class PubSub>() -> std::unique_ptr<Outbound> {
+      auto o = std::make_unique<OutboundTopic<T>>(ctx, spec, depth);
+      o->template add_output<PubSub>(d, name, [](const T& m) { return dds::to_dds(m); });
+      return o;
+    };
+    if (type == rt::DiagnosticSummary::kTypeName)
+      return simple.template operator()<rt::DiagnosticSummary, diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>();
+    if (type == msgs::PointCloud::kTypeName)
+      return simple.template operator()<msgs::PointCloud, sensor_msgs::msg::dds_::PointCloud2_PubSubType>();
+    if (type == msgs::OccupancyGrid::kTypeName)
+      return simple.template operator()<msgs::OccupancyGrid, nav_msgs::msg::dds_::OccupancyGrid_PubSubType>();
+    if (type == msgs::Curvepoints::kTypeName)
+      return simple.template operator()<msgs::Curvepoints, onestack_msgs::msg::dds_::Curvepoints_PubSubType>();
+    if (type == msgs::ObjectList::kTypeName)
+      return simple.template operator()<msgs::ObjectList, onestack_msgs::msg::dds_::ObjectList_PubSubType>();
+    if (type == msgs::DrivingArea::kTypeName)
+      return simple.template operator()<msgs::DrivingArea, onestack_msgs::msg::dds_::DrivingArea_PubSubType>();
+    if (type == msgs::MissionStatus::kTypeName)
+      return simple.template operator()<msgs::MissionStatus, onestack_msgs::msg::dds_::MissionStatus_PubSubType>();
+    if (type == msgs::Route::kTypeName)
+      return simple.template operator()<msgs::Route, onestack_msgs::msg::dds_::Route_PubSubType>();
+    if (type == msgs::VehicleState::kTypeName)
+      return simple.template operator()<msgs::VehicleState, onestack_msgs::msg::dds_::VehicleState_PubSubType>();
+    if (type == msgs::ControlCommand::kTypeName)
+      return simple.template operator()<msgs::ControlCommand, onestack_msgs::msg::dds_::ControlCommand_PubSubType>();
+    if (type == msgs::MissionRequest::kTypeName)
+      return simple.template operator()<msgs::MissionRequest, onestack_msgs::msg::dds_::MissionRequest_PubSubType>();
+    if (type == msgs::OperatorCommand::kTypeName)
+      return simple.template operator()<msgs::OperatorCommand, onestack_msgs::msg::dds_::OperatorCommand_PubSubType>();
+    throw std::invalid_argument("outbound '" + spec.topic + "': no DDS mapping for " + std::string(type) +
+                                " (see plugins/bridge/dds/README.md)");
+  }
+
+  std::unique_ptr<Inbound> make_inbound(rt::Context& ctx, const BridgedTopic& spec, dds::InboundLimits limits,
+                                        std::size_t inbox) {
+    const auto* table = topics::find_topic(spec.topic);
+    const std::string_view type = table ? table->type : std::string_view{};
+    if (type == msgs::MissionRequest::kTypeName)
+      return std::make_unique<InboundTopic<dds::ros::MissionRequest, onestack_msgs::msg::dds_::MissionRequest_PubSubType,
+                                           msgs::MissionRequest>>(ctx, *dds_, spec, limits,
+                                                                  &dds::precheck_mission_request, inbox);
+    if (type == msgs::OperatorCommand::kTypeName)
+      return std::make_unique<InboundTopic<dds::ros::OperatorCommand,
+                                           onestack_msgs::msg::dds_::OperatorCommand_PubSubType, msgs::OperatorCommand>>(
+          ctx, *dds_, spec, limits, nullptr, inbox);
+    throw std::invalid_argument("inbound '" + spec.topic +
+                                "': only mission/request and operator/command are taken in from DDS");
+  }
+
+  void run() {
+    while (true) {
+      {
+        std::unique_lock l(wake_m_);
+        wake_.wait_for(l, std::chrono::milliseconds(100), [this] { return pending_ || !running_; });
+        if (!running_) break;
+        pending_ = false;
+      }
+      bool any = true;
+      while (any && running_) {
+        any = false;
+        for (auto& o : outbound_) any |= o->flush_one();
+      }
+    }
+  }
+
+  void stop_thread() {
+    {
+      std::lock_guard l(wake_m_);
+      running_ = false;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void report(rt::Time now) {
+    std::vector<rt::KeyValue> values;
+    std::uint64_t dropped = 0, failed = 0, rejected = 0;
+    for (const auto& o : outbound_) {
+      const auto& c = o->counters;
+      values.push_back({o->spec().dds_name, "written " + std::to_string(c.written.load()) + ", dropped " +
+                                               std::to_string(c.dropped.load()) + ", failed " +
+                                               std::to_string(c.failed.load()) + ", readers " +
+                                               std::to_string(o->matched())});
+      dropped += c.dropped.load(), failed += c.failed.load();
+    }
+    std::string last;
+    for (const auto& i : inbound_) {
+      const std::uint64_t bad = i->rejected.load() + i->decode_failures.count();
+      values.push_back({i->spec().dds_name, "accepted " + std::to_string(i->accepted.load()) + ", rejected " +
+                                               std::to_string(bad) + ", overflow " +
+                                               std::to_string(i->overflow.load())});
+      if (bad > 0) {
+        std::string why = i->last_reason();
+        if (why.empty() || i->decode_failures.count() > 0) {
+          const std::string dec = i->decode_failures.last();
+          if (!dec.empty()) why = why.empty() ? dec : why + "; " + dec;
+        }
+        values.push_back({i->spec().dds_name + " last_rejection", why});
+        last = i->spec().dds_name + ": " + why;
+      }
+      rejected += bad;
+    }
+    values.push_back({"rejected_total", std::to_string(rejected)});
+    values.push_back({"dropped_total", std::to_string(dropped)});
+    if (rejected > last_rejected_) {
+      last_rejected_ = rejected;
+      warn_until_ = now + std::chrono::seconds(5);
+    }
+    if (now < warn_until_) ctx_->status().warn("rejected inbound samples (" + last + ")", std::move(values));
+    else if (failed > 0) ctx_->status().warn("DDS writes failed", std::move(values));
+    else ctx_->status().report(rt::Level::kOk, "bridging", std::move(values));
+  }
+
+  rt::Context* ctx_ = nullptr;
+  fdds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<DdsSide> dds_;
+  std::vector<std::unique_ptr<Outbound>> outbound_;
+  std::vector<std::unique_ptr<Inbound>> inbound_;
+  std::thread thread_;
+  std::mutex wake_m_;
+  std::condition_variable wake_;
+  bool pending_ = false;
+  std::atomic<bool> running_{false};
+  std::uint64_t last_rejected_ = 0;
+  rt::Time warn_until_{0};
+};
+
+}  // namespace onestack::plugins::dds_bridge
+
+ONESTACK_PLUGIN("dds_bridge", ONESTACK_COMPONENT(onestack::plugins::dds_bridge::DdsBridge, "dds_bridge", "generic",
+                                                  "exports topics over Fast DDS (ROS 2 names and layouts) and takes in "
+                                                  "mission requests and operator commands"))
