@@ -57,7 +57,9 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
     local.kind = LOCATOR_KIND_UDPv4;
     builtin.initialPeersList.push_back(local);
   }
-  auto* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+  auto* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      options.domain, qos, options.listener,
+      options.listener ? fdds::StatusMask::none() : fdds::StatusMask::all());
   if (!participant)
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain));
   return participant;

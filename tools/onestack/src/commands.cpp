@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "dds_commands.hpp"
 #include "json_report.hpp"
 #include "map_commands.hpp"
 #include "scenario_commands.hpp"
@@ -35,6 +36,7 @@ const char* kUsage =
     "  describe NAME                        parameters of a component (or of a plugin's components)\n"
     "  map info|route|render MAP ...        HD map: counts and issues, routes, SVG (onestack map for usage)\n"
     "  scenario run FILE...|DIR [--jobs N]  closed-loop scenarios on the simulator, scores and reports\n"
+    "  topics | echo TOPIC | monitor | send external tools over DDS (onestack topics --help)\n"
     "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
 
 void print_error(const Options& o, std::ostream& out, std::ostream& err, const std::exception& e) {
@@ -225,6 +227,7 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   if (cmd == "map") return map_main(argc, argv, out, err);
   if (cmd == "scenario") return scenario_main(argc, argv, out, err);
+  if (cmd == "topics" || cmd == "echo" || cmd == "monitor" || cmd == "send") return dds_main(argc, argv, out, err);
   if (cmd == "--version") {
     out << "onestack " << ONESTACK_VERSION << "\n";
     return 0;

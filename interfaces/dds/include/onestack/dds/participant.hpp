@@ -10,6 +10,7 @@
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantListener;
 }
 
 namespace onestack::dds {
@@ -23,6 +24,8 @@ struct ParticipantOptions {
   int domain = 0;
   std::string name = "onestack";
   TransportOptions transport;
+  // Discovery callbacks from the very first announcement on (optional, not owned).
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
 
 // The participant, or throws runtime::Error naming the domain and the reason.
