@@ -1,0 +1,13 @@
+# Writes the samples, then decodes them with the npm ROS 2 decoder (exit 77 = skipped).
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${SAMPLES} ${OUT} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "dds_wire_samples failed (${rc})")
+endif()
+execute_process(COMMAND ${NODE} ${SCRIPT} ${OUT} ${MSG_ROOT} RESULT_VARIABLE rc)
+if(rc EQUAL 77)
+  message("SKIP: the npm decoder is not installed")
+  cmake_language(EXIT 77)
+elseif(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the ROS 2 decoder disagrees with onestack's samples")
+endif()
