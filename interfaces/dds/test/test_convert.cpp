@@ -1,7 +1,184 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "onestack/dds/convert.hpp"
+#include "onestack/dds/guarded_type.hpp"
+#include "onestack/dds/participant.hpp"
 
 using namespace onestack;
+namespace fs = std::filesystem;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-TEST_CASE("placeholder builds") { CHECK(dds::find_type("geometry_msgs/msg/PoseStamped") != nullptr); }
+namespace {
+
+struct CorpusEntry {
+  std::string name, topic, expect;
+  std::vector<std::uint8_t> bytes;
+};
+
+std::vector<CorpusEntry> corpus() {
+  std::vector<CorpusEntry> out;
+  for (const auto& f : fs::directory_iterator(fs::path(ONESTACK_SOURCE_DIR) / "tests/dds/malformed")) {
+    if (f.path().extension() != ".hex") continue;
+    CorpusEntry e;
+    e.name = f.path().stem().string();
+    std::ifstream in(f.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("# topic: ", 0) == 0) e.topic = line.substr(9);
+      else if (line.rfind("# expect: ", 0) == 0) e.expect = line.substr(10);
+      else {
+        std::istringstream hex(line);
+        std::string byte;
+        while (hex >> byte) e.bytes.push_back(static_cast<std::uint8_t>(std::stoul(byte, nullptr, 16)));
+      }
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+template <class PubSub, class Dds, class Msg>
+std::string decode(const std::vector<std::uint8_t>& bytes, dds::Precheck precheck) {
+  dds::DecodeFailures failures;
+  dds::GuardedType<PubSub> type(&failures, precheck);
+  SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  Dds sample;
+  if (!type.deserialize(&payload, &sample)) return failures.last();
+  Msg msg;
+  return dds::from_dds(sample, msg);
+}
+
+template <class PubSub, class T>
+std::vector<std::uint8_t> serialize(T sample) {
+  PubSub type;
+  SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  REQUIRE(type.serialize(&sample, &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+}  // namespace
+
+TEST_CASE("every sample of the malformed inbound corpus is refused with its reason") {
+  const auto entries = corpus();
+  REQUIRE(entries.size() >= 19);
+  for (const auto& e : entries) {
+    INFO(e.name);
+    std::string why;
+    if (e.topic == "mission/request")
+      why = decode<onestack_msgs::msg::dds_::MissionRequest_PubSubType, dds::ros::MissionRequest, msgs::MissionRequest>(
+          e.bytes, &dds::precheck_mission_request);
+    else if (e.topic == "operator/command")
+      why = decode<onestack_msgs::msg::dds_::OperatorCommand_PubSubType, dds::ros::OperatorCommand,
+                   msgs::OperatorCommand>(e.bytes, nullptr);
+    else
+      FAIL("unknown topic " << e.topic);
+    INFO("reason: " << why);
+    CHECK_FALSE(why.empty());
+    CHECK(why.find(e.expect) != std::string::npos);
+  }
+}
+
+TEST_CASE("a valid mission request round-trips through CDR and validation") {
+  msgs::MissionRequest m;
+  m.mission_id = "ok-1";
+  m.kind = msgs::MissionRequest::Kind::kNew;
+  m.goals = {{150, 118.25, 0, false, 0}, {-20, 3, 1.5, true, 77}};
+  const auto bytes = serialize<onestack_msgs::msg::dds_::MissionRequest_PubSubType>(dds::to_dds(m));
+  CHECK(decode<onestack_msgs::msg::dds_::MissionRequest_PubSubType, dds::ros::MissionRequest, msgs::MissionRequest>(
+            bytes, &dds::precheck_mission_request) == "");
+  dds::ros::MissionRequest d = dds::to_dds(m);
+  msgs::MissionRequest back;
+  REQUIRE(dds::from_dds(d, back) == "");
+  REQUIRE(back.goals.size() == 2);
+  CHECK(back.goals[1].lanelet_id == 77);
+  CHECK(back.goals[1].has_heading);
+  CHECK(back.goals[0].x == 150);
+  // A cancel needs no goals.
+  m.kind = msgs::MissionRequest::Kind::kCancel;
+  m.goals.clear();
+  d = dds::to_dds(m);
+  CHECK(dds::from_dds(d, back) == "");
+  CHECK(back.kind == msgs::MissionRequest::Kind::kCancel);
+}
+
+TEST_CASE("outbound conversions keep ROS 2 semantics") {
+  SECTION("time: seconds and nanoseconds, also before the epoch") {
+    const auto t = dds::to_ros_time(runtime::Time(-1));
+    CHECK(t.sec() == -1);
+    CHECK(t.nanosec() == 999'999'999u);
+    CHECK(dds::from_ros_time(t) == runtime::Time(-1));
+    CHECK(dds::from_ros_time(dds::to_ros_time(runtime::Time(1'700'000'000'123'456'789))) ==
+          runtime::Time(1'700'000'000'123'456'789));
+  }
+  SECTION("costs become occupancy: free 0, lethal 100, unknown -1") {
+    msgs::OccupancyGrid g;
+    g.width = 5, g.height = 1;
+    g.cells = {0, 126, 253, 254, 255};
+    const auto o = dds::to_dds(g);
+    REQUIRE(o.data().size() == 5);
+    CHECK(int(o.data()[0]) == 0);
+    CHECK(int(o.data()[1]) == 49);
+    CHECK(int(o.data()[2]) == 99);
+    CHECK(int(o.data()[3]) == 100);
+    CHECK(int(o.data()[4]) == -1);
+    CHECK(o.info().width() == 5);
+  }
+  SECTION("point clouds: 20-byte points, six fields, the sensor's frame") {
+    msgs::PointCloud c;
+    c.sensor_id = 2;
+    c.points = {{1, 2, 3, 0.5f, 7, 0}, {-1, NAN, 0, 0, 0, 0}};
+    const auto p = dds::to_dds(c);
+    CHECK(p.header().frame_id() == "lidar_2");
+    CHECK(p.point_step() == 20);
+    CHECK(p.width() == 2);
+    CHECK(p.data().size() == 40);
+    REQUIRE(p.fields().size() == 6);
+    CHECK(p.fields()[4].name() == "ring");
+    CHECK(p.fields()[4].offset() == 16);
+    CHECK_FALSE(p.is_dense());
+    float y;
+    std::memcpy(&y, p.data().data() + 4, 4);
+    CHECK(y == 2.0f);
+  }
+  SECTION("diagnostics: components, then one status per watched topic, ROS levels") {
+    runtime::DiagnosticSummary s;
+    s.components.push_back({"planner", runtime::Level::kError, "boom", {{"k", "v"}}});
+    s.topics.push_back({"localization/pose", "localization", 10, 49.5, 0.2, 0.01, runtime::Level::kStale, "late"});
+    const auto a = dds::to_dds(s);
+    REQUIRE(a.status().size() == 2);
+    CHECK(a.status()[0].level() == 2);
+    CHECK(a.status()[0].values()[0].key() == "k");
+    CHECK(a.status()[1].name() == "topic localization/pose");
+    CHECK(a.status()[1].level() == 3);
+    CHECK(a.status()[1].values()[2].value() == "49.50");
+  }
+  SECTION("curvepoints carry only the valid points") {
+    msgs::Curvepoints t;
+    t.push_back({0, 0, 0, 0, 3, 0});
+    t.push_back({0.5, 0, 0, 0, 3, 0});
+    CHECK(dds::to_dds(t).points().size() == 2);
+  }
+}
+
+TEST_CASE("names and domains follow the ROS 2 conventions") {
+  CHECK(dds::ros_topic("localization/pose") == "rt/localization/pose");
+  CHECK(dds::onestack_topic("rt/mission/status") == "mission/status");
+  CHECK(dds::onestack_topic("ros_discovery_info") == "");
+  const auto* t = dds::find_type("nav_msgs/msg/Odometry");
+  REQUIRE(t);
+  CHECK(t->dds_name == "nav_msgs::msg::dds_::Odometry_");
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(t->make_type());
+  CHECK(std::string(type->getName()) == "nav_msgs::msg::dds_::Odometry_");
+  CHECK_THROWS_WITH(dds::create_participant({.domain = 300}), Catch::Contains("0..232"));
+  dds::ParticipantOptions bad;
+  bad.transport.interfaces = {"eth0"};
+  CHECK_THROWS_WITH(dds::create_participant(bad), Catch::Contains("not an IPv4 address"));
+}
