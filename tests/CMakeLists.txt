@@ -27,6 +27,13 @@ add_dependencies(onestack_integration_tests onestack example_plugins example_sta
   collision_guard pure_pursuit)
 catch_discover_tests(onestack_integration_tests)
 
+# The DDS edge across processes (the stack and the tools on loopback).
+add_executable(onestack_dds_edge_tests support/catch_main.cpp test_dds_edge.cpp)
+target_link_libraries(onestack_dds_edge_tests PRIVATE onestack_test_support onestack::dds)
+add_dependencies(onestack_dds_edge_tests onestack dds_bridge sim_embedded lanelet2_loader ekf_gnss_odom
+  constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit)
+catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 240)
+
 # The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.
 add_test(NAME sdk_template_builds_out_of_tree
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}

@@ -39,6 +39,12 @@ geometry_msgs::msg::dds_::Vector3_ vector3(const msgs::Vector3& in) {
 
 bool finite(double v) { return std::isfinite(v); }
 
+std::string compact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 }  // namespace
 
 ros::Time to_ros_time(runtime::Time t) {
@@ -313,7 +319,7 @@ std::string from_dds(const ros::MissionRequest& in, msgs::MissionRequest& out, c
     const std::string where = "goals[" + std::to_string(i) + "]";
     if (!finite(g.x()) || !finite(g.y())) return where + ": x/y is not finite";
     if (std::abs(g.x()) > limits.max_coordinate || std::abs(g.y()) > limits.max_coordinate)
-      return where + ": x/y is farther than " + std::to_string(limits.max_coordinate) + " m from the origin";
+      return where + ": x/y is farther than " + compact(limits.max_coordinate) + " m from the origin";
     if (g.has_heading() && !finite(g.heading())) return where + ": heading is not finite";
     if (g.lanelet_id() < 0) return where + ": lanelet_id is negative";
     out.goals.push_back({g.x(), g.y(), g.has_heading() ? g.heading() : 0.0, g.has_heading(), g.lanelet_id()});

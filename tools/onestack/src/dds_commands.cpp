@@ -208,7 +208,9 @@ class JsonReader : public fdds::DataReaderListener {
     while (r->take_next_sample(sample_, &si) == ReturnCode_t::RETCODE_OK) {
       if (!si.valid_data) continue;
       ++count_;
-      if (keep_) pending_.push_back(info_.to_json(sample_));
+      if (!keep_) continue;
+      if (pending_.size() >= 256) pending_.erase(pending_.begin());  // a slow terminal drops the oldest
+      pending_.push_back(info_.to_json(sample_));
     }
   }
   std::uint64_t count() const {

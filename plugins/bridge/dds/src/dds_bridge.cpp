@@ -226,6 +226,11 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
     }
   }
   void publish_pending(rt::Time now) override {
+    if (const auto n = decode_failures.count(); n > logged_failures_) {
+      ctx_.log().warn("{}: refused {} undecodable sample(s): {}", spec_.dds_name, n - logged_failures_,
+                      decode_failures.last());
+      logged_failures_ = n;
+    }
     std::deque<Msg> ready;
     {
       std::lock_guard l(m_);
@@ -247,6 +252,7 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   std::mutex m_;
   std::deque<Msg> inbox_;
+  std::uint64_t logged_failures_ = 0;
 };
 
 }  // namespace

@@ -1,0 +1,295 @@
+// The DDS edge across processes on loopback: the stack (configs/dds_demo.yaml) runs in one
+// process; the tools, a stalled external reader and a raw writer of malformed samples run
+// in others and see it only through DDS.
+#include <catch2/catch.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <nlohmann/json.hpp>
+
+#include "onestack/dds/participant.hpp"
+#include "test_support.hpp"
+
+using namespace onestack;
+using nlohmann::json;
+namespace fs = std::filesystem;
+namespace fdds = eprosima::fastdds::dds;
+using test::run_onestack;
+
+namespace {
+
+// A child process (the stack, or a tool kept running); killed on scope exit.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args, const std::string& out_file = "/dev/null") {
+    pid_ = fork();
+    if (pid_ == 0) {
+      std::freopen(out_file.c_str(), "w", stdout);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGCONT);
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  void signal(int s) const { kill(pid_, s); }
+  bool alive() {
+    if (reaped_) return false;
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) == pid_) {
+      reaped_ = true;
+      status_ = st;
+      return false;
+    }
+    return true;
+  }
+  // Exit code after SIGINT (or -1 if it had to be killed).
+  int interrupt_and_wait(double timeout_s) {
+    if (!alive()) return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+    kill(pid_, SIGINT);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < until) {
+      if (!alive()) return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int status_ = 0;
+};
+
+bool eventually(double timeout_s, const std::function<bool()>& f) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < until) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
+json echo_once(const std::string& topic) {
+  auto r = run_onestack("echo " + topic + " --once --timeout 10");
+  if (r.exit_code != 0) return nullptr;
+  return json::parse(r.out, nullptr, false);
+}
+
+double speed() {
+  const json s = echo_once("vehicle/state");
+  return s.is_object() ? s.value("speed", -1.0) : -1.0;
+}
+
+// The dds component's key-values in the DDS diagnostics.
+std::map<std::string, std::string> bridge_values() {
+  std::map<std::string, std::string> out;
+  const json d = echo_once("diagnostics/summary");
+  if (!d.is_object()) return out;
+  for (const auto& s : d["status"])
+    if (s["name"] == "dds")
+      for (const auto& kv : s["values"]) out[kv["key"].get<std::string>()] = kv["value"].get<std::string>();
+  return out;
+}
+
+std::uint64_t written_of(const std::string& v) {  // "written N, dropped ..."
+  return v.rfind("written ", 0) == 0 ? std::stoull(v.substr(8)) : 0;
+}
+
+// Writes raw CDR payloads under a given type name (the malformed corpus).
+struct Raw {
+  std::vector<std::uint8_t> bytes;
+};
+class RawType final : public fdds::TopicDataType {
+ public:
+  explicit RawType(const std::string& name) {
+    setName(name.c_str());
+    m_typeSize = 64 * 1024;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& raw = static_cast<Raw*>(data)->bytes;
+    if (raw.size() > payload->max_size) return false;
+    if (!raw.empty()) std::memcpy(payload->data, raw.data(), raw.size());
+    payload->length = static_cast<std::uint32_t>(raw.size());
+    payload->encapsulation = CDR_LE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto n = static_cast<std::uint32_t>(static_cast<Raw*>(data)->bytes.size());
+    return [n] { return n; };
+  }
+  void* createData() override { return new Raw(); }
+  void deleteData(void* data) override { delete static_cast<Raw*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+struct CorpusSample {
+  std::string name, topic;
+  std::vector<std::uint8_t> bytes;
+};
+
+std::vector<CorpusSample> corpus() {
+  std::vector<CorpusSample> out;
+  for (const auto& f : fs::directory_iterator(test::source_dir() / "tests/dds/malformed")) {
+    if (f.path().extension() != ".hex") continue;
+    CorpusSample s{f.path().stem().string(), "", {}};
+    std::ifstream in(f.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("# topic: ", 0) == 0) s.topic = line.substr(9);
+      else if (line[0] != '#') {
+        std::istringstream hex(line);
+        std::string b;
+        while (hex >> b) s.bytes.push_back(static_cast<std::uint8_t>(std::stoul(b, nullptr, 16)));
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Sends every corpus sample from this process; returns how many were written.
+std::size_t send_corpus(int domain, const std::vector<CorpusSample>& samples) {
+  onestack::dds::ParticipantOptions po;
+  po.domain = domain;
+  po.name = "malformed_sender";
+  auto* p = onestack::dds::create_participant(po);
+  std::map<std::string, fdds::DataWriter*> writers;
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  const std::map<std::string, std::string> types = {
+      {"mission/request", "onestack_msgs::msg::dds_::MissionRequest_"},
+      {"operator/command", "onestack_msgs::msg::dds_::OperatorCommand_"}};
+  for (const auto& [topic, type] : types) {
+    fdds::TypeSupport ts(new RawType(type));
+    ts.register_type(p);
+    auto* t = p->create_topic(onestack::dds::ros_topic(topic), type, fdds::TOPIC_QOS_DEFAULT);
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    writers[topic] = pub->create_datawriter(t, q);
+  }
+  for (auto& [topic, w] : writers)
+    eventually(10, [&] {
+      fdds::PublicationMatchedStatus st;
+      w->get_publication_matched_status(st);
+      return st.current_count > 0;
+    });
+  std::size_t sent = 0;
+  for (const auto& s : samples) {
+    Raw raw{s.bytes};
+    if (writers.at(s.topic)->write(&raw)) ++sent;
+  }
+  for (auto& [topic, w] : writers) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+  onestack::dds::delete_participant(p);
+  return sent;
+}
+
+}  // namespace
+
+TEST_CASE("two processes on loopback: the tools read and command the running stack over DDS") {
+  const int domain = 150 + static_cast<int>(getpid() % 80);
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  Child stack({ONESTACK_BINARY, "run", (test::source_dir() / "configs/dds_demo.yaml").string(), "--duration", "300"});
+
+  // topics: what the bridge exports, with types, rates and publisher counts.
+  json topics;
+  REQUIRE(eventually(30, [&] {
+    auto r = run_onestack("topics --json --duration 1.5");
+    if (r.exit_code != 0) return false;
+    topics = json::parse(r.out, nullptr, false);
+    if (!topics.is_object()) return false;
+    for (const auto& t : topics["topics"])
+      if (t["topic"] == "localization/pose" && t["rate_hz"].is_number() && t["rate_hz"].get<double>() > 20) return true;
+    return false;
+  }));
+  std::map<std::string, json> by_name;
+  for (const auto& t : topics["topics"]) by_name[t["topic"].get<std::string>()] = t;
+  CHECK(by_name["localization/pose"]["type"] == "geometry_msgs/msg/PoseStamped");
+  CHECK(by_name["localization/pose"]["publishers"] == 1);
+  CHECK(by_name["localization/odometry"]["type"] == "nav_msgs/msg/Odometry");
+  CHECK(by_name["diagnostics/summary"]["type"] == "diagnostic_msgs/msg/DiagnosticArray");
+  CHECK(by_name["vehicle/state"]["rate_hz"].get<double>() > 40);
+  CHECK(by_name.count("mission/request") == 0);  // inbound only: no onestack writer
+
+  // echo: a sample as one JSON line; the vehicle waits for a mission.
+  const json pose = echo_once("localization/pose");
+  REQUIRE(pose.is_object());
+  CHECK(pose["header"]["frame_id"] == "map");
+  CHECK(std::abs(pose["pose"]["position"]["x"].get<double>() - 1.75) < 1.0);
+  CHECK(speed() == Approx(0).margin(0.05));
+
+  // send mission: the stack drives it (mission/status is transient-local: echo gets it late).
+  auto sent = run_onestack("send mission --id two-process --goal 150,118.25");
+  INFO(sent.err);
+  REQUIRE(sent.exit_code == 0);
+  REQUIRE(eventually(15, [] {
+    const json s = echo_once("mission/status");
+    return s.is_object() && s["mission_id"] == "two-process" && s["state"] == 2;
+  }));
+  REQUIRE(eventually(20, [] { return speed() > 2.0; }));
+
+  // A stalled external reader (a frozen `onestack echo`) must not hold anything up.
+  Child stalled({ONESTACK_BINARY, "echo", "localization/pose", "--timeout", "300"});
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  stalled.signal(SIGSTOP);
+  const auto before = written_of(bridge_values()["rt/localization/pose"]);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const auto after = written_of(bridge_values()["rt/localization/pose"]);
+  CHECK(after > before + 100);  // ~50 Hz kept flowing while the reader was frozen
+  CHECK(speed() > 2.0);
+
+  // pause: the guard holds the vehicle; the monitor shows it; resume drives on.
+  REQUIRE(run_onestack("send pause --reason test").exit_code == 0);
+  CHECK(eventually(20, [] {
+    const double v = speed();
+    return v >= 0 && v < 0.05;
+  }));
+  auto mon = run_onestack("monitor --once");
+  REQUIRE(mon.exit_code == 0);
+  CHECK_THAT(mon.out, Catch::Contains("operator pause"));
+  CHECK_THAT(mon.out, Catch::Contains("localization/pose"));
+  REQUIRE(run_onestack("send resume").exit_code == 0);
+  CHECK(eventually(20, [] { return speed() > 1.0; }));
+
+  // Malformed samples from a raw writer: every one refused and counted, the stack runs on.
+  const auto samples = corpus();
+  REQUIRE(samples.size() >= 19);
+  REQUIRE(send_corpus(domain, samples) == samples.size());
+  CHECK(eventually(10, [&] { return bridge_values()["rejected_total"] == std::to_string(samples.size()); }));
+  REQUIRE(run_onestack("send mission --id after-corpus --goal 150,118.25").exit_code == 0);
+  CHECK(eventually(15, [] {
+    const json s = echo_once("mission/status");
+    return s.is_object() && s["mission_id"] == "after-corpus";
+  }));
+  CHECK(stack.alive());
+
+  // The tool refuses bad input itself, naming it.
+  auto bad = run_onestack("send mission --id x --goal 1,nan");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--goal"));
+  CHECK(run_onestack("echo no/such/topic --timeout 1").exit_code == 1);
+
+  CHECK(stack.interrupt_and_wait(15) == 0);
+  unsetenv("ROS_DOMAIN_ID");
+}
