@@ -6,3 +6,8 @@ target_link_libraries(onestack_bench_hop PRIVATE onestack::runtime fastrtps fast
 add_executable(onestack_bench_map map_bench.cpp)
 target_link_libraries(onestack_bench_map PRIVATE onestack::map)
 target_compile_definitions(onestack_bench_map PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(onestack_bench_bridge bridge_bench.cpp)
+target_link_libraries(onestack_bench_bridge PRIVATE onestack::interfaces nlohmann_json::nlohmann_json)
+target_compile_definitions(onestack_bench_bridge PRIVATE ONESTACK_PLUGIN_DIR="${ONESTACK_PLUGIN_OUTPUT_DIR}"
+  ONESTACK_BINARY="$<TARGET_FILE:onestack>")
+add_dependencies(onestack_bench_bridge dds_bridge onestack)

@@ -148,10 +148,9 @@ class OutboundTopic final : public Outbound {
       m = std::move(queue_.front());
       queue_.pop_front();
     }
-    for (auto& [writer, write] : outputs_) {
-      if (write(writer, *m)) counters.written.fetch_add(1, std::memory_order_relaxed);
-      else counters.failed.fetch_add(1, std::memory_order_relaxed);
-    }
+    bool ok = true;
+    for (auto& [writer, write] : outputs_) ok = write(writer, *m) && ok;
+    (ok ? counters.written : counters.failed).fetch_add(1, std::memory_order_relaxed);  // per message
     return true;
   }
   std::size_t matched() const override {
