@@ -43,3 +43,9 @@ target_include_directories(onestack_dds PUBLIC $<BUILD_INTERFACE:${gen_root}>)
 if(ONESTACK_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+# Partner SDK: the conversion headers and the generated type headers.
+install(DIRECTORY include/onestack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY ${gen_root}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+  PATTERN "_work" EXCLUDE)
+install(DIRECTORY idl msg DESTINATION ${CMAKE_INSTALL_DATADIR}/onestack/dds)
