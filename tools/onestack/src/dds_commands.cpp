@@ -303,6 +303,7 @@ int tool_echo(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   const std::string topic = dds_name(o.args[0]);
   Session s(o);
   auto e = s.wait_for_writer(topic, o.timeout_s);
+  if (!e && g_interrupted) return 130;
   if (!e) {
     err << "no writer of " << topic << " on DDS domain " << s.domain() << " within " << o.timeout_s << " s\n";
     return 1;
@@ -429,6 +430,7 @@ int tool_monitor(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   const std::string topic = dds::ros_topic("diagnostics/summary");
   Session s(o);
   auto e = s.wait_for_writer(topic, o.timeout_s);
+  if (!e && g_interrupted) return 130;
   if (!e) {
     err << "no diagnostics (" << topic << ") on DDS domain " << s.domain() << " within " << o.timeout_s
         << " s: is a pipeline with dds_bridge exporting diagnostics/summary running?\n";
