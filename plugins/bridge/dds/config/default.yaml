@@ -2,7 +2,7 @@ dds_bridge:
   domain: -1
   outbound: [localization/pose, vehicle/state, mission/status, mission/route, planning/trajectory, diagnostics/summary]
   inbound: [mission/request, operator/command]
-  queue_depth: 4
+  queue_depth: 3
   inbox_depth: 32
   rate_hz: 100
   shared_memory: true

@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -102,6 +101,7 @@ class Outbound {
   virtual void poll() = 0;        // pipeline strand: reader -> queue (pointer moves only)
   virtual bool flush_one() = 0;   // bridge thread: queue -> convert -> DDS
   virtual std::size_t matched() const = 0;
+  virtual std::uint64_t dropped() const = 0;
   const BridgedTopic& spec() const { return spec_; }
   Counters counters;
 
@@ -109,14 +109,45 @@ class Outbound {
   BridgedTopic spec_;
 };
 
+// A fixed ring of messages the bridge thread has not written yet; full: the oldest goes.
+// No allocation after construction (the step runs on the pipeline's strand).
+template <class T>
+class DropOldestQueue {
+ public:
+  explicit DropOldestQueue(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
+  bool push(std::shared_ptr<const T> m) {  // false: the oldest was dropped
+    std::lock_guard l(m_);
+    const bool full = count_ == ring_.size();
+    if (full) head_ = (head_ + 1) % ring_.size(), --count_;
+    ring_[(head_ + count_) % ring_.size()] = std::move(m);
+    ++count_;
+    return !full;
+  }
+  std::shared_ptr<const T> pop() {
+    std::lock_guard l(m_);
+    if (count_ == 0) return nullptr;
+    auto m = std::move(ring_[head_]);
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+    return m;
+  }
+
+ private:
+  std::mutex m_;
+  std::vector<std::shared_ptr<const T>> ring_;
+  std::size_t head_ = 0, count_ = 0;
+};
+
 template <rt::Message T>
 class OutboundTopic final : public Outbound {
  public:
   using Write = std::function<bool(fdds::DataWriter*, const T&)>;
-  OutboundTopic(rt::Context& ctx, const BridgedTopic& spec, std::size_t queue_depth)
-      : capacity_(queue_depth) {
+  OutboundTopic(rt::Context& ctx, const BridgedTopic& spec, std::size_t queue_depth) : queue_(queue_depth) {
     spec_ = spec;
-    const std::size_t depth = std::max<std::size_t>(topics::reader_options(spec.topic).depth, queue_depth);
+    // Event topics keep every message (their table depth); streams keep two between steps,
+    // so the bridge holds few of a writer's loan-pool slots.
+    const auto table = topics::reader_options(spec.topic);
+    const std::size_t depth = table.kind == rt::ReaderKind::kQueue ? std::max<std::size_t>(table.depth, 2) : 2;
     reader_ = ctx.reader<T>(spec.topic, rt::ReaderOptions::queue(depth).as_optional());
   }
   template <class PubSub, class Convert>
@@ -129,46 +160,30 @@ class OutboundTopic final : public Outbound {
   }
   void poll() override {
     while (auto m = reader_->take()) {
-      {
-        std::lock_guard l(m_);
-        if (queue_.size() >= capacity_) {
-          queue_.pop_front();
-          counters.dropped.fetch_add(1, std::memory_order_relaxed);
-        }
-        queue_.push_back(std::move(m));
-      }
+      if (!queue_.push(std::move(m))) counters.dropped.fetch_add(1, std::memory_order_relaxed);
       counters.queued.fetch_add(1, std::memory_order_relaxed);
     }
   }
   bool flush_one() override {
-    std::shared_ptr<const T> m;
-    {
-      std::lock_guard l(m_);
-      if (queue_.empty()) return false;
-      m = std::move(queue_.front());
-      queue_.pop_front();
-    }
+    const auto m = queue_.pop();
+    if (!m) return false;
     bool ok = true;
     for (auto& [writer, write] : outputs_) ok = write(writer, *m) && ok;
     (ok ? counters.written : counters.failed).fetch_add(1, std::memory_order_relaxed);  // per message
     return true;
   }
-  std::size_t matched() const override {
-    std::size_t n = 0;
-    for (const auto& o : outputs_) {
-      fdds::PublicationMatchedStatus s;
-      o.first->get_publication_matched_status(s);
-      n += static_cast<std::size_t>(s.current_count);
-    }
-    return n;
+  // Drops in the bridge's queue plus those of its in-process reader between two steps.
+  std::uint64_t dropped() const override { return counters.dropped.load() + reader_->dropped(); }
+  std::size_t matched() const override {  // readers of the first (main) DDS topic
+    fdds::PublicationMatchedStatus s;
+    outputs_.front().first->get_publication_matched_status(s);
+    return static_cast<std::size_t>(s.current_count);
   }
 
  private:
   rt::Reader<T>* reader_ = nullptr;
   std::vector<std::pair<fdds::DataWriter*, Write>> outputs_;
-  std::mutex m_;
-  std::deque<std::shared_ptr<const T>> queue_;
-  std::size_t capacity_;
+  DropOldestQueue<T> queue_;
 };
 
 class Inbound {
@@ -218,7 +233,7 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
       }
       std::lock_guard l(m_);
       if (inbox_.size() >= capacity_) {
-        inbox_.pop_front();
+        inbox_.erase(inbox_.begin());
         overflow.fetch_add(1, std::memory_order_relaxed);
       }
       inbox_.push_back(std::move(msg));
@@ -230,12 +245,12 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
                       decode_failures.last());
       logged_failures_ = n;
     }
-    std::deque<Msg> ready;
+    ready_.clear();  // both vectors keep their capacity: no allocation once warm
     {
       std::lock_guard l(m_);
-      ready.swap(inbox_);
+      ready_.swap(inbox_);
     }
-    for (auto& m : ready) {
+    for (auto& m : ready_) {
       m.stamp = now;  // the pipeline's clock, not the sender's
       writer_.publish(std::move(m));
       accepted.fetch_add(1, std::memory_order_relaxed);
@@ -250,7 +265,7 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
   rt::Writer<Msg> writer_;
   fdds::DataReader* reader_ = nullptr;
   std::mutex m_;
-  std::deque<Msg> inbox_;
+  std::vector<Msg> inbox_, ready_;
   std::uint64_t logged_failures_ = 0;
 };
 
@@ -265,7 +280,7 @@ class DdsBridge final : public rt::Component {
                          "topics exported, each '<topic> [reliable|best_effort] [transient_local|volatile] "
                          "[depth=N] [as=<dds name>]'")
         .add_string_list("inbound", {}, "topics taken in (mission/request, operator/command), same options")
-        .add_int("queue_depth", 4, "", "per exported topic: messages held for the bridge thread (oldest dropped)",
+        .add_int("queue_depth", 3, "", "per exported topic: messages held for the bridge thread (oldest dropped)",
                  1, 1024)
         .add_int("inbox_depth", 32, "", "per inbound topic: samples held until the next step", 1, 1024)
         .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000)
@@ -433,10 +448,10 @@ class DdsBridge final : public rt::Component {
     for (const auto& o : outbound_) {
       const auto& c = o->counters;
       values.push_back({o->spec().dds_name, "written " + std::to_string(c.written.load()) + ", dropped " +
-                                               std::to_string(c.dropped.load()) + ", failed " +
+                                               std::to_string(o->dropped()) + ", failed " +
                                                std::to_string(c.failed.load()) + ", readers " +
                                                std::to_string(o->matched())});
-      dropped += c.dropped.load(), failed += c.failed.load();
+      dropped += o->dropped(), failed += c.failed.load();
     }
     std::string last;
     for (const auto& i : inbound_) {
