@@ -184,9 +184,9 @@ Run run(const std::string& mode, int domain, int seconds) {
     }
   p.request_stop();
   runner.join();
-  for (pid_t pid : readers) {
+  for (pid_t pid : readers) {  // a clean exit frees their shared-memory segments
     kill(pid, SIGCONT);
-    kill(pid, SIGKILL);
+    kill(pid, SIGTERM);
     waitpid(pid, nullptr, 0);
   }
   return r;

@@ -32,7 +32,7 @@ add_executable(onestack_dds_edge_tests support/catch_main.cpp test_dds_edge.cpp)
 target_link_libraries(onestack_dds_edge_tests PRIVATE onestack_test_support onestack::dds)
 add_dependencies(onestack_dds_edge_tests onestack dds_bridge sim_embedded lanelet2_loader ekf_gnss_odom
   constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit)
-catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 240)
+catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 900)
 
 # The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.
 add_test(NAME sdk_template_builds_out_of_tree

@@ -45,9 +45,12 @@ class Child {
       _exit(127);
     }
   }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGCONT);
+  ~Child() {  // SIGTERM first: a clean exit frees the process's shared-memory segments
+    if (pid_ <= 0 || reaped_) return;
+    kill(pid_, SIGCONT);
+    kill(pid_, SIGTERM);
+    for (int i = 0; i < 150 && alive(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (alive()) {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
     }
@@ -81,8 +84,16 @@ class Child {
   int status_ = 0;
 };
 
+// Sanitizer builds run everything several times slower: $ONESTACK_TEST_SLOWDOWN stretches
+// every wait (the tsan preset sets it).
+double slowdown() {
+  const char* s = std::getenv("ONESTACK_TEST_SLOWDOWN");
+  const double f = s ? std::atof(s) : 1.0;
+  return f >= 1.0 ? f : 1.0;
+}
+
 bool eventually(double timeout_s, const std::function<bool()>& f) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s * slowdown());
   while (std::chrono::steady_clock::now() < until) {
     if (f()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -91,7 +102,7 @@ bool eventually(double timeout_s, const std::function<bool()>& f) {
 }
 
 json echo_once(const std::string& topic) {
-  auto r = run_onestack("echo " + topic + " --once --timeout 10");
+  auto r = run_onestack("echo " + topic + " --once --timeout " + std::to_string(10 * slowdown()));
   if (r.exit_code != 0) return nullptr;
   return json::parse(r.out, nullptr, false);
 }
@@ -210,7 +221,8 @@ std::size_t send_corpus(int domain, const std::vector<CorpusSample>& samples) {
 TEST_CASE("two processes on loopback: the tools read and command the running stack over DDS") {
   const int domain = 150 + static_cast<int>(getpid() % 80);
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-  Child stack({ONESTACK_BINARY, "run", (test::source_dir() / "configs/dds_demo.yaml").string(), "--duration", "300"});
+  Child stack({ONESTACK_BINARY, "run", (test::source_dir() / "configs/dds_demo.yaml").string(), "--duration",
+               std::to_string(static_cast<int>(300 * slowdown()))});
 
   // topics: what the bridge exports, with types, rates and publisher counts.
   json topics;
@@ -251,12 +263,12 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
 
   // A stalled external reader (a frozen `onestack echo`) must not hold anything up.
   Child stalled({ONESTACK_BINARY, "echo", "localization/pose", "--timeout", "300"});
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  std::this_thread::sleep_for(std::chrono::duration<double>(2 * slowdown()));  // started and matched
   stalled.signal(SIGSTOP);
   const auto before = written_of(bridge_values()["rt/localization/pose"]);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const auto after = written_of(bridge_values()["rt/localization/pose"]);
-  CHECK(after > before + 100);  // ~50 Hz kept flowing while the reader was frozen
+  CHECK(after > before + 100 / slowdown());  // ~50 Hz kept flowing while the reader was frozen
   CHECK(speed() > 2.0);
 
   // pause: the guard holds the vehicle; the monitor shows it; resume drives on.
@@ -290,6 +302,6 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK_THAT(bad.err, Catch::Contains("--goal"));
   CHECK(run_onestack("echo no/such/topic --timeout 1").exit_code == 1);
 
-  CHECK(stack.interrupt_and_wait(15) == 0);
+  CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
   unsetenv("ROS_DOMAIN_ID");
 }

@@ -245,26 +245,45 @@ std::string dds_name(const std::string& topic) {
 
 int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   Session s(o);
-  // Discovery first, then count samples of every onestack topic for the window.
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::min<long>(1500, static_cast<long>(o.timeout_s * 1000))));
+  // Discovery first (until the set of writers has been quiet for 0.7 s, at least 1 s, at
+  // most --timeout), then count samples of every onestack topic for the window.
+  {
+    const auto start = Clock::now();
+    auto changed = start;
+    std::size_t seen = 0;
+    while (!g_interrupted) {
+      const auto now = Clock::now();
+      const std::size_t n = s.discovery().writers().size();
+      if (n != seen) seen = n, changed = now;
+      if (now - start > std::chrono::duration<double>(o.timeout_s)) break;
+      if (seen > 0 && now - start > std::chrono::seconds(1) && now - changed > std::chrono::milliseconds(700)) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   struct Row {
     std::string type;
     int publishers = 0;
     std::unique_ptr<JsonReader> reader;
   };
   std::map<std::string, Row> rows;
+  std::map<std::string, bool> reliable;
   for (const auto& e : s.discovery().writers()) {
     if (e.topic.rfind("rt/", 0) != 0) continue;
     auto& r = rows[e.topic];
     r.type = e.type;
     ++r.publishers;
+    reliable[e.topic] = e.reliable;
   }
   for (auto& [topic, r] : rows) {
     const auto* info = dds::find_type(r.type);
     if (!info) continue;
-    Endpoint e{topic, r.type, false, false};
+    // The writer's reliability; volatile, so a latched sample does not count as traffic.
+    Endpoint e{topic, r.type, reliable[topic], false};
     r.reader = std::make_unique<JsonReader>(s, e, *info, false);
   }
+  std::map<std::string, std::uint64_t> at_start;  // samples that arrived while readers were made
+  for (auto& [topic, r] : rows)
+    if (r.reader) at_start[topic] = r.reader->count();
   const auto t0 = Clock::now();
   while (!g_interrupted && Clock::now() - t0 < std::chrono::duration<double>(o.duration_s))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -274,7 +293,7 @@ int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
     const auto* info = dds::find_type(r.type);
     json row{{"topic", dds::onestack_topic(topic)}, {"dds_topic", topic},
              {"type", info ? std::string(info->ros_name) : r.type}, {"publishers", r.publishers}};
-    if (r.reader) row["rate_hz"] = std::round(r.reader->count() / window * 10) / 10;
+    if (r.reader) row["rate_hz"] = std::round(static_cast<double>(r.reader->count() - at_start[topic]) / window * 10) / 10;
     else row["rate_hz"] = nullptr;
     list.push_back(row);
   }
