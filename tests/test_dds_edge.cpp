@@ -261,16 +261,6 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   }));
   REQUIRE(eventually(20, [] { return speed() > 2.0; }));
 
-  // A stalled external reader (a frozen `onestack echo`) must not hold anything up.
-  Child stalled({ONESTACK_BINARY, "echo", "localization/pose", "--timeout", "300"});
-  std::this_thread::sleep_for(std::chrono::duration<double>(2 * slowdown()));  // started and matched
-  stalled.signal(SIGSTOP);
-  const auto before = written_of(bridge_values()["rt/localization/pose"]);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  const auto after = written_of(bridge_values()["rt/localization/pose"]);
-  CHECK(after > before + 100 / slowdown());  // ~50 Hz kept flowing while the reader was frozen
-  CHECK(speed() > 2.0);
-
   // pause: the guard holds the vehicle; the monitor shows it; resume drives on.
   REQUIRE(run_onestack("send pause --reason test").exit_code == 0);
   CHECK(eventually(20, [] {
@@ -283,6 +273,24 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK_THAT(mon.out, Catch::Contains("localization/pose"));
   REQUIRE(run_onestack("send resume").exit_code == 0);
   CHECK(eventually(20, [] { return speed() > 1.0; }));
+
+  // A stalled external reader (a frozen `onestack echo`) must not hold anything up.
+  Child stalled({ONESTACK_BINARY, "echo", "localization/pose", "--timeout", "300"});
+  std::this_thread::sleep_for(std::chrono::duration<double>(2 * slowdown()));  // started and matched
+  stalled.signal(SIGSTOP);
+  const auto before = written_of(bridge_values()["rt/localization/pose"]);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const auto after = written_of(bridge_values()["rt/localization/pose"]);
+  CHECK(after > before + 100 / slowdown());  // ~50 Hz kept flowing while the reader was frozen
+  // ... and the pipeline kept its own rate (the runtime's topic watch, seen over DDS).
+  const json diag = echo_once("diagnostics/summary");
+  double pose_rate = 0;
+  REQUIRE(diag.is_object());
+  for (const auto& st : diag["status"])
+    if (st["name"] == "topic localization/pose")
+      for (const auto& kv : st["values"])
+        if (kv["key"] == "rate_hz") pose_rate = std::stod(kv["value"].get<std::string>());
+  CHECK(pose_rate > 40 / slowdown());
 
   // Malformed samples from a raw writer: every one refused and counted, the stack runs on.
   const auto samples = corpus();
