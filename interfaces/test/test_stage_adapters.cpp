@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "onestack/msgs/curvepoints.hpp"
+#include "onestack/msgs/operator.hpp"
 #include "onestack/msgs/planning.hpp"
+#include "onestack/runtime/plugin.hpp"
 #include "onestack/runtime/scheduler.hpp"
 #include "onestack/topics.hpp"
 
@@ -114,4 +116,73 @@ components:
     CHECK(c->acceleration < 0);
   }
   CHECK(r->p->slot("ctrl")->status().snapshot().message == "waiting for guards/trajectory");
+}
+
+namespace {
+// Sends pause at 1.0 s, resume at 2.0 s (deterministic scheduler, simulated clock).
+class OperatorScript final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    out_ = ctx.writer<msgs::OperatorCommand>(topics::kOperatorCommand);
+    ctx.set_default_trigger(Trigger::periodic(10));
+  }
+  void step() override {
+    if (t0_ < 0) t0_ = to_seconds(ctx_->now());
+    const double t = to_seconds(ctx_->now()) - t0_;
+    auto send = [&](msgs::OperatorCommand::Kind k) {
+      msgs::OperatorCommand c;
+      c.stamp = ctx_->now();
+      c.command = k;
+      c.source = "test";
+      out_.publish(c);
+    };
+    if (!paused_ && t >= 0.95) send(msgs::OperatorCommand::Kind::kPause), paused_ = true;
+    if (!resumed_ && t >= 1.95) send(msgs::OperatorCommand::Kind::kResume), resumed_ = true;
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  Writer<msgs::OperatorCommand> out_;
+  double t0_ = -1;
+  bool paused_ = false, resumed_ = false;
+};
+const ComponentFactory kOperatorScript{"test_operator_script", "generic", "", [] { return ParamSchema{}; },
+                                       []() -> Component* { return new OperatorScript(); }};
+}  // namespace
+
+TEST_CASE("an operator's pause holds every guard's output at a standstill until resume") {
+  auto r = std::make_unique<Run>();
+  r->reg.scan({ONESTACK_PLUGIN_DIR});
+  r->reg.add_builtin(&kOperatorScript, "test");
+  r->p = std::make_unique<Pipeline>(PipelineConfig::parse(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: planner, component: example_line_planner, params: {points: 20, spacing: 1.0}}
+  - {name: guard, component: example_speed_cap_guard, params: {max_speed: 6}}
+  - {name: operator, component: test_operator_script}
+)", "operator.yaml"), r->reg);
+  auto* guarded = static_cast<Topic<msgs::Curvepoints>*>(r->p->topic(topics::kGuardedTrajectory))
+                      ->add_reader("test", ReaderOptions::queue(1000));
+  make_scheduler(r->p->config().scheduler)->run(*r->p, from_seconds(3.0));
+  std::vector<std::shared_ptr<const msgs::Curvepoints>> out;
+  while (auto m = guarded->take()) out.push_back(m);
+  REQUIRE(out.size() >= 25);
+  const double start = to_seconds(out.front()->stamp);
+  int held = 0, free = 0;
+  for (const auto& t : out) {
+    const double at = to_seconds(t->stamp) - start;
+    double vmax = 0;
+    for (std::uint32_t i = t->car_index; i < t->num_valid; ++i) vmax = std::max(vmax, t->points[i].velocity);
+    INFO("at " << at << " s");
+    if (at > 1.05 && at < 1.9) {  // paused: no vehicle state, so the profile starts at 0 m/s
+      CHECK(vmax == 0.0);
+      ++held;
+    } else if (at < 0.9 || at > 2.05) {
+      CHECK(vmax == Approx(6.0));
+      ++free;
+    }
+  }
+  CHECK(held >= 7);
+  CHECK(free >= 15);
 }
