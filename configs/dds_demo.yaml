@@ -27,6 +27,7 @@ components:
     component: dds_bridge
     params:
       outbound:
+        - map                          # onestack_msgs/MapInfo on rt/map/info (latched)
         - localization/pose            # geometry_msgs/PoseStamped + nav_msgs/Odometry (localization/odometry)
         - vehicle/state
         - perception/objects

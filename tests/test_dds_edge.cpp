@@ -21,6 +21,8 @@
 #include <nlohmann/json.hpp>
 
 #include "onestack/dds/participant.hpp"
+#include "onestack/runtime/pipeline.hpp"
+#include "onestack/topics.hpp"
 #include "test_support.hpp"
 
 using namespace onestack;
@@ -250,6 +252,11 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK(pose["header"]["frame_id"] == "map");
   CHECK(std::abs(pose["pose"]["position"]["x"].get<double>() - 1.75) < 1.0);
   CHECK(speed() == Approx(0).margin(0.05));
+  // The map's metadata is latched (transient-local): a late reader still gets it.
+  const json map = echo_once("map/info");
+  REQUIRE(map.is_object());
+  CHECK(map["source"] == "town_right.osm");
+  CHECK(map["lanelets"].get<int>() > 10);
 
   // send mission: the stack drives it (mission/status is transient-local: echo gets it late).
   auto sent = run_onestack("send mission --id two-process --goal 150,118.25");
@@ -312,4 +319,21 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
 
   CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
   unsetenv("ROS_DOMAIN_ID");
+}
+
+TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridge") {
+  runtime::PluginRegistry reg;
+  test::load_project_plugins(reg);
+  std::string out;
+  for (const auto& t : topics::kTopicTable) {
+    if (!t.bridged) continue;
+    std::string name(t.name);
+    if (name.back() == '*') name = name.substr(0, name.size() - 1) + "0";
+    out += (out.empty() ? "" : ", ") + name;
+  }
+  const std::string yaml = "components:\n  - {name: dds, component: dds_bridge, params: {domain: " +
+                           std::to_string(150 + getpid() % 80) + ", outbound: [" + out +
+                           "], inbound: [mission/request, operator/command]}}\n";
+  INFO(yaml);
+  CHECK_NOTHROW(runtime::Pipeline(runtime::PipelineConfig::parse(yaml, "all_bridged.yaml"), reg));
 }

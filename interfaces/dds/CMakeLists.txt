@@ -37,7 +37,7 @@ set_source_files_properties(${generated_sources} PROPERTIES COMPILE_OPTIONS "-w"
 
 onestack_add_library(dds
   SOURCES ${generated_sources} src/participant.cpp src/convert.cpp src/json.cpp src/types.cpp src/validate.cpp
-  PUBLIC onestack::interfaces fastrtps fastcdr nlohmann_json::nlohmann_json)
+  PUBLIC onestack::interfaces onestack::map fastrtps fastcdr nlohmann_json::nlohmann_json)
 target_include_directories(onestack_dds PUBLIC $<BUILD_INTERFACE:${gen_root}>)
 
 if(ONESTACK_BUILD_TESTS)

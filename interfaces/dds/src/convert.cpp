@@ -275,6 +275,32 @@ ros::ControlCommand to_dds(const msgs::ControlCommand& in) {
   return out;
 }
 
+ros::MapInfo to_dds(const map::LaneletMap& in) {
+  ros::MapInfo out;
+  out.header(header(in.stamp, kWorldFrame));
+  const auto slash = in.source.find_last_of('/');
+  out.source(slash == std::string::npos ? in.source : in.source.substr(slash + 1));
+  out.projection(in.projection);
+  out.origin().latitude(in.origin.latitude);
+  out.origin().longitude(in.origin.longitude);
+  out.origin().altitude(in.origin.altitude);
+  out.lanelets(static_cast<std::uint32_t>(in.lanelets.size()));
+  out.areas(static_cast<std::uint32_t>(in.areas.size()));
+  out.regulatory_elements(static_cast<std::uint32_t>(in.regulatory.size()));
+  out.warnings(static_cast<std::uint32_t>(in.warnings()));
+  out.errors(static_cast<std::uint32_t>(in.errors()));
+  if (!in.points.empty()) {
+    double x0 = in.points[0].x, y0 = in.points[0].y, z0 = in.points[0].z, x1 = x0, y1 = y0, z1 = z0;
+    for (const auto& p : in.points) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), z0 = std::min(z0, p.z);
+      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y), z1 = std::max(z1, p.z);
+    }
+    out.min(point(x0, y0, z0));
+    out.max(point(x1, y1, z1));
+  }
+  return out;
+}
+
 ros::MissionRequest to_dds(const msgs::MissionRequest& in) {
   ros::MissionRequest out;
   out.header(header(in.stamp, kWorldFrame));

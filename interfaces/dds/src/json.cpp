@@ -115,6 +115,11 @@ void to_json(json& j, const VehicleState_& v) {
        {"front_steering", v.front_steering()}, {"rear_steering", v.rear_steering()}, {"odometer", v.odometer()},
        {"autonomous", v.autonomous()}};
 }
+void to_json(json& j, const MapInfo_& v) {
+  j = {{"header", v.header()}, {"source", v.source()}, {"projection", v.projection()}, {"origin", v.origin()},
+       {"lanelets", v.lanelets()}, {"areas", v.areas()}, {"regulatory_elements", v.regulatory_elements()},
+       {"warnings", v.warnings()}, {"errors", v.errors()}, {"min", v.min()}, {"max", v.max()}};
+}
 void to_json(json& j, const ControlCommand_& v) {
   j = {{"header", v.header()}, {"mode", v.mode()}, {"curvature", v.curvature()},
        {"front_steering", v.front_steering()}, {"rear_steering", v.rear_steering()},
@@ -139,5 +144,6 @@ ONESTACK_DDS_JSON(ros::Route)
 ONESTACK_DDS_JSON(ros::OperatorCommand)
 ONESTACK_DDS_JSON(ros::VehicleState)
 ONESTACK_DDS_JSON(ros::ControlCommand)
+ONESTACK_DDS_JSON(ros::MapInfo)
 #undef ONESTACK_DDS_JSON
 }  // namespace onestack::dds::detail

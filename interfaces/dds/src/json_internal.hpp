@@ -18,4 +18,5 @@ nlohmann::json to_json_of(const ros::Route& v);
 nlohmann::json to_json_of(const ros::OperatorCommand& v);
 nlohmann::json to_json_of(const ros::VehicleState& v);
 nlohmann::json to_json_of(const ros::ControlCommand& v);
+nlohmann::json to_json_of(const ros::MapInfo& v);
 }  // namespace onestack::dds::detail

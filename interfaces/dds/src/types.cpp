@@ -46,6 +46,8 @@ const std::vector<TypeInfo>& type_registry() {
           "onestack_msgs::msg::dds_::VehicleState_", "onestack_msgs/msg/VehicleState"),
       info<ros::ControlCommand, onestack_msgs::msg::dds_::ControlCommand_PubSubType>(
           "onestack_msgs::msg::dds_::ControlCommand_", "onestack_msgs/msg/ControlCommand"),
+      info<ros::MapInfo, onestack_msgs::msg::dds_::MapInfo_PubSubType>("onestack_msgs::msg::dds_::MapInfo_",
+                                                                       "onestack_msgs/msg/MapInfo"),
   };
   return registry;
 }

@@ -158,6 +158,14 @@ int main(int argc, char** argv) {
     cc.curvature = 0.02, cc.front_steering = 0.1, cc.rear_steering = -0.05, cc.acceleration = 1.5, cc.velocity = 10;
     cc.emergency_stop = true;
     emit<onestack_msgs::msg::dds_::ControlCommand_PubSubType>(dir, dds::to_dds(cc));
+
+    map::LaneletMap m;
+    m.stamp = runtime::Time(14'000'000'000);
+    m.source = "maps/town_right.osm";
+    m.projection = "local_xy";
+    m.origin = {49.0, 8.4, 115};
+    m.points = {{1, -5.5, 2.5, 0.25, 0, 0}, {2, 120.0, 80.5, -1.0, 0, 0}};
+    emit<onestack_msgs::msg::dds_::MapInfo_PubSubType>(dir, dds::to_dds(m));
   } catch (const std::exception& e) {
     std::cerr << "dds_wire_samples: " << e.what() << "\n";
     return 1;

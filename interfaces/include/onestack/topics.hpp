@@ -45,9 +45,9 @@ struct TopicSpec {
 
 using RK = runtime::ReaderKind;
 inline constexpr std::array<TopicSpec, 22> kTopicTable{{
-    {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, false, true},
+    {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, true, true},
     {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
-    {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, true, false},
+    {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, false, false},
     {kImu, "onestack.msgs.Imu", 100, RK::kQueue, 32, false, false},
     {kVehicleState, "onestack.msgs.VehicleState", 50, RK::kLatest, 1, true, false},
     {"sensors/lidar/*", "onestack.msgs.PointCloud", 10, RK::kLatest, 1, true, false},
@@ -62,9 +62,9 @@ inline constexpr std::array<TopicSpec, 22> kTopicTable{{
     {kPlannedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
     {kGuardedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
     {kControlCommand, "onestack.msgs.ControlCommand", 50, RK::kLatest, 1, true, false},
-    {kV2xMap, "onestack.msgs.V2xMap", 0, RK::kLatest, 1, true, true},
-    {kV2xSpat, "onestack.msgs.V2xSpat", 0, RK::kLatest, 1, true, false},
-    {kV2xCpm, "onestack.msgs.V2xCpm", 0, RK::kQueue, 16, true, false},
+    {kV2xMap, "onestack.msgs.V2xMap", 0, RK::kLatest, 1, false, true},
+    {kV2xSpat, "onestack.msgs.V2xSpat", 0, RK::kLatest, 1, false, false},
+    {kV2xCpm, "onestack.msgs.V2xCpm", 0, RK::kQueue, 16, false, false},
     {kDiagnostics, "onestack.runtime.DiagnosticSummary", 1, RK::kLatest, 1, true, true},
     {kOperatorCommand, "onestack.msgs.OperatorCommand", 0, RK::kQueue, 8, true, false},
 }};

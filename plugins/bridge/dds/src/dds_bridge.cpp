@@ -355,6 +355,9 @@ class DdsBridge final : public rt::Component {
     const auto* table = topics::find_topic(spec.topic);
     if (!table)
       throw std::invalid_argument("outbound '" + spec.topic + "': not a topic of the topic table (interfaces/topics.hpp)");
+    if (!table->bridged)
+      throw std::invalid_argument("outbound '" + spec.topic + "': the topic table does not export " +
+                                  std::string(table->type) + " over DDS (no DDS type for it)");
     const std::string_view type = table->type;
     auto& d = *dds_;
     const std::string& name = spec.dds_name;
@@ -373,6 +376,12 @@ class DdsBridge final : public rt::Component {
       o->template add_output<PubSub>(d, name, [](const T& m) { return dds::to_dds(m); });
       return o;
     };
+    if (type == map::LaneletMap::kTypeName) {  // metadata only; ROS's /map is an OccupancyGrid
+      auto o = std::make_unique<OutboundTopic<map::LaneletMap>>(ctx, spec, depth);
+      const std::string info = name == dds::ros_topic(spec.topic) ? name + "/info" : name;
+      o->add_output<onestack_msgs::msg::dds_::MapInfo_PubSubType>(d, info, [](const map::LaneletMap& m) { return dds::to_dds(m); });
+      return o;
+    }
     if (type == rt::DiagnosticSummary::kTypeName)
       return simple.template operator()<rt::DiagnosticSummary, diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>();
     if (type == msgs::PointCloud::kTypeName)

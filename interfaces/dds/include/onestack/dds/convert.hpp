@@ -5,6 +5,7 @@
 #include <string>
 
 #include "onestack/dds/types.hpp"
+#include "onestack/map/lanelet_map.hpp"
 #include "onestack/msgs/curvepoints.hpp"
 #include "onestack/msgs/environment.hpp"
 #include "onestack/msgs/operator.hpp"
@@ -38,6 +39,8 @@ ros::MissionStatus to_dds(const msgs::MissionStatus& status);
 ros::Route to_dds(const msgs::Route& route);
 ros::VehicleState to_dds(const msgs::VehicleState& state);
 ros::ControlCommand to_dds(const msgs::ControlCommand& command);
+// The map's metadata (file name, projection, origin, counts, bounding box), not its geometry.
+ros::MapInfo to_dds(const map::LaneletMap& map);
 ros::MissionRequest to_dds(const msgs::MissionRequest& request);
 ros::OperatorCommand to_dds(const msgs::OperatorCommand& command);
 

@@ -17,6 +17,7 @@
 #include "onestack_msgs/msg/ControlCommandPubSubTypes.h"
 #include "onestack_msgs/msg/CurvepointsPubSubTypes.h"
 #include "onestack_msgs/msg/DrivingAreaPubSubTypes.h"
+#include "onestack_msgs/msg/MapInfoPubSubTypes.h"
 #include "onestack_msgs/msg/MissionRequestPubSubTypes.h"
 #include "onestack_msgs/msg/MissionStatusPubSubTypes.h"
 #include "onestack_msgs/msg/ObjectListPubSubTypes.h"
@@ -47,6 +48,7 @@ using Route = onestack_msgs::msg::dds_::Route_;
 using OperatorCommand = onestack_msgs::msg::dds_::OperatorCommand_;
 using VehicleState = onestack_msgs::msg::dds_::VehicleState_;
 using ControlCommand = onestack_msgs::msg::dds_::ControlCommand_;
+using MapInfo = onestack_msgs::msg::dds_::MapInfo_;
 }  // namespace ros
 
 // One DDS type: its registered name, its ROS 2 name, a factory for its TopicDataType and
