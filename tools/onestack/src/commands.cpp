@@ -23,10 +23,29 @@ namespace rt = onestack::runtime;
 namespace {
 
 std::atomic<rt::Pipeline*> g_running{nullptr};
+std::atomic<bool> g_interrupted{false};  // a Ctrl-C that came while the pipeline was being built
 
 extern "C" void on_signal(int) {
+  g_interrupted.store(true);
   if (rt::Pipeline* p = g_running.load()) p->request_stop(0);
 }
+
+// SIGINT / SIGTERM stop the run from the moment `onestack run` starts: building a large
+// pipeline takes a while, and a signal in that window must not be lost.
+struct StopSignals {
+  StopSignals() {
+    g_interrupted.store(false);
+    old_int = std::signal(SIGINT, on_signal);
+    old_term = std::signal(SIGTERM, on_signal);
+  }
+  ~StopSignals() {
+    g_running.store(nullptr);
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+  void (*old_int)(int);
+  void (*old_term)(int);
+};
 
 const char* kUsage =
     "usage: onestack <command> [options]\n"
@@ -89,6 +108,7 @@ int cmd_check(const Options& o, std::ostream& out, std::ostream& err) {
 }
 
 int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
+  StopSignals signals;
   rt::PluginRegistry reg;
   std::unique_ptr<rt::Pipeline> p;
   try {
@@ -100,8 +120,7 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
   for (const auto& w : p->report().warnings) err << "warning: " << w << "\n";
   auto sched = rt::make_scheduler(p->config().scheduler);
   g_running.store(p.get());
-  auto old_int = std::signal(SIGINT, on_signal);
-  auto old_term = std::signal(SIGTERM, on_signal);
+  if (g_interrupted.load()) p->request_stop(0);
   rt::RunStats stats;
   try {
     stats = sched->run(*p, rt::from_seconds(o.duration_s));
@@ -110,8 +129,6 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
     print_error(o, out, err, e);
     return 2;
   }
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
   g_running.store(nullptr);
   const rt::DiagnosticSummary diag = p->diagnostics(p->clock().now());
   const int code = p->exit_code();
