@@ -332,7 +332,7 @@ TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridg
     out += (out.empty() ? "" : ", ") + name;
   }
   const std::string yaml = "components:\n  - {name: dds, component: dds_bridge, params: {domain: " +
-                           std::to_string(150 + getpid() % 80) + ", outbound: [" + out +
+                           std::to_string(90 + getpid() % 50) + ", outbound: [" + out +  // not the two-process range
                            "], inbound: [mission/request, operator/command]}}\n";
   INFO(yaml);
   CHECK_NOTHROW(runtime::Pipeline(runtime::PipelineConfig::parse(yaml, "all_bridged.yaml"), reg));
