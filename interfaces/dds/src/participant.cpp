@@ -6,6 +6,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -69,6 +71,25 @@ void delete_participant(fdds::DomainParticipant* participant) {
   if (!participant) return;
   participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+fdds::Topic* find_or_create_topic(fdds::DomainParticipant* participant, const std::string& name,
+                                  std::unique_ptr<fdds::TopicDataType> type) {
+  const std::string type_name = type->getName();
+  if (!participant->find_type(type_name)) fdds::TypeSupport(type.release()).register_type(participant);
+  if (auto* existing = participant->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) return existing;
+  auto* t = participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("cannot create DDS topic '" + name + "' of type " + type_name);
+  return t;
+}
+
+fdds::DataReaderQos reader_qos(bool reliable, bool transient_local, int depth) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  return q;
 }
 
 int domain_from_environment() {

@@ -142,14 +142,7 @@ class Session {
   int domain() const { return domain_; }
 
   fdds::Topic* topic(const std::string& name, const dds::TypeInfo& info) {
-    if (!participant_->find_type(std::string(info.dds_name))) {
-      fdds::TypeSupport support(info.make_type());
-      support.register_type(participant_);
-    }
-    if (auto* t = participant_->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) return t;
-    auto* t = participant_->create_topic(name, std::string(info.dds_name), fdds::TOPIC_QOS_DEFAULT);
-    if (!t) throw std::runtime_error("cannot create DDS topic " + name);
-    return t;
+    return dds::find_or_create_topic(participant_, name, std::unique_ptr<fdds::TopicDataType>(info.make_type()));
   }
   fdds::Subscriber* subscriber() {
     if (!subscriber_) subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -177,15 +170,6 @@ class Session {
   int domain_ = 0;
 };
 
-fdds::DataReaderQos reader_qos_for(const Endpoint& e, int depth) {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = e.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = e.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = depth;
-  return q;
-}
-
 // Takes samples of one registered type on a listener thread and hands them out as JSON.
 class JsonReader : public fdds::DataReaderListener {
  public:
@@ -193,7 +177,7 @@ class JsonReader : public fdds::DataReaderListener {
       : info_(info), keep_(keep), subscriber_(s.subscriber()) {
     type_ = info.make_type();
     sample_ = type_->createData();
-    reader_ = subscriber_->create_datareader(s.topic(e.topic, info), reader_qos_for(e, 8), this,
+    reader_ = subscriber_->create_datareader(s.topic(e.topic, info), dds::reader_qos(e.reliable, e.transient_local, 8), this,
                                                 fdds::StatusMask::data_available());
     if (!reader_) throw std::runtime_error("cannot create a DDS reader on " + e.topic);
   }

@@ -46,16 +46,7 @@ fdds::DataWriterQos writer_qos(const BridgedTopic& t) {
   return q;
 }
 
-fdds::DataReaderQos reader_qos(const BridgedTopic& t) {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = t.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = t.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = t.depth;
-  return q;
-}
-
-// A DDS topic of the bridge's participant (types are registered once per name).
+// The bridge's publisher and subscriber on its participant.
 class DdsSide {
  public:
   DdsSide(fdds::DomainParticipant* p) : participant_(p) {
@@ -64,13 +55,7 @@ class DdsSide {
     if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create the DDS publisher/subscriber");
   }
   fdds::Topic* topic(const std::string& name, fdds::TopicDataType* type) {
-    fdds::TypeSupport support(type);
-    const std::string type_name = support.get_type_name();
-    if (!participant_->find_type(type_name)) support.register_type(participant_);
-    if (auto* existing = participant_->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) return existing;
-    auto* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (!t) throw std::runtime_error("cannot create DDS topic '" + name + "' of type " + type_name);
-    return t;
+    return dds::find_or_create_topic(participant_, name, std::unique_ptr<fdds::TopicDataType>(type));
   }
   fdds::DataWriter* writer(const std::string& name, fdds::TopicDataType* type, const BridgedTopic& spec) {
     auto* w = publisher_->create_datawriter(topic(name, type), writer_qos(spec));
@@ -79,7 +64,7 @@ class DdsSide {
   }
   fdds::DataReader* reader(const std::string& name, fdds::TopicDataType* type, const BridgedTopic& spec,
                            fdds::DataReaderListener* listener) {
-    auto* r = subscriber_->create_datareader(topic(name, type), reader_qos(spec), listener,
+    auto* r = subscriber_->create_datareader(topic(name, type), dds::reader_qos(spec.reliable, spec.transient_local, spec.depth), listener,
                                              fdds::StatusMask::data_available());
     if (!r) throw std::runtime_error("cannot create a DDS reader on '" + name + "'");
     return r;

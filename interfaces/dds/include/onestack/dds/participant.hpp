@@ -8,9 +8,13 @@
 #include <string_view>
 #include <vector>
 
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class DomainParticipantListener;
+class Topic;
+class TopicDataType;
 }
 
 namespace onestack::dds {
@@ -32,6 +36,15 @@ struct ParticipantOptions {
 eprosima::fastdds::dds::DomainParticipant* create_participant(const ParticipantOptions& options);
 // Deletes every entity of the participant, then the participant (null is fine).
 void delete_participant(eprosima::fastdds::dds::DomainParticipant* participant);
+
+// The topic `name` of `type`'s registered name: registers the type on first use (else
+// drops `type`), reuses the topic when the participant already has it. Throws on failure.
+eprosima::fastdds::dds::Topic* find_or_create_topic(eprosima::fastdds::dds::DomainParticipant* participant,
+                                                    const std::string& name,
+                                                    std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+
+// Keep-last reader QoS with the given reliability, durability and depth.
+eprosima::fastdds::dds::DataReaderQos reader_qos(bool reliable, bool transient_local, int depth);
 
 // "rt/<name>": the DDS topic name ROS 2 gives the ROS topic /<name>.
 std::string ros_topic(std::string_view onestack_topic);
