@@ -177,13 +177,13 @@ Run run(const std::string& mode, int domain, int seconds) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   Run r{mode, stats(lat.pose_us), stats(lat.cloud_us), "", ""};
-  if (bridge)
+  p.request_stop();
+  runner.join();
+  if (bridge)  // the bridge reports its final counts when it stops
     for (const auto& kv : p.slot("dds")->status().snapshot().values) {
       if (kv.key == "rt/localization/pose") r.bridge_pose = kv.value;
       if (kv.key == "rt/sensors/lidar/0") r.bridge_cloud = kv.value;
     }
-  p.request_stop();
-  runner.join();
   for (pid_t pid : readers) {  // a clean exit frees their shared-memory segments
     kill(pid, SIGCONT);
     kill(pid, SIGTERM);

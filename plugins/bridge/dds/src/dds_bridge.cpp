@@ -77,7 +77,7 @@ class DdsSide {
 };
 
 struct Counters {
-  std::atomic<std::uint64_t> queued{0}, dropped{0}, written{0}, failed{0};
+  std::atomic<std::uint64_t> dropped{0}, written{0}, failed{0};
 };
 
 class Outbound {
@@ -146,7 +146,6 @@ class OutboundTopic final : public Outbound {
   void poll() override {
     while (auto m = reader_->take()) {
       if (!queue_.push(std::move(m))) counters.dropped.fetch_add(1, std::memory_order_relaxed);
-      counters.queued.fetch_add(1, std::memory_order_relaxed);
     }
   }
   bool flush_one() override {
@@ -330,10 +329,14 @@ class DdsBridge final : public rt::Component {
     wake_.notify_one();
     const rt::Time now = ctx_->now();
     for (auto& i : inbound_) i->publish_pending(now);
-    report(now);
+    // The status (strings, DDS match queries) at 10 Hz, not on every step.
+    if (now - last_report_ >= kReportPeriod) report(now);
   }
 
-  void stop() override { stop_thread(); }
+  void stop() override {
+    stop_thread();
+    report(ctx_->now());  // final counts
+  }
 
  private:
   std::unique_ptr<Outbound> make_outbound(rt::Context& ctx, const BridgedTopic& spec, std::size_t depth) {
@@ -437,6 +440,7 @@ class DdsBridge final : public rt::Component {
   }
 
   void report(rt::Time now) {
+    last_report_ = now;
     std::vector<rt::KeyValue> values;
     std::uint64_t dropped = 0, failed = 0, rejected = 0;
     for (const auto& o : outbound_) {
@@ -487,6 +491,8 @@ class DdsBridge final : public rt::Component {
   std::atomic<bool> running_{false};
   std::uint64_t last_rejected_ = 0;
   rt::Time warn_until_{0};
+  static constexpr rt::Duration kReportPeriod = std::chrono::milliseconds(100);
+  rt::Time last_report_{-kReportPeriod};  // clocks start at 0 or later: the first step reports
 };
 
 }  // namespace onestack::plugins::dds_bridge
