@@ -8,9 +8,7 @@
 
 #include <chrono>
 #include <cstring>
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -23,11 +21,11 @@
 #include "onestack/dds/participant.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/topics.hpp"
+#include "dds_corpus.hpp"
 #include "test_support.hpp"
 
 using namespace onestack;
 using nlohmann::json;
-namespace fs = std::filesystem;
 namespace fdds = eprosima::fastdds::dds;
 using test::run_onestack;
 
@@ -158,33 +156,8 @@ class RawType final : public fdds::TopicDataType {
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
-struct CorpusSample {
-  std::string name, topic;
-  std::vector<std::uint8_t> bytes;
-};
-
-std::vector<CorpusSample> corpus() {
-  std::vector<CorpusSample> out;
-  for (const auto& f : fs::directory_iterator(test::source_dir() / "tests/dds/malformed")) {
-    if (f.path().extension() != ".hex") continue;
-    CorpusSample s{f.path().stem().string(), "", {}};
-    std::ifstream in(f.path());
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("# topic: ", 0) == 0) s.topic = line.substr(9);
-      else if (line[0] != '#') {
-        std::istringstream hex(line);
-        std::string b;
-        while (hex >> b) s.bytes.push_back(static_cast<std::uint8_t>(std::stoul(b, nullptr, 16)));
-      }
-    }
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
 // Sends every corpus sample from this process; returns how many were written.
-std::size_t send_corpus(int domain, const std::vector<CorpusSample>& samples) {
+std::size_t send_corpus(int domain, const std::vector<test::CorpusSample>& samples) {
   onestack::dds::ParticipantOptions po;
   po.domain = domain;
   po.name = "malformed_sender";
@@ -300,7 +273,7 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK(pose_rate > 40 / slowdown());
 
   // Malformed samples from a raw writer: every one refused and counted, the stack runs on.
-  const auto samples = corpus();
+  const auto samples = test::dds_malformed_corpus(test::source_dir());
   REQUIRE(samples.size() >= 19);
   REQUIRE(send_corpus(domain, samples) == samples.size());
   CHECK(eventually(10, [&] { return bridge_values()["rejected_total"] == std::to_string(samples.size()); }));

@@ -2,46 +2,16 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "onestack/dds/convert.hpp"
 #include "onestack/dds/guarded_type.hpp"
 #include "onestack/dds/participant.hpp"
+#include "dds_corpus.hpp"
 
 using namespace onestack;
-namespace fs = std::filesystem;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 namespace {
-
-struct CorpusEntry {
-  std::string name, topic, expect;
-  std::vector<std::uint8_t> bytes;
-};
-
-std::vector<CorpusEntry> corpus() {
-  std::vector<CorpusEntry> out;
-  for (const auto& f : fs::directory_iterator(fs::path(ONESTACK_SOURCE_DIR) / "tests/dds/malformed")) {
-    if (f.path().extension() != ".hex") continue;
-    CorpusEntry e;
-    e.name = f.path().stem().string();
-    std::ifstream in(f.path());
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("# topic: ", 0) == 0) e.topic = line.substr(9);
-      else if (line.rfind("# expect: ", 0) == 0) e.expect = line.substr(10);
-      else {
-        std::istringstream hex(line);
-        std::string byte;
-        while (hex >> byte) e.bytes.push_back(static_cast<std::uint8_t>(std::stoul(byte, nullptr, 16)));
-      }
-    }
-    out.push_back(std::move(e));
-  }
-  return out;
-}
 
 template <class PubSub, class Dds, class Msg>
 std::string decode(const std::vector<std::uint8_t>& bytes, dds::Precheck precheck) {
@@ -67,7 +37,7 @@ std::vector<std::uint8_t> serialize(T sample) {
 }  // namespace
 
 TEST_CASE("every sample of the malformed inbound corpus is refused with its reason") {
-  const auto entries = corpus();
+  const auto entries = test::dds_malformed_corpus(ONESTACK_SOURCE_DIR);
   REQUIRE(entries.size() >= 19);
   for (const auto& e : entries) {
     INFO(e.name);
