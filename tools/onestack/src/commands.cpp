@@ -23,29 +23,12 @@ namespace rt = onestack::runtime;
 namespace {
 
 std::atomic<rt::Pipeline*> g_running{nullptr};
-std::atomic<bool> g_interrupted{false};  // a Ctrl-C that came while the pipeline was being built
+std::atomic<bool> g_interrupted{false};
 
 extern "C" void on_signal(int) {
   g_interrupted.store(true);
   if (rt::Pipeline* p = g_running.load()) p->request_stop(0);
 }
-
-// SIGINT / SIGTERM stop the run from the moment `onestack run` starts: building a large
-// pipeline takes a while, and a signal in that window must not be lost.
-struct StopSignals {
-  StopSignals() {
-    g_interrupted.store(false);
-    old_int = std::signal(SIGINT, on_signal);
-    old_term = std::signal(SIGTERM, on_signal);
-  }
-  ~StopSignals() {
-    g_running.store(nullptr);
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  }
-  void (*old_int)(int);
-  void (*old_term)(int);
-};
 
 const char* kUsage =
     "usage: onestack <command> [options]\n"
@@ -108,7 +91,8 @@ int cmd_check(const Options& o, std::ostream& out, std::ostream& err) {
 }
 
 int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
-  StopSignals signals;
+  // From the start: building a large pipeline takes a while, and a Ctrl-C then must count.
+  InterruptScope signals;
   rt::PluginRegistry reg;
   std::unique_ptr<rt::Pipeline> p;
   try {
@@ -119,17 +103,16 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
   }
   for (const auto& w : p->report().warnings) err << "warning: " << w << "\n";
   auto sched = rt::make_scheduler(p->config().scheduler);
-  g_running.store(p.get());
-  if (g_interrupted.load()) p->request_stop(0);
+  signals.stop_on_interrupt(p.get());
   rt::RunStats stats;
   try {
     stats = sched->run(*p, rt::from_seconds(o.duration_s));
   } catch (const std::exception& e) {
-    g_running.store(nullptr);
+    signals.stop_on_interrupt(nullptr);
     print_error(o, out, err, e);
     return 2;
   }
-  g_running.store(nullptr);
+  signals.stop_on_interrupt(nullptr);
   const rt::DiagnosticSummary diag = p->diagnostics(p->clock().now());
   const int code = p->exit_code();
   if (o.json) {
@@ -218,6 +201,25 @@ int cmd_describe(const Options& o, std::ostream& out, std::ostream& err) {
   if (o.json) out << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
   return 0;
 }
+
+InterruptScope::InterruptScope() {
+  g_interrupted.store(false);
+  old_int_ = std::signal(SIGINT, on_signal);
+  old_term_ = std::signal(SIGTERM, on_signal);
+}
+
+InterruptScope::~InterruptScope() {
+  g_running.store(nullptr);
+  std::signal(SIGINT, old_int_);
+  std::signal(SIGTERM, old_term_);
+}
+
+void InterruptScope::stop_on_interrupt(rt::Pipeline* pipeline) {
+  g_running.store(pipeline);
+  if (pipeline && g_interrupted.load()) pipeline->request_stop(0);
+}
+
+bool interrupted() { return g_interrupted.load(); }
 
 double parse_number(const std::string& option, const std::string& text, double lo, double hi) {
   std::size_t used = 0;

@@ -5,7 +5,29 @@
 #include <string>
 #include <vector>
 
+namespace onestack::runtime {
+class Pipeline;
+}
+
 namespace onestack::cli {
+
+// While one lives, SIGINT and SIGTERM are caught: interrupted() turns true and the
+// pipeline handed to stop_on_interrupt() (if any) is asked to stop. The handlers from
+// before come back when it ends. A signal before stop_on_interrupt() is not lost: the
+// pipeline is stopped as soon as it is handed over.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  void stop_on_interrupt(runtime::Pipeline* pipeline);  // null: none any more
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+bool interrupted();
 
 struct Options {
   bool json = false;

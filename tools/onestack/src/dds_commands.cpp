@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -39,23 +38,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted = true; }
-
-struct SignalScope {
-  SignalScope() {
-    g_interrupted = false;
-    old_int = std::signal(SIGINT, on_interrupt);
-    old_term = std::signal(SIGTERM, on_interrupt);
-  }
-  ~SignalScope() {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  }
-  void (*old_int)(int);
-  void (*old_term)(int);
-};
 
 const char* kUsage =
     "usage: onestack <tool> [options]      (DDS only; the stack runs the dds_bridge component)\n"
@@ -155,7 +137,7 @@ class Session {
   // Waits for a writer on `topic`; nullopt on timeout or Ctrl-C.
   std::optional<Endpoint> wait_for_writer(const std::string& topic, double timeout_s) const {
     const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (!g_interrupted && Clock::now() < until) {
+    while (!interrupted() && Clock::now() < until) {
       if (auto e = discovery_.find(topic)) return e;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -235,7 +217,7 @@ int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
     const auto start = Clock::now();
     auto changed = start;
     std::size_t seen = 0;
-    while (!g_interrupted) {
+    while (!interrupted()) {
       const auto now = Clock::now();
       const std::size_t n = s.discovery().writers().size();
       if (n != seen) seen = n, changed = now;
@@ -269,7 +251,7 @@ int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   for (auto& [topic, r] : rows)
     if (r.reader) at_start[topic] = r.reader->count();
   const auto t0 = Clock::now();
-  while (!g_interrupted && Clock::now() - t0 < std::chrono::duration<double>(o.duration_s))
+  while (!interrupted() && Clock::now() - t0 < std::chrono::duration<double>(o.duration_s))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const double window = std::chrono::duration<double>(Clock::now() - t0).count();
   json list = json::array();
@@ -306,7 +288,7 @@ int tool_echo(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   const std::string topic = dds_name(o.args[0]);
   Session s(o);
   auto e = s.wait_for_writer(topic, o.timeout_s);
-  if (!e && g_interrupted) return 130;
+  if (!e && interrupted()) return 130;
   if (!e) {
     err << "no writer of " << topic << " on DDS domain " << s.domain() << " within " << o.timeout_s << " s\n";
     return 1;
@@ -322,7 +304,7 @@ int tool_echo(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   auto last = Clock::now() - std::chrono::hours(1);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   const long limit = o.once ? 1 : o.count;
-  while (!g_interrupted) {
+  while (!interrupted()) {
     auto samples = reader.drain();
     for (auto& j : samples) {
       const auto now = Clock::now();
@@ -433,7 +415,7 @@ int tool_monitor(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   const std::string topic = dds::ros_topic("diagnostics/summary");
   Session s(o);
   auto e = s.wait_for_writer(topic, o.timeout_s);
-  if (!e && g_interrupted) return 130;
+  if (!e && interrupted()) return 130;
   if (!e) {
     err << "no diagnostics (" << topic << ") on DDS domain " << s.domain() << " within " << o.timeout_s
         << " s: is a pipeline with dds_bridge exporting diagnostics/summary running?\n";
@@ -447,7 +429,7 @@ int tool_monitor(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   auto drawn = Clock::now() - std::chrono::hours(1);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   if (tty) out << "\033[?25l";  // hide the cursor
-  while (!g_interrupted && !term.quit_pressed()) {
+  while (!interrupted() && !term.quit_pressed()) {
     auto samples = reader.drain();
     if (!samples.empty()) latest = std::move(samples.back()), received = Clock::now();
     if (latest.is_null()) {
@@ -498,7 +480,7 @@ int publish_once(const ToolOptions& o, const std::string& ros_type, const std::s
   if (!w) throw std::runtime_error("cannot create a DDS writer on " + topic);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   fdds::PublicationMatchedStatus st;
-  while (!g_interrupted && Clock::now() < until) {
+  while (!interrupted() && Clock::now() < until) {
     w->get_publication_matched_status(st);
     if (st.current_count > 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -591,7 +573,7 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "error: " << e.what() << "\n" << kUsage;
     return 2;
   }
-  SignalScope signals;
+  InterruptScope signals;
   try {
     if (o.tool == "topics") return tool_topics(o, out, err);
     if (o.tool == "echo") return tool_echo(o, out, err);
