@@ -20,9 +20,11 @@ struct Run {
   std::vector<std::shared_ptr<const msgs::ControlCommand>> commands;
 };
 
-std::unique_ptr<Run> run(const std::string& yaml, double seconds) {
+// Runs `yaml` (deterministic) with the project's plugins and, if given, one more component.
+std::unique_ptr<Run> run(const std::string& yaml, double seconds, const ComponentFactory* extra = nullptr) {
   auto r = std::make_unique<Run>();
   r->reg.scan({ONESTACK_PLUGIN_DIR});
+  if (extra) r->reg.add_builtin(extra, "test");
   r->p = std::make_unique<Pipeline>(PipelineConfig::parse(yaml, "stages.yaml"), r->reg);
   topics::apply_topic_table(*r->p);
   auto* planned_topic = r->p->topic(topics::kPlannedTrajectory);
@@ -152,21 +154,14 @@ const ComponentFactory kOperatorScript{"test_operator_script", "generic", "", []
 }  // namespace
 
 TEST_CASE("an operator's pause holds every guard's output at a standstill until resume") {
-  auto r = std::make_unique<Run>();
-  r->reg.scan({ONESTACK_PLUGIN_DIR});
-  r->reg.add_builtin(&kOperatorScript, "test");
-  r->p = std::make_unique<Pipeline>(PipelineConfig::parse(R"(
+  auto r = run(R"(
 components:
   - {name: loc, component: example_pose_source}
   - {name: planner, component: example_line_planner, params: {points: 20, spacing: 1.0}}
   - {name: guard, component: example_speed_cap_guard, params: {max_speed: 6}}
   - {name: operator, component: test_operator_script}
-)", "operator.yaml"), r->reg);
-  auto* guarded = static_cast<Topic<msgs::Curvepoints>*>(r->p->topic(topics::kGuardedTrajectory))
-                      ->add_reader("test", ReaderOptions::queue(1000));
-  make_scheduler(r->p->config().scheduler)->run(*r->p, from_seconds(3.0));
-  std::vector<std::shared_ptr<const msgs::Curvepoints>> out;
-  while (auto m = guarded->take()) out.push_back(m);
+)", 3.0, &kOperatorScript);
+  const auto& out = r->guarded;
   REQUIRE(out.size() >= 25);
   const double start = to_seconds(out.front()->stamp);
   int held = 0, free = 0;
