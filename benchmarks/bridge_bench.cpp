@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "latency_stats.hpp"
 #include "onestack/msgs/pose.hpp"
 #include "onestack/msgs/sensors.hpp"
 #include "onestack/runtime/pipeline.hpp"
@@ -83,20 +84,8 @@ const rt::ComponentFactory kPoseReader{"bench_pose_reader", "generic", "", [] { 
 const rt::ComponentFactory kCloudReader{"bench_cloud_reader", "generic", "", [] { return rt::ParamSchema{}; },
                                         []() -> rt::Component* { return new HopReader<msgs::PointCloud, true>(); }};
 
-struct Stats {
-  double median = 0, p99 = 0, max = 0;
-  std::size_t n = 0;
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.n = v.size();
-  s.median = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, v.size() * 99 / 100)];
-  s.max = v.back();
-  return s;
-}
+using onestack::bench::latency_stats;
+using Stats = onestack::bench::LatencyStats;
 
 pid_t spawn_echo(const std::string& topic, int domain) {
   const pid_t pid = fork();
@@ -176,7 +165,7 @@ Run run(const std::string& mode, int domain, int seconds) {
       }
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  Run r{mode, stats(lat.pose_us), stats(lat.cloud_us), "", ""};
+  Run r{mode, latency_stats(lat.pose_us), latency_stats(lat.cloud_us), "", ""};
   p.request_stop();
   runner.join();
   if (bridge)  // the bridge reports its final counts when it stops

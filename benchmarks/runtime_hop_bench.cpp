@@ -28,6 +28,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "latency_stats.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -57,12 +58,11 @@ struct Result {
   std::size_t samples = 0;
 };
 
-void summarize(std::vector<double>& lat_us, Result& r) {
-  std::sort(lat_us.begin(), lat_us.end());
-  r.samples = lat_us.size();
-  if (lat_us.empty()) return;
-  r.median_us = lat_us[lat_us.size() / 2];
-  r.p99_us = lat_us[std::min(lat_us.size() - 1, lat_us.size() * 99 / 100)];
+void summarize(std::vector<double> lat_us, Result& r) {
+  const auto s = onestack::bench::latency_stats(std::move(lat_us));
+  r.samples = s.n;
+  r.median_us = s.median;
+  r.p99_us = s.p99;
 }
 
 // ---------------------------------------------------------------- onestack
@@ -163,7 +163,7 @@ Result bench_onestack(std::size_t bytes, int readers, int iterations, int spin_u
   }
   std::vector<double> all;
   for (auto& l : shared.latencies) all.insert(all.end(), l.begin(), l.end());
-  summarize(all, r);
+  summarize(std::move(all), r);
   // Throughput: publish back to back for 0.5 s; a message counts when every reader has it.
   const std::uint64_t base = static_cast<std::uint64_t>(iterations);
   for (auto& s : shared.seen) s.store(base);
@@ -328,7 +328,7 @@ Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::mi
   }
   std::vector<double> all;
   for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
-  summarize(all, r);
+  summarize(std::move(all), r);
   measuring = false;
   const std::uint64_t base = static_cast<std::uint64_t>(iterations);
   std::uint64_t sent = 0;
