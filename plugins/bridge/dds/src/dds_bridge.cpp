@@ -364,10 +364,9 @@ class DdsBridge final : public rt::Component {
       o->template add_output<PubSub>(d, name, [](const T& m) { return dds::to_dds(m); });
       return o;
     };
-    if (type == map::LaneletMap::kTypeName) {  // metadata only; ROS's /map is an OccupancyGrid
+    if (type == map::LaneletMap::kTypeName) {  // metadata only (rt/map/info by default)
       auto o = std::make_unique<OutboundTopic<map::LaneletMap>>(ctx, spec, depth);
-      const std::string info = name == dds::ros_topic(spec.topic) ? name + "/info" : name;
-      o->add_output<onestack_msgs::msg::dds_::MapInfo_PubSubType>(d, info, [](const map::LaneletMap& m) { return dds::to_dds(m); });
+      o->add_output<onestack_msgs::msg::dds_::MapInfo_PubSubType>(d, name, [](const map::LaneletMap& m) { return dds::to_dds(m); });
       return o;
     }
     if (type == rt::DiagnosticSummary::kTypeName)

@@ -15,6 +15,10 @@ TEST_CASE("bridged topics take their QoS defaults from the topic table") {
   CHECK(stream.depth == 2);
   auto event = parse_bridged_topic("mission/request", "inbound", 0);
   CHECK(event.depth == 8);
+  auto map = parse_bridged_topic("map", "outbound", 0);  // metadata, not ROS's OccupancyGrid /map
+  CHECK(map.dds_name == "rt/map/info");
+  CHECK(map.transient_local);
+  CHECK(parse_bridged_topic("map as=rt/map", "outbound", 0).dds_name == "rt/map");
   auto lidar = parse_bridged_topic("sensors/lidar/3", "outbound", 0);  // wildcard entry
   CHECK(lidar.dds_name == "rt/sensors/lidar/3");
 }
