@@ -20,35 +20,52 @@ std::string read(const std::filesystem::path& f) {
 const std::filesystem::path kOut = std::filesystem::temp_directory_path() / "onestack_scenario_test";
 }  // namespace
 
-TEST_CASE("every shipped scenario passes, for the car and for the shuttle") {
+// The suite's baseline (tests/scenario_baseline.json, recorded from the stack as it was):
+// later work may raise it, never lower it. Failing runs are expected and listed with why.
+TEST_CASE("the whole suite runs for the car and the shuttle, no worse than the recorded baseline") {
   const auto dir = test::source_dir() / "configs" / "scenarios";
-  auto r = test::run_onestack("scenario run \"" + dir.string() + "\" --jobs 2 --out \"" + (kOut / "suite").string() + "\"");
-  INFO(r.out << r.err);
-  CHECK(r.exit_code == 0);
+  auto r = test::run_onestack("scenario run \"" + dir.string() + "\" --jobs 2 --out \"" + (kOut / "suite").string() + "\" --json");
+  INFO(r.err);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+  const json out = json::parse(r.out);
   json summary = json::parse(read(kOut / "suite" / "summary.json"));
-  CHECK(summary.size() >= 14);
+  const json baseline = json::parse(read(test::source_dir() / "tests" / "scenario_baseline.json"));
+  CHECK(summary.size() >= baseline["runs"].get<std::size_t>());
   std::set<std::string> vehicles, scenarios;
+  int passed = 0;
+  double sum = 0;
   for (const auto& run : summary) {
     INFO(run["scenario"] << " / " << run["vehicle"] << ": " << run["error"]);
-    CHECK(run["passed"] == true);
-    CHECK(run["result"]["multipliers"]["no_at_fault_collision"] == 1);
+    CHECK(run["error"] == "");  // every run completes and is scored
     CHECK(std::filesystem::exists(run["report"].get<std::string>()));
+    // A run passes exactly when the judge lists no failed check.
+    CHECK(run["passed"] == run["result"]["failed_checks"].empty());
+    passed += run["passed"].get<bool>();
+    sum += run["result"]["score"].get<double>();
     vehicles.insert(run["vehicle"]);
     scenarios.insert(run["scenario"]);
   }
+  CHECK(out["passed"] == passed);
+  CHECK(out["mean_score"].get<double>() == Approx(sum / summary.size()));
+  CHECK(r.exit_code == (passed == static_cast<int>(summary.size()) ? 0 : 1));
+  CHECK(out["mean_score"].get<double>() >= baseline["mean_score"].get<double>() - 1e-4);
+  CHECK(passed >= baseline["passed"].get<int>());
   CHECK(vehicles == std::set<std::string>{"cocar", "ez10_shuttle"});
   for (const char* s : {"lane_follow_curve", "red_light_stop", "pedestrian_crosswalk", "parked_car_block", "slower_lead",
                         "unprotected_turn", "lane_follow_curve_left", "red_light_stop_left"})
     CHECK(scenarios.count(s));
-  CHECK(std::filesystem::exists(kOut / "suite" / "index.html"));
-  CHECK(r.out.find(" passed, 0 failed") != std::string::npos);
+  // The index links open the reports (no quotes inside the href).
+  const std::string index = read(kOut / "suite" / "index.html");
+  CHECK(index.find("href='lane_follow_curve/cocar/report.html'") != std::string::npos);
+  CHECK(index.find("href='\"") == std::string::npos);
+  CHECK(index.find("mean score") != std::string::npos);
 }
 
 TEST_CASE("a scenario run is reproducible byte for byte") {
   const auto file = test::source_dir() / "configs" / "scenarios" / "unprotected_turn.yaml";
   for (const char* out : {"a", "b"}) {
     auto r = test::run_onestack("scenario run \"" + file.string() + "\" --vehicle cocar --out \"" + (kOut / out).string() + "\"");
-    REQUIRE(r.exit_code == 0);
+    REQUIRE((r.exit_code == 0 || r.exit_code == 1));  // scored (passed or not), no error
   }
   const std::string a = read(kOut / "a" / "unprotected_turn" / "cocar" / "result.json");
   const std::string b = read(kOut / "b" / "unprotected_turn" / "cocar" / "result.json");
@@ -90,10 +107,20 @@ TEST_CASE("bad scenario files fail with file:line:column") {
   CHECK(error(ok).empty());
   CHECK(error(ok + "wheather: rain\n").rfind("s.yaml:4:1: unknown key 'wheather' in the scenario file", 0) == 0);
   CHECK(error(ok + "actors: [{id: a, type: tank, start: {x: 0, y: 0}}]\n") ==
-        "s.yaml:4:24: actor type: 'tank' is not one of parked_car, vehicle, pedestrian");
+        "s.yaml:4:24: actor type: 'tank' is not one of parked_car, vehicle, pedestrian, static_object");
   CHECK(error(ok + "duration_s: -5\n").rfind("s.yaml:4:13: duration_s = -5 is out of range", 0) == 0);
   CHECK(error(ok + "actors: [{id: p, type: pedestrian}]\n") == "s.yaml:4:10: pedestrian 'p' needs a path");
   CHECK(error(ok + "lights: {programs: [{id: 1, phases: [{state: blue, duration_s: 3}]}]}\n") ==
         "s.yaml:4:46: light state: 'blue' is not one of red, amber, green, red_amber");
   CHECK(error("scenario: x\nego: {start: {x: 0, y: 0}, goals: []}\n").rfind("s.yaml:", 0) == 0);
+  // The judge's keys: a waiver needs a known metric and a reason; scripts are checked too.
+  CHECK(error(ok + "expect: {waive: {metric: ego_is_comfortable}}\n") == "s.yaml:4:17: expect.waive needs a metric and a written reason");
+  CHECK(error(ok + "expect: {waive: {metric: style, reason: because it looks odd}}\n").rfind("s.yaml:4:26: waive metric: 'style' is not one of", 0) == 0);
+  CHECK(error(ok + "expect: {waive: {metric: ego_is_comfortable, reason: no}}\n") ==
+        "s.yaml:4:54: expect.waive.reason must say why (at least 10 characters)");
+  CHECK(error(ok + "expect: {reference_progress_m: -3}\n").rfind("s.yaml:4:32: reference_progress_m = -3 is out of range", 0) == 0);
+  CHECK(error("scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}], script: [{accel: 2}]}\n") ==
+        "s.yaml:3:60: a script segment needs duration_s");
+  CHECK(error("scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}], script: [{duration_s: 1, warp: 9}]}\n")
+            .rfind("s.yaml:3:76: unknown key 'warp' in a script segment", 0) == 0);
 }

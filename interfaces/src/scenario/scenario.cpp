@@ -1,5 +1,6 @@
 #include "onestack/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -113,17 +114,32 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   const YAML::Node ego = root["ego"];
   if (!ego) r.fail(root, "the scenario file has no 'ego'");
   rt::require_map(ego, file, "ego");
-  rt::check_keys(ego, {"start", "speed", "goals"}, file, "ego");
+  rt::check_keys(ego, {"start", "speed", "goals", "script"}, file, "ego");
   if (!ego["start"]) r.fail(ego, "ego has no 'start'");
   s.ego_start = r.pose(ego["start"], "ego.start");
   if (ego["speed"]) s.ego_speed = r.num(ego["speed"], "ego.speed", 0, 50);
   if (!ego["goals"]) r.fail(ego, "ego has no 'goals'");
   s.goals = r.points(ego["goals"], "ego.goals");
+  if (const auto script = ego["script"]) {
+    if (!script.IsSequence() || script.size() == 0) r.fail(script, "ego.script must be a non-empty list of segments");
+    for (const auto& g : script) {
+      rt::require_map(g, file, "a script segment");
+      rt::check_keys(g, {"duration_s", "accel", "jerk", "yaw_rate", "yaw_accel"}, file, "a script segment");
+      if (!g["duration_s"]) r.fail(g, "a script segment needs duration_s");
+      ScriptSegment seg;
+      seg.duration_s = r.num(g["duration_s"], "duration_s", 0.01, 3600);
+      if (g["accel"]) seg.has_accel = true, seg.accel = r.num(g["accel"], "accel", -20, 20);
+      if (g["jerk"]) seg.jerk = r.num(g["jerk"], "jerk", -100, 100);
+      if (g["yaw_rate"]) seg.has_yaw_rate = true, seg.yaw_rate = r.num(g["yaw_rate"], "yaw_rate", -5, 5);
+      if (g["yaw_accel"]) seg.yaw_accel = r.num(g["yaw_accel"], "yaw_accel", -20, 20);
+      s.ego_script.push_back(seg);
+    }
+  }
   if (const auto actors = root["actors"]) {
     if (!actors.IsSequence()) r.fail(actors, "actors must be a list");
     for (const auto& a : actors) {
       rt::require_map(a, file, "an actor");
-      rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "trigger_s", "length", "width", "height", "idm"}, file,
+      rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "initial_speed", "trigger_s", "length", "width", "height", "idm"}, file,
                      "an actor");
       Actor x;
       if (!a["id"] || !a["type"]) r.fail(a, "an actor needs id and type");
@@ -132,7 +148,8 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
       if (type == "parked_car") x.type = Actor::Type::kParkedCar;
       else if (type == "vehicle") x.type = Actor::Type::kVehicle;
       else if (type == "pedestrian") x.type = Actor::Type::kPedestrian, x.length = 0.6, x.width = 0.6, x.height = 1.8;
-      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian");
+      else if (type == "static_object") x.type = Actor::Type::kStaticObject, x.length = 0.5, x.width = 0.5, x.height = 1.0;
+      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object");
       if (x.type != Actor::Type::kPedestrian) {
         if (!a["start"]) r.fail(a, "actor '" + x.id + "' needs a start pose");
         x.start = r.pose(a["start"], "actor start");
@@ -147,6 +164,10 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
         x.path = r.points(a["goals"], "actor goals");
       }
       if (a["speed"]) x.speed = r.num(a["speed"], "speed", 0, 50);
+      if (a["initial_speed"]) {
+        if (x.type != Actor::Type::kVehicle) r.fail(a["initial_speed"], "initial_speed is for vehicles");
+        x.initial_speed = r.num(a["initial_speed"], "initial_speed", 0, 50);
+      }
       if (a["trigger_s"]) x.trigger_s = r.num(a["trigger_s"], "trigger_s", 0, 3600);
       if (a["length"]) x.length = r.num(a["length"], "length", 0.1, 30);
       if (a["width"]) x.width = r.num(a["width"], "width", 0.1, 5);
@@ -194,8 +215,25 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   }
   if (const auto e = root["expect"]) {
     rt::require_map(e, file, "expect");
-    rt::check_keys(e, {"min_score", "must_complete"}, file, "expect");
+    rt::check_keys(e, {"min_score", "must_complete", "reference_progress_m", "waive"}, file, "expect");
     if (e["min_score"]) s.min_score = r.num(e["min_score"], "min_score", 0, 1);
+    if (e["reference_progress_m"]) s.reference_progress_m = r.num(e["reference_progress_m"], "reference_progress_m", 0.1, 1e5);
+    if (const auto w = e["waive"]) {
+      rt::require_map(w, file, "expect.waive");
+      rt::check_keys(w, {"metric", "reason"}, file, "expect.waive");
+      if (!w["metric"] || !w["reason"]) r.fail(w, "expect.waive needs a metric and a written reason");
+      s.waive_metric = r.str(w["metric"], "waive metric");
+      static const char* kMetrics[] = {"no_ego_at_fault_collisions", "drivable_area_compliance", "driving_direction_compliance",
+                                       "ego_is_making_progress", "no_red_light_violation", "ego_progress",
+                                       "time_to_collision_within_bound", "speed_limit_compliance", "ego_is_comfortable"};
+      if (std::find(std::begin(kMetrics), std::end(kMetrics), s.waive_metric) == std::end(kMetrics))
+        r.fail(w["metric"], "waive metric: '" + s.waive_metric +
+                                "' is not one of no_ego_at_fault_collisions, drivable_area_compliance, driving_direction_compliance, "
+                                "ego_is_making_progress, no_red_light_violation, ego_progress, time_to_collision_within_bound, "
+                                "speed_limit_compliance, ego_is_comfortable");
+      s.waive_reason = r.str(w["reason"], "waive reason");
+      if (s.waive_reason.size() < 10) r.fail(w["reason"], "expect.waive.reason must say why (at least 10 characters)");
+    }
     if (e["must_complete"]) {
       const std::string v = r.str(e["must_complete"], "must_complete");
       if (v != "true" && v != "false") r.fail(e["must_complete"], "must_complete must be true or false");

@@ -85,6 +85,12 @@ void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg) {
   job.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '\'' ? "&#39;" : std::string(1, c);
+  return o;
+}
+
 std::string bar(std::size_t done, std::size_t total) {
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
@@ -189,46 +195,61 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Table, summary and index.
   int failed = 0;
+  double score_sum = 0;
   json summary = json::array();
   std::ostringstream table;
   table << std::left << std::setw(28) << "scenario" << std::setw(14) << "vehicle" << std::setw(8) << "score" << std::setw(10)
-        << "complete" << std::setw(8) << "result" << "infractions\n";
+        << "complete" << std::setw(8) << "result" << "why (failed checks) / infractions\n";
   for (const auto& j : work) {
     const bool ok = j.error.empty() && j.result.value("passed", false);
     failed += !ok;
-    std::string infr;
-    if (j.error.empty())
-      for (const auto& f : j.result["infractions"]) infr += (infr.empty() ? "" : ", ") + f["kind"].get<std::string>();
-    else
-      infr = "ERROR: " + j.error;
+    std::string why;
+    if (!j.error.empty()) {
+      why = "ERROR: " + j.error;
+    } else {
+      score_sum += j.result["score"].get<double>();
+      for (const auto& f : j.result["failed_checks"]) why += (why.empty() ? "" : "; ") + f.get<std::string>();
+      if (why.empty())
+        for (const auto& f : j.result["infractions"]) why += (why.empty() ? "" : ", ") + f["kind"].get<std::string>();
+    }
     table << std::left << std::setw(28) << j.scenario.name << std::setw(14) << j.vehicle << std::setw(8)
           << (j.error.empty() ? std::to_string(j.result["score"].get<double>()).substr(0, 5) : "-") << std::setw(10)
           << (j.error.empty() ? std::to_string(100 * j.result["route_completion"].get<double>()).substr(0, 5) + "%" : "-")
-          << std::setw(8) << (ok ? "PASS" : "FAIL") << (infr.empty() ? "-" : infr) << "\n";
+          << std::setw(8) << (ok ? "PASS" : "FAIL") << (why.empty() ? "-" : why) << "\n";
     summary.push_back({{"scenario", j.scenario.name}, {"vehicle", j.vehicle}, {"passed", ok}, {"error", j.error},
                        {"wall_s", j.wall_s}, {"simulated_s", j.scenario.duration_s},
                        {"report", (j.report_dir / "report.html").string()}, {"result", j.result}});
   }
+  // nuPlan's final score: the plain mean over the runs (a run that errored scores 0).
+  const double mean_score = work.empty() ? 0 : score_sum / static_cast<double>(work.size());
   fs::create_directories(out_dir);
   std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
   {
     std::ofstream idx(out_dir / "index.html");
     idx << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>onestack scenarios</title><style>body{font-family:sans-serif}"
            "td,th{padding:3px 10px;border-bottom:1px solid #ddd}</style></head><body><h1>onestack scenarios</h1><table>"
-           "<tr><th>scenario</th><th>vehicle</th><th>score</th><th>result</th></tr>";
+           "<tr><th>scenario</th><th>vehicle</th><th>score</th><th>result</th><th>failed checks</th></tr>";
     for (const auto& j : work) {
       const bool ok = j.error.empty() && j.result.value("passed", false);
-      idx << "<tr><td><a href='" << fs::path(j.scenario.name) / fs::path(j.vehicle).stem() / "report.html" << "'>" << j.scenario.name
+      // The link as a plain string: streaming a path would quote it.
+      idx << "<tr><td><a href='" << (fs::path(j.scenario.name) / fs::path(j.vehicle).stem() / "report.html").generic_string() << "'>"
+          << j.scenario.name
           << "</a></td><td>" << j.vehicle << "</td><td>" << (j.error.empty() ? j.result["score"].dump() : "-") << "</td><td>"
-          << (ok ? "PASS" : "FAIL") << "</td></tr>";
+          << (ok ? "PASS" : "FAIL") << "</td><td>";
+      if (!j.error.empty()) idx << "error: " << html_escape(j.error);
+      else
+        for (const auto& f : j.result["failed_checks"]) idx << html_escape(f.get<std::string>()) << "<br>";
+      idx << "</td></tr>";
     }
-    idx << "</table></body></html>\n";
+    idx << "</table><p>mean score " << std::fixed << std::setprecision(4) << mean_score << ", " << work.size() - failed << " of "
+        << work.size() << " passed</p></body></html>\n";
   }
   if (as_json) {
-    out << json{{"runs", summary}, {"failed", failed}, {"wall_s", wall}}.dump(2) << "\n";
+    out << json{{"runs", summary}, {"failed", failed}, {"passed", static_cast<int>(work.size()) - failed}, {"mean_score", mean_score},
+                {"wall_s", wall}}.dump(2) << "\n";
   } else {
-    out << table.str() << work.size() - failed << " passed, " << failed << " failed  (" << std::fixed << std::setprecision(1) << wall
-        << " s wall)\nreports: " << fs::absolute(out_dir / "index.html").string() << "\n";
+    out << table.str() << work.size() - failed << " passed, " << failed << " failed, mean score " << std::fixed << std::setprecision(4)
+        << mean_score << "  (" << std::setprecision(1) << wall << " s wall)\nreports: " << fs::absolute(out_dir / "index.html").string() << "\n";
   }
   return failed ? 1 : 0;
 }

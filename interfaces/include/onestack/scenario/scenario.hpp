@@ -17,16 +17,28 @@ struct Pose2 {
 };
 
 struct Actor {
-  enum class Type { kParkedCar, kVehicle, kPedestrian };
+  enum class Type { kParkedCar, kVehicle, kPedestrian, kStaticObject };
   std::string id;
   Type type = Type::kParkedCar;
   Pose2 start;                       // parked car pose, or where a vehicle starts
   std::vector<msgs::Point2> path;    // pedestrian: waypoints; vehicle: goal(s) routed on the map
   double speed = 0;                  // desired speed, m/s
+  double initial_speed = 0;          // vehicles: speed at the start, m/s
   double trigger_s = 0;              // starts moving at this time
   double length = 4.5, width = 1.8, height = 1.5;
   // Intelligent driver model (vehicles)
   double idm_time_gap = 1.5, idm_min_gap = 2.0, idm_accel = 1.0, idm_decel = 2.0;
+};
+
+// One piece of a scripted ego's drive (docs/judge.md): held for duration_s.
+struct ScriptSegment {
+  double duration_s = 0;
+  bool has_accel = false;  // else the acceleration continues from the previous segment
+  double accel = 0;        // m/s^2 at the segment's start
+  double jerk = 0;         // m/s^3
+  bool has_yaw_rate = false;  // else the yaw rate continues from the previous segment
+  double yaw_rate = 0;     // rad/s at the segment's start
+  double yaw_accel = 0;    // rad/s^2
 };
 
 struct LightPhase {
@@ -51,11 +63,14 @@ struct Scenario {
   Pose2 ego_start;
   double ego_speed = 0;
   std::vector<msgs::Point2> goals;
+  std::vector<ScriptSegment> ego_script;  // for the scripted ego (sim_scripted_ego); empty: the stack drives
   std::vector<Actor> actors;
   std::string default_light = "green";
   std::vector<LightProgram> lights;
   double min_score = 0.5;
   bool must_complete = true;
+  double reference_progress_m = 0;      // > 0: the progress a reference makes (else the judge's kinematic bound)
+  std::string waive_metric, waive_reason;  // one metric the pass rule skips, and why
 
   static Scenario load(const std::filesystem::path& file);
   static Scenario parse(const std::string& text, const std::string& file_name);

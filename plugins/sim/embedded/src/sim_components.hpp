@@ -31,6 +31,27 @@ class SimVehicle final : public rt::Component {
   rt::Writer<msgs::Pose> truth_out_;
 };
 
+// A scripted ego for testing the judge: drives the scenario's ego.script (acceleration,
+// jerk and yaw-rate segments) from the ego's start, no stack; publishes what sim_vehicle does.
+class SimScriptedEgo final : public rt::Component {
+ public:
+  static rt::ParamSchema schema();
+  void configure(rt::Context& ctx) override;
+  void start() override;
+  void step() override;
+
+ private:
+  rt::Context* ctx_ = nullptr;
+  scenario::Scenario scenario_;
+  double dt_ = 0.01;
+  double x_ = 0, y_ = 0, yaw_ = 0, v_ = 0, a_ = 0, yaw_rate_ = 0, odometer_ = 0;
+  std::size_t segment_ = 0;
+  double segment_t_ = 0;
+  bool first_ = true;
+  rt::Writer<msgs::VehicleState> state_out_;
+  rt::Writer<msgs::Pose> truth_out_;
+};
+
 // Actors (parked cars, IDM vehicles on lanelet routes, pedestrians) and traffic lights.
 class SimWorld final : public rt::Component {
  public:

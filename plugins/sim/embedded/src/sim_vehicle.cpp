@@ -59,3 +59,80 @@ void SimVehicle::step() {
 }
 
 }  // namespace onestack::sim
+
+namespace onestack::sim {
+
+rt::ParamSchema SimScriptedEgo::schema() {
+  rt::ParamSchema s;
+  add_scenario_params(s, false);
+  s.add_double("rate_hz", 100, "Hz", "integration and publication rate", 10, 1000);
+  return s;
+}
+
+void SimScriptedEgo::configure(rt::Context& ctx) {
+  ctx_ = &ctx;
+  scenario_ = load_scenario(ctx);
+  dt_ = 1.0 / ctx.params().get_double("rate_hz");
+  state_out_ = ctx.writer<msgs::VehicleState>(topics::kVehicleState);
+  truth_out_ = ctx.writer<msgs::Pose>(kGroundTruth);
+  ctx.set_default_trigger(rt::Trigger::periodic(1.0 / dt_));
+}
+
+void SimScriptedEgo::start() {
+  x_ = scenario_.ego_start.x, y_ = scenario_.ego_start.y, yaw_ = scenario_.ego_start.yaw;
+  v_ = scenario_.ego_speed, a_ = 0, yaw_rate_ = 0, odometer_ = 0;
+  segment_ = 0, segment_t_ = 0;
+  first_ = true;
+  if (!scenario_.ego_script.empty()) {
+    a_ = scenario_.ego_script.front().accel;
+    yaw_rate_ = scenario_.ego_script.front().yaw_rate;
+  }
+}
+
+void SimScriptedEgo::step() {
+  const auto& script = scenario_.ego_script;
+  if (!first_) {
+    // The active segment's jerk and yaw rate over one step; a new segment may set the
+    // acceleration. After the script: constant speed, straight on.
+    double jerk = 0, yaw_accel = 0;
+    if (segment_ < script.size()) jerk = script[segment_].jerk, yaw_accel = script[segment_].yaw_accel;
+    else a_ = 0, yaw_rate_ = 0;
+    const double v0 = v_, w0 = yaw_rate_;
+    a_ += jerk * dt_;
+    yaw_rate_ += yaw_accel * dt_;
+    v_ = std::max(0.0, v_ + a_ * dt_);
+    if (v_ == 0 && a_ < 0) a_ = 0;
+    const double ds = 0.5 * (v0 + v_) * dt_, dyaw = 0.5 * (w0 + yaw_rate_) * dt_, yaw_mid = yaw_ + 0.5 * dyaw;
+    x_ += ds * std::cos(yaw_mid);
+    y_ += ds * std::sin(yaw_mid);
+    yaw_ += dyaw;
+    odometer_ += ds;
+    if (segment_ < script.size() && (segment_t_ += dt_) >= script[segment_].duration_s - 1e-9) {
+      segment_t_ = 0;
+      if (++segment_ < script.size()) {
+        if (script[segment_].has_accel) a_ = script[segment_].accel;
+        if (script[segment_].has_yaw_rate) yaw_rate_ = script[segment_].yaw_rate;
+      }
+    }
+  }
+  first_ = false;
+  const rt::Time now = ctx_->now();
+  msgs::VehicleState vs;
+  vs.stamp = now;
+  vs.speed = v_;
+  vs.acceleration = a_;
+  vs.yaw_rate = yaw_rate_;
+  vs.odometer = odometer_;
+  vs.autonomous = false;
+  state_out_.publish(vs);
+  msgs::Pose p;
+  p.stamp = now;
+  p.pose.position = {x_, y_, 0};
+  p.pose.orientation = msgs::Quaternion::from_yaw(yaw_);
+  p.linear_velocity = {v_, 0, 0};
+  p.angular_velocity = {0, 0, yaw_rate_};
+  p.valid = true;
+  truth_out_.publish(p);
+}
+
+}  // namespace onestack::sim

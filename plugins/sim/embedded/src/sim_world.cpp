@@ -68,6 +68,7 @@ void SimWorld::build_actors() {
     if (spec.type == scenario::Actor::Type::kVehicle && !a.path.empty())
       a.s = std::max(0.0, map::project(a.path, {spec.start.x, spec.start.y}).s);
     a.x = spec.start.x, a.y = spec.start.y, a.yaw = spec.start.yaw;
+    if (spec.type == scenario::Actor::Type::kVehicle) a.v = spec.initial_speed;
     place(a);
     actors_.push_back(std::move(a));
   }
@@ -156,7 +157,9 @@ void SimWorld::step() {
     if (a.done) continue;
     msgs::Object o;
     o.id = i + 1;
-    o.classification = a.spec.type == scenario::Actor::Type::kPedestrian ? msgs::ObjectClass::kPedestrian : msgs::ObjectClass::kCar;
+    o.classification = a.spec.type == scenario::Actor::Type::kPedestrian     ? msgs::ObjectClass::kPedestrian
+                       : a.spec.type == scenario::Actor::Type::kStaticObject ? msgs::ObjectClass::kUnknown
+                                                                             : msgs::ObjectClass::kCar;
     o.class_confidence = 1;
     o.position = {a.x, a.y, a.spec.height / 2};
     o.extent = {a.spec.length, a.spec.width, a.spec.height};
