@@ -41,7 +41,7 @@ class Osm:
     def way(self, pts, typ, subtype=None, extra=None):
         wid = self.next_way
         self.next_way += 1
-        tags = {"type": typ}
+        tags = {"type": typ} if typ else {}
         if subtype:
             tags["subtype"] = subtype
         tags.update(extra or {})

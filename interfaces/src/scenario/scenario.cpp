@@ -90,7 +90,7 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   const YAML::Node root = rt::load_yaml_string(text, file);
   rt::require_map(root, file, "a scenario file");
   rt::check_keys(root, {"scenario", "description", "map", "rules", "vehicles", "duration_s", "seed", "ego", "actors", "lights",
-                        "expect"},
+                        "sensors", "expect"},
                  file, "the scenario file");
   Scenario s;
   s.file = file;
@@ -139,7 +139,8 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
     if (!actors.IsSequence()) r.fail(actors, "actors must be a list");
     for (const auto& a : actors) {
       rt::require_map(a, file, "an actor");
-      rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "initial_speed", "trigger_s", "length", "width", "height", "idm"}, file,
+      rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "initial_speed", "trigger_s", "trigger_ego_within_m",
+                                "length", "width", "height", "idm", "brake", "lane_change", "mobil", "yields"}, file,
                      "an actor");
       Actor x;
       if (!a["id"] || !a["type"]) r.fail(a, "an actor needs id and type");
@@ -149,7 +150,9 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
       else if (type == "vehicle") x.type = Actor::Type::kVehicle;
       else if (type == "pedestrian") x.type = Actor::Type::kPedestrian, x.length = 0.6, x.width = 0.6, x.height = 1.8;
       else if (type == "static_object") x.type = Actor::Type::kStaticObject, x.length = 0.5, x.width = 0.5, x.height = 1.0;
-      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object");
+      else if (type == "cyclist") x.type = Actor::Type::kCyclist, x.length = 1.8, x.width = 0.7, x.height = 1.7, x.speed = 5;
+      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object, cyclist");
+      const bool moving = x.type == Actor::Type::kVehicle || x.type == Actor::Type::kCyclist;
       if (x.type != Actor::Type::kPedestrian) {
         if (!a["start"]) r.fail(a, "actor '" + x.id + "' needs a start pose");
         x.start = r.pose(a["start"], "actor start");
@@ -159,16 +162,43 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
         x.path = r.points(a["path"], "actor path");
         x.start = {x.path.front().x, x.path.front().y, 0};
       }
-      if (x.type == Actor::Type::kVehicle) {
-        if (!a["goals"]) r.fail(a, "vehicle '" + x.id + "' needs goals");
+      if (moving) {
+        if (!a["goals"]) r.fail(a, type + " '" + x.id + "' needs goals");
         x.path = r.points(a["goals"], "actor goals");
       }
       if (a["speed"]) x.speed = r.num(a["speed"], "speed", 0, 50);
       if (a["initial_speed"]) {
-        if (x.type != Actor::Type::kVehicle) r.fail(a["initial_speed"], "initial_speed is for vehicles");
+        if (!moving) r.fail(a["initial_speed"], "initial_speed is for vehicles and cyclists");
         x.initial_speed = r.num(a["initial_speed"], "initial_speed", 0, 50);
       }
       if (a["trigger_s"]) x.trigger_s = r.num(a["trigger_s"], "trigger_s", 0, 3600);
+      if (a["trigger_ego_within_m"]) x.trigger_ego_within_m = r.num(a["trigger_ego_within_m"], "trigger_ego_within_m", 0.1, 1000);
+      auto flag = [&](const char* key, bool& out) {
+        if (!a[key]) return;
+        const std::string v = r.str(a[key], key);
+        if (v != "true" && v != "false") r.fail(a[key], std::string(key) + " must be true or false");
+        out = v == "true";
+      };
+      flag("mobil", x.mobil);
+      flag("yields", x.yields);
+      if (const auto b = a["brake"]) {
+        if (!moving) r.fail(b, "brake is for vehicles and cyclists");
+        rt::require_map(b, file, "brake");
+        rt::check_keys(b, {"at_s", "decel"}, file, "brake");
+        if (!b["at_s"] || !b["decel"]) r.fail(b, "brake needs at_s and decel");
+        x.brake_at_s = r.num(b["at_s"], "at_s", 0, 3600);
+        x.brake_decel = r.num(b["decel"], "decel", 0.5, 12);
+      }
+      if (const auto lc = a["lane_change"]) {
+        if (!moving) r.fail(lc, "lane_change is for vehicles and cyclists");
+        rt::require_map(lc, file, "lane_change");
+        rt::check_keys(lc, {"at_s", "to"}, file, "lane_change");
+        if (!lc["at_s"] || !lc["to"]) r.fail(lc, "lane_change needs at_s and to");
+        x.lane_change_at_s = r.num(lc["at_s"], "at_s", 0, 3600);
+        const std::string to = r.str(lc["to"], "to");
+        if (to != "left" && to != "right") r.fail(lc["to"], "lane_change.to: '" + to + "' is not one of left, right");
+        x.lane_change_to = to == "left" ? 1 : -1;
+      }
       if (a["length"]) x.length = r.num(a["length"], "length", 0.1, 30);
       if (a["width"]) x.width = r.num(a["width"], "width", 0.1, 5);
       if (a["height"]) x.height = r.num(a["height"], "height", 0.1, 6);
@@ -184,6 +214,25 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
         if (other.id == x.id) r.fail(a["id"], "actor id '" + x.id + "' is used twice");
       s.actors.push_back(x);
     }
+  }
+  if (const auto sn = root["sensors"]) {
+    rt::require_map(sn, file, "sensors");
+    rt::check_keys(sn, {"gnss_outages_s", "gnss_float_s", "gnss_float_noise_m", "odometry_speed_scale", "odometry_yaw_rate_bias"},
+                   file, "sensors");
+    auto windows = [&](const char* key, std::vector<double>& out) {
+      const auto n = sn[key];
+      if (!n) return;
+      if (!n.IsSequence() || n.size() % 2) r.fail(n, std::string(key) + " must be a list of start, end pairs");
+      for (const auto& v : n) out.push_back(r.num(v, key, 0, 1e5));
+      for (std::size_t i = 0; i + 1 < out.size(); i += 2)
+        if (out[i + 1] <= out[i]) r.fail(n, std::string(key) + ": each window must end after it starts");
+    };
+    windows("gnss_outages_s", s.sensors.gnss_outages_s);
+    windows("gnss_float_s", s.sensors.gnss_float_s);
+    if (sn["gnss_float_noise_m"]) s.sensors.gnss_float_noise_m = r.num(sn["gnss_float_noise_m"], "gnss_float_noise_m", 0, 20);
+    if (sn["odometry_speed_scale"]) s.sensors.odometry_speed_scale = r.num(sn["odometry_speed_scale"], "odometry_speed_scale", 0.8, 1.2);
+    if (sn["odometry_yaw_rate_bias"])
+      s.sensors.odometry_yaw_rate_bias = r.num(sn["odometry_yaw_rate_bias"], "odometry_yaw_rate_bias", -0.1, 0.1);
   }
   if (const auto lights = root["lights"]) {
     rt::require_map(lights, file, "lights");

@@ -1,5 +1,5 @@
 onestack_add_plugin(sim_embedded
-  SOURCES src/plugin.cpp src/sim_vehicle.cpp src/sim_world.cpp src/sim_sensors.cpp src/judge.cpp src/judge_metrics.cpp src/savgol.cpp
+  SOURCES src/plugin.cpp src/sim_vehicle.cpp src/sim_world.cpp src/sim_sensors.cpp src/judge.cpp src/judge_metrics.cpp src/savgol.cpp src/raycast.cpp
   LIBRARIES onestack::vehicles onestack::map onestack::scenario)
 
 if(ONESTACK_BUILD_TESTS)

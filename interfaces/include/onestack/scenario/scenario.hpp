@@ -17,7 +17,7 @@ struct Pose2 {
 };
 
 struct Actor {
-  enum class Type { kParkedCar, kVehicle, kPedestrian, kStaticObject };
+  enum class Type { kParkedCar, kVehicle, kPedestrian, kStaticObject, kCyclist };
   std::string id;
   Type type = Type::kParkedCar;
   Pose2 start;                       // parked car pose, or where a vehicle starts
@@ -25,6 +25,13 @@ struct Actor {
   double speed = 0;                  // desired speed, m/s
   double initial_speed = 0;          // vehicles: speed at the start, m/s
   double trigger_s = 0;              // starts moving at this time
+  double trigger_ego_within_m = 0;   // > 0: and only once the ego is this close
+  // Scripted events (vehicles, cyclists)
+  double brake_at_s = -1, brake_decel = 0;  // emergency braking to a standstill from this time
+  double lane_change_at_s = -1;             // forced lane change (a cut-in) at this time
+  int lane_change_to = 0;                   // +1 left, -1 right
+  bool mobil = true;                        // free lane changes (MOBIL, Kesting et al. 2007)
+  bool yields = true;                       // yields by right of way at junctions without lights
   double length = 4.5, width = 1.8, height = 1.5;
   // Intelligent driver model (vehicles)
   double idm_time_gap = 1.5, idm_min_gap = 2.0, idm_accel = 1.0, idm_decel = 2.0;
@@ -53,6 +60,15 @@ struct LightProgram {
   std::string state_at(double t) const;
 };
 
+// Sensor realism of the simulated GNSS and odometry.
+struct SensorFaults {
+  std::vector<double> gnss_outages_s;   // start, end, ...: no fix
+  std::vector<double> gnss_float_s;     // start, end, ...: RTK float (noise gnss_float_noise_m)
+  double gnss_float_noise_m = 0.3;
+  double odometry_speed_scale = 1.0;    // wheel-odometry speed = true speed x this
+  double odometry_yaw_rate_bias = 0.0;  // rad/s added to the yaw rate
+};
+
 struct Scenario {
   std::string name, description, file;
   std::filesystem::path map;       // resolved
@@ -67,6 +83,7 @@ struct Scenario {
   std::vector<Actor> actors;
   std::string default_light = "green";
   std::vector<LightProgram> lights;
+  SensorFaults sensors;
   double min_score = 0.5;
   bool must_complete = true;
   double reference_progress_m = 0;      // > 0: the progress a reference makes (else the judge's kinematic bound)

@@ -102,9 +102,9 @@ void Judge::step() {
   f.x = pose->pose.position.x;
   f.y = pose->pose.position.y;
   f.yaw = pose->pose.orientation.yaw();
-  f.v = std::abs(state->speed);
+  f.v = std::abs(pose->linear_velocity.x);  // the exact values, not the (biased) odometry
   f.a = state->acceleration;
-  f.yaw_rate = state->yaw_rate;
+  f.yaw_rate = pose->angular_velocity.z;
   if (auto objs = objects_in_->latest())
     for (const auto& o : objs->objects) {
       judge::Track t;

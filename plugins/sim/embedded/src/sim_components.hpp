@@ -9,6 +9,7 @@
 #include "onestack/msgs/planning.hpp"
 #include "onestack/msgs/sensors.hpp"
 #include "onestack/msgs/v2x.hpp"
+#include "raycast.hpp"
 #include "sim_common.hpp"
 
 namespace onestack::sim {
@@ -52,7 +53,9 @@ class SimScriptedEgo final : public rt::Component {
   rt::Writer<msgs::Pose> truth_out_;
 };
 
-// Actors (parked cars, IDM vehicles on lanelet routes, pedestrians) and traffic lights.
+// Actors (parked cars, static objects, IDM vehicles and cyclists on lanelet routes that
+// follow the ego and each other, change lanes by MOBIL or on cue, brake on cue and yield by
+// right of way at junctions without lights; pedestrians on paths) and traffic lights.
 class SimWorld final : public rt::Component {
  public:
   static rt::ParamSchema schema();
@@ -64,15 +67,30 @@ class SimWorld final : public rt::Component {
     scenario::Actor spec;
     std::vector<msgs::Point2> path;  // world polyline the actor moves along
     std::vector<double> s_at;        // arc length at each path point
+    std::vector<std::size_t> route;  // routing-graph vertices along the path (vehicles, cyclists)
+    std::vector<double> entry_s;     // arc length where each route vertex begins
+    std::size_t goal_vertex = 0;
     double s = 0, v = 0, a = 0;
     double x = 0, y = 0, yaw = 0;
-    bool done = false;
+    bool started = false, done = false;
+    double last_lane_change = -1e9, waiting_since = -1, ignore_yield_until = -1;
+  };
+  struct Lead {
+    double gap = INFINITY, v = 0;
   };
 
  private:
   void build_actors();
   void place(ActorState& a) const;
-  double idm_accel(const ActorState& a, double t) const;
+  bool set_route(ActorState& a, std::size_t from, const std::vector<std::size_t>& stops) const;
+  void set_path(ActorState& a, std::vector<msgs::Point2> path) const;
+  void follow_lane(ActorState& a, std::size_t from, double length) const;
+  std::size_t current_vertex(const ActorState& a) const;
+  Lead leader(const ActorState& self, const std::vector<msgs::Point2>& path, double s, double t) const;
+  double idm(const scenario::Actor& sp, double v, const Lead& l) const;
+  double yield_gap(ActorState& a, double t) const;
+  void lane_change(ActorState& a, double t, int forced) const;
+  bool moving(const ActorState& a) const;
 
   rt::Context* ctx_ = nullptr;
   scenario::Scenario scenario_;
@@ -82,6 +100,9 @@ class SimWorld final : public rt::Component {
   rt::Writer<msgs::ObjectList> objects_out_;
   rt::Writer<msgs::V2xSpat> spat_out_;
   std::shared_ptr<const map::LaneletMap> map_;
+  std::unique_ptr<map::RoutingGraph> graph_;
+  std::vector<std::vector<msgs::Point2>> polygons_;  // per routing-graph vertex
+  std::vector<bool> lit_;                            // per lanelet: has a traffic light
   std::vector<ActorState> actors_;
   struct Light {
     std::int64_t id;
@@ -89,7 +110,10 @@ class SimWorld final : public rt::Component {
   };
   std::vector<Light> lights_;
   double ego_length_ = 4.5;
+  double politeness_ = 0.3, change_threshold_ = 0.1, safe_decel_ = 4.0, keep_lane_bias_ = 0.3;
+  bool right_hand_ = true;
   bool built_ = false;
+  std::shared_ptr<const msgs::Pose> ego_;
 };
 
 // GNSS fix (noise, rate, outages) and IMU from the ground truth.
@@ -135,9 +159,13 @@ class SimLidar final : public rt::Component {
   std::unique_ptr<Noise> noise_;
   rt::Reader<msgs::Pose>* truth_in_ = nullptr;
   rt::Reader<msgs::ObjectList>* objects_in_ = nullptr;
+  rt::Reader<map::LaneletMap>* map_in_ = nullptr;
+  std::vector<Obstacle> static_;
+  bool static_built_ = false;
 };
 
-// Perception stand-in: the simulator's ground-truth object list within sensor range.
+// Perception stand-in: the simulator's ground-truth objects that a roof sensor sees
+// (within range, line of sight past the map's buildings and walls and the other actors).
 class GroundTruthPerception final : public rt::Component {
  public:
   static rt::ParamSchema schema();
@@ -146,9 +174,12 @@ class GroundTruthPerception final : public rt::Component {
 
  private:
   rt::Context* ctx_ = nullptr;
-  double range_ = 80;
+  double range_ = 80, sensor_height_ = 2.0, sensor_ahead_ = 0;
+  bool occlusion_ = true, static_built_ = false;
+  std::vector<Obstacle> static_;
   rt::Reader<msgs::ObjectList>* truth_in_ = nullptr;
   rt::Reader<msgs::Pose>* ego_in_ = nullptr;
+  rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Writer<msgs::ObjectList> out_;
 };
 

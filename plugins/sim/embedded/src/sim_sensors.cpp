@@ -1,6 +1,7 @@
 // Sensors: GNSS-RTK fix and IMU from the ground truth, LiDAR by ray casting.
 #include <algorithm>
 
+#include "raycast.hpp"
 #include "sim_components.hpp"
 
 namespace onestack::sim {
@@ -25,6 +26,8 @@ void SimGnssImu::configure(rt::Context& ctx) {
   if (!gnss_) throw std::runtime_error("vehicle '" + vehicle_.name + "' has no gnss_ins sensor");
   outages_ = ctx.params().get<std::vector<double>>("gnss_outages_s");
   if (outages_.size() % 2) throw std::runtime_error("gnss_outages_s needs pairs of start, end");
+  // The scenario's own outages add to the parameter's.
+  outages_.insert(outages_.end(), scenario_.sensors.gnss_outages_s.begin(), scenario_.sensors.gnss_outages_s.end());
   truth_in_ = ctx.reader<msgs::Pose>(kGroundTruth);
   state_in_ = ctx.reader<msgs::VehicleState>(topics::kVehicleState);
   map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
@@ -64,12 +67,17 @@ void SimGnssImu::step() {
   // The antenna sits at the mount, not at the reference point.
   const double ax = truth->pose.position.x + gnss_->x * std::cos(yaw) - gnss_->y * std::sin(yaw);
   const double ay = truth->pose.position.y + gnss_->x * std::sin(yaw) + gnss_->y * std::cos(yaw);
-  const auto geo = projector_->reverse(ax + noise_->normal(gnss_->noise), ay + noise_->normal(gnss_->noise));
+  // RTK float windows: the receiver reports float and its noise grows.
+  bool rtk_float = false;
+  const auto& fw = scenario_.sensors.gnss_float_s;
+  for (std::size_t k = 0; k + 1 < fw.size(); k += 2) rtk_float = rtk_float || (t >= fw[k] && t < fw[k + 1]);
+  const double sigma = rtk_float ? std::max(gnss_->noise, scenario_.sensors.gnss_float_noise_m) : gnss_->noise;
+  const auto geo = projector_->reverse(ax + noise_->normal(sigma), ay + noise_->normal(sigma));
   msgs::GnssFix fix;
   fix.stamp = now;
-  fix.status = msgs::GnssFix::Status::kRtkFixed;
+  fix.status = rtk_float ? msgs::GnssFix::Status::kRtkFloat : msgs::GnssFix::Status::kRtkFixed;
   fix.position = {geo.latitude, geo.longitude, gnss_->z};
-  const double var = std::max(1e-6, gnss_->noise * gnss_->noise);
+  const double var = std::max(1e-6, sigma * sigma);
   fix.position_covariance = {var, 0, 0, 0, var, 0, 0, 0, 4 * var};
   fix.heading = yaw + noise_->normal(0.002);  // dual-antenna / INS heading
   fix.heading_std = 0.002;
@@ -105,52 +113,18 @@ void SimLidar::configure(rt::Context& ctx) {
   }
   truth_in_ = ctx.reader<msgs::Pose>(kGroundTruth);
   objects_in_ = ctx.reader<msgs::ObjectList>(kSimObjects, rt::ReaderOptions::latest().as_optional());
+  map_in_ = ctx.reader<map::LaneletMap>(topics::kMap, rt::ReaderOptions::latest().as_optional());
   ctx.set_default_trigger(rt::Trigger::periodic(rate));
 }
 
 void SimLidar::start() { noise_ = std::make_unique<Noise>(seed_for(scenario_, 23)); }
 
-namespace {
-struct Obstacle {
-  double cx, cy, c, s, hl, hw, h;  // box: centre, heading, half extents, height
-  bool cylinder;                   // pedestrians: radius hw
-  double reach;                    // bounding radius
-};
-
-// Ray (origin o, unit direction d) against an obstacle: distance or INFINITY.
-double hit(const Obstacle& ob, double ox, double oy, double oz, double dx, double dy, double dz) {
-  const double rx = ox - ob.cx, ry = oy - ob.cy;
-  double t0 = 0, t1 = INFINITY;
-  auto slab = [&](double o, double d, double lo, double hi) {
-    if (std::abs(d) < 1e-12) return o >= lo && o <= hi;
-    double a = (lo - o) / d, b = (hi - o) / d;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    return t0 <= t1;
-  };
-  if (ob.cylinder) {
-    const double a = dx * dx + dy * dy, b = 2 * (rx * dx + ry * dy), c = rx * rx + ry * ry - ob.hw * ob.hw;
-    const double disc = b * b - 4 * a * c;
-    if (a < 1e-12 || disc < 0) return INFINITY;
-    const double sq = std::sqrt(disc);
-    t0 = std::max(0.0, (-b - sq) / (2 * a));
-    t1 = (-b + sq) / (2 * a);
-    if (t1 < t0) return INFINITY;
-  } else {
-    // into the box frame
-    const double lx = rx * ob.c + ry * ob.s, ly = -rx * ob.s + ry * ob.c;
-    const double ldx = dx * ob.c + dy * ob.s, ldy = -dx * ob.s + dy * ob.c;
-    if (!slab(lx, ldx, -ob.hl, ob.hl) || !slab(ly, ldy, -ob.hw, ob.hw)) return INFINITY;
-  }
-  if (!slab(oz, dz, 0, ob.h)) return INFINITY;
-  return t0 > 1e-6 ? t0 : INFINITY;
-}
-}  // namespace
-
 void SimLidar::step() {
   const auto truth = truth_in_->latest();
   if (!truth) return;
+  if (!static_built_) {
+    if (auto m = map_in_->latest()) static_ = static_obstacles(*m), static_built_ = true;
+  }
   const auto objects = objects_in_->latest();
   const double vx = truth->pose.position.x, vy = truth->pose.position.y, vyaw = truth->pose.orientation.yaw();
   for (std::size_t k = 0; k < mounts_.size(); ++k) {
@@ -164,11 +138,11 @@ void SimLidar::step() {
     obs.clear();
     if (objects)
       for (const auto& o : objects->objects) {
-        Obstacle ob{o.position.x, o.position.y, std::cos(o.heading), std::sin(o.heading), o.extent.x / 2, o.extent.y / 2,
-                    o.extent.z, o.classification == msgs::ObjectClass::kPedestrian, 0};
-        ob.reach = std::hypot(ob.hl, ob.hw);
+        const Obstacle ob = actor_obstacle(o);
         if (std::hypot(ob.cx - sx, ob.cy - sy) - ob.reach <= m.range) obs.push_back(ob);
       }
+    for (const auto& ob : static_)  // the map's buildings, walls, kerbs and poles
+      if (std::hypot(ob.cx - sx, ob.cy - sy) - ob.reach <= m.range) obs.push_back(ob);
     auto cloud = outs_[k].loan();
     if (!cloud) continue;  // every slot still held by readers
     cloud->stamp = ctx_->now();
@@ -209,33 +183,75 @@ void SimLidar::step() {
 // ------------------------------------------------------------------ perception stand-in
 rt::ParamSchema GroundTruthPerception::schema() {
   rt::ParamSchema s;
-  s.add_double("range", 80, "m", "objects farther from the ego are not reported", 1, 1000);
+  s.add_double("range", 80, "m", "objects farther from the ego are not reported", 1, 1000)
+      .add_string("vehicle", "", "vehicle file: the roof sensor sits 0.1 m above its height, over the body centre")
+      .add_bool("occlusion", true, "report only what the roof sensor sees (buildings, walls, other actors block the view)");
   return s;
 }
-
 void GroundTruthPerception::configure(rt::Context& ctx) {
   ctx_ = &ctx;
   range_ = ctx.params().get_double("range");
+  occlusion_ = ctx.params().get_bool("occlusion");
+  if (!ctx.params().get_string("vehicle").empty()) {
+    const auto v = load_vehicle(ctx);
+    sensor_height_ = v.height + 0.1;
+    sensor_ahead_ = v.reference_to_center();
+  }
   truth_in_ = ctx.reader<msgs::ObjectList>(kSimObjects);
   ego_in_ = ctx.reader<msgs::Pose>(kGroundTruth);
+  map_in_ = ctx.reader<map::LaneletMap>(topics::kMap, rt::ReaderOptions::latest().as_optional());
   out_ = ctx.writer<msgs::ObjectList>(topics::kObjects, {.pool_slots = 4});
   ctx.set_default_trigger(rt::Trigger::on_message(kSimObjects));
 }
-
 void GroundTruthPerception::step() {
   const auto truth = truth_in_->latest();
   const auto ego = ego_in_->latest();
   if (!truth || !ego) return;
+  if (occlusion_ && !static_built_) {
+    if (auto m = map_in_->latest()) static_ = static_obstacles(*m), static_built_ = true;
+  }
   auto out = out_.loan();
   if (!out) return;
+  const double yaw = ego->pose.orientation.yaw();
+  const double sx = ego->pose.position.x + sensor_ahead_ * std::cos(yaw), sy = ego->pose.position.y + sensor_ahead_ * std::sin(yaw);
+  // Obstacles near the sensor: the map's static geometry and every actor.
+  thread_local std::vector<Obstacle> actors;
+  thread_local std::vector<const Obstacle*> blockers;
+  actors.clear();
+  blockers.clear();
+  if (occlusion_) {
+    for (const auto& o : truth->objects) actors.push_back(actor_obstacle(o));
+    for (const auto& ob : actors) blockers.push_back(&ob);
+    for (const auto& ob : static_)
+      if (std::hypot(ob.cx - sx, ob.cy - sy) - ob.reach <= range_) blockers.push_back(&ob);
+  }
   out->stamp = truth->stamp;
   out->objects.clear();
-  for (const auto& o : truth->objects)
-    if (std::hypot(o.position.x - ego->pose.position.x, o.position.y - ego->pose.position.y) <= range_) out->objects.push_back(o);
+  std::size_t hidden = 0;
+  for (const auto& o : truth->objects) {
+    if (std::hypot(o.position.x - sx, o.position.y - sy) > range_) continue;
+    bool seen = !occlusion_;
+    if (!seen) {
+      // Visible if the sensor sees the box's centre or one of its corners (pulled 10 %
+      // inwards) at 60 % of its height.
+      const double c = std::cos(o.heading), s = std::sin(o.heading), hl = 0.9 * o.extent.x / 2, hw = 0.9 * o.extent.y / 2;
+      const double pts[5][2] = {{0, 0}, {hl, hw}, {hl, -hw}, {-hl, hw}, {-hl, -hw}};
+      for (const auto& p : pts) {
+        const double tx = o.position.x + p[0] * c - p[1] * s, ty = o.position.y + p[0] * s + p[1] * c;
+        if (line_of_sight(blockers, sx, sy, sensor_height_, tx, ty, 0.6 * o.extent.z, o.id)) {
+          seen = true;
+          break;
+        }
+      }
+    }
+    if (seen) out->objects.push_back(o);
+    else ++hidden;
+  }
+  const std::size_t reported = out->objects.size();
   out_.publish(std::move(out));
-  ctx_->status().ok("ground truth (simulation only)");
+  ctx_->status().report(rt::Level::kOk, "ground truth (simulation only)",
+                        {{"reported", std::to_string(reported)}, {"occluded", std::to_string(hidden)}});
 }
-
 // ------------------------------------------------------------------ mission request
 rt::ParamSchema SimMissionRequest::schema() {
   rt::ParamSchema s;

@@ -40,9 +40,11 @@ void SimVehicle::step() {
   const auto& s = model_->state();
   msgs::VehicleState vs;
   vs.stamp = now;
-  vs.speed = s.v;
+  // Odometry as the vehicle measures it (the scenario's scale error and gyro bias); the
+  // ground truth below stays exact.
+  vs.speed = s.v * scenario_.sensors.odometry_speed_scale;
   vs.acceleration = s.a;
-  vs.yaw_rate = s.yaw_rate;
+  vs.yaw_rate = s.yaw_rate + scenario_.sensors.odometry_yaw_rate_bias;
   vs.front_steering = s.front_steer;
   vs.rear_steering = s.rear_steer;
   vs.odometer = s.odometer;
