@@ -129,7 +129,7 @@ def build(mirror):
     # street D: west arm, J1, east arm to J2, J2, to the roundabout
     street_ew(100, -220, -108, parking=[(-210, -112)])
     street_ew(100, -92, -28, parking=[(-88, -32)])
-    street_ew(100, -12, 54.25, parking=[(-8, 40)])
+    street_ew(100, -12, 80 - 16.0 - 4.5 / 2 - 12.0, parking=[(-8, 40)])  # to the roundabout's west arm
     # street C through J2
     street_ns(-20, 40, 92, parking=[(44, 88)])
     street_ns(-20, 108, 200, parking=[(112, 196)])
