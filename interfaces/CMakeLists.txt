@@ -11,7 +11,9 @@ onestack_add_library(map
   PRIVATE PkgConfig::PUGIXML ${GEOGRAPHICLIB_LIBRARY})
 
 # Scenario files (shared by the simulator plugin, the judge and `onestack scenario`).
-onestack_add_library(scenario SOURCES src/scenario/scenario.cpp PUBLIC onestack::runtime)
+# CommonRoad XML import (docs/commonroad.md) lives with it.
+onestack_add_library(scenario SOURCES src/scenario/scenario.cpp src/scenario/commonroad.cpp PUBLIC onestack::runtime
+  PRIVATE PkgConfig::PUGIXML)
 
 install(DIRECTORY include/onestack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 

@@ -107,7 +107,7 @@ TEST_CASE("bad scenario files fail with file:line:column") {
   CHECK(error(ok).empty());
   CHECK(error(ok + "wheather: rain\n").rfind("s.yaml:4:1: unknown key 'wheather' in the scenario file", 0) == 0);
   CHECK(error(ok + "actors: [{id: a, type: tank, start: {x: 0, y: 0}}]\n") ==
-        "s.yaml:4:24: actor type: 'tank' is not one of parked_car, vehicle, pedestrian, static_object");
+        "s.yaml:4:24: actor type: 'tank' is not one of parked_car, vehicle, pedestrian, static_object, cyclist, replay");
   CHECK(error(ok + "duration_s: -5\n").rfind("s.yaml:4:13: duration_s = -5 is out of range", 0) == 0);
   CHECK(error(ok + "actors: [{id: p, type: pedestrian}]\n") == "s.yaml:4:10: pedestrian 'p' needs a path");
   CHECK(error(ok + "lights: {programs: [{id: 1, phases: [{state: blue, duration_s: 3}]}]}\n") ==
@@ -121,6 +121,53 @@ TEST_CASE("bad scenario files fail with file:line:column") {
   CHECK(error(ok + "expect: {reference_progress_m: -3}\n").rfind("s.yaml:4:32: reference_progress_m = -3 is out of range", 0) == 0);
   CHECK(error("scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}], script: [{accel: 2}]}\n") ==
         "s.yaml:3:60: a script segment needs duration_s");
+  // Actors' cues, sensors, replays and goal regions.
+  CHECK(error(ok + "actors: [{id: a, type: vehicle, start: {x: 0, y: 0}, goals: [{x: 9, y: 0}], lane_change: {at_s: 2, to: up}}]\n")
+            .rfind("s.yaml:4:104: lane_change.to: 'up' is not one of left, right", 0) == 0);
+  CHECK(error(ok + "actors: [{id: p, type: parked_car, start: {x: 0, y: 0}, brake: {at_s: 1, decel: 5}}]\n") ==
+        "s.yaml:4:64: brake is for vehicles and cyclists");
+  CHECK(error(ok + "sensors: {gnss_outages_s: [5, 3]}\n") == "s.yaml:4:27: gnss_outages_s: each window must end after it starts");
+  CHECK(error(ok + "sensors: {gnss_float_s: [5]}\n") == "s.yaml:4:25: gnss_float_s must be a list of start, end pairs");
+  CHECK(error(ok + "actors: [{id: r, type: replay, trajectory: [{t: 1, x: 0, y: 0}, {t: 1, x: 1, y: 0}]}]\n") ==
+        "s.yaml:4:69: trajectory times must increase");
+  CHECK(error(ok + "actors: [{id: r, type: replay}]\n") == "s.yaml:4:10: replay actor 'r' needs a trajectory");
+  CHECK(error("scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}], goal_region: {time_s: [5, 2]}}\n") ==
+        "s.yaml:3:73: time_s: high is below low");
   CHECK(error("scenario: x\nmap: m.osm\nego: {start: {x: 0, y: 0}, goals: [{x: 1, y: 1}], script: [{duration_s: 1, warp: 9}]}\n")
             .rfind("s.yaml:3:76: unknown key 'warp' in a script segment", 0) == 0);
+}
+
+TEST_CASE("onestack scenario run takes CommonRoad files: the same table and report, CommonRoad's success") {
+  const auto file = test::source_dir() / "tests" / "commonroad" / "ZAM_Straight-1_1_T-1.xml";
+  auto r = test::run_onestack("scenario run \"" + file.string() + "\" --out \"" + (kOut / "cr").string() + "\" --json");
+  INFO(r.err);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+  const json out = json::parse(r.out);
+  REQUIRE(out["runs"].size() == 1);
+  const auto& run = out["runs"][0];
+  CHECK(run["error"] == "");
+  CHECK(run["scenario"] == "ZAM_Straight-1_1_T-1");
+  CHECK(run["result"]["commonroad"]["goal_reached"] == true);
+  const double at = run["result"]["commonroad"]["reached_at_s"].get<double>();
+  CHECK(at >= 10.0);  // the goal's time interval is [10 s, 30 s]
+  CHECK(at <= 30.0);
+  CHECK(std::filesystem::exists(run["report"].get<std::string>()));
+  CHECK(std::filesystem::exists(kOut / "cr" / "commonroad" / "ZAM_Straight-1_1_T-1" / "map.osm"));
+  // The warnings name what was not imported, with the line.
+  CHECK(r.err.find("ZAM_Straight-1_1_T-1.xml:52: intersection 400 not imported") != std::string::npos);
+  // The table, as for our own scenarios.
+  auto t = test::run_onestack("scenario run \"" + file.string() + "\" --out \"" + (kOut / "cr_table").string() + "\"");
+  CHECK(t.out.find("ZAM_Straight-1_1_T-1") != std::string::npos);
+  CHECK(t.out.find("mean score") != std::string::npos);
+}
+
+TEST_CASE("a bad CommonRoad file: a clear error with the place, nothing run") {
+  const auto bad = kOut / "bad_cr.xml";
+  std::filesystem::create_directories(kOut);
+  std::ofstream(bad) << "<?xml version='1.0'?>\n<commonRoad commonRoadVersion='2020a' benchmarkID='X'>\n</commonRoad>\n";
+  std::filesystem::remove_all(kOut / "bad_cr_out");
+  auto r = test::run_onestack("scenario run \"" + bad.string() + "\" --out \"" + (kOut / "bad_cr_out").string() + "\"");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("bad_cr.xml:2: the root has no timeStepSize") != std::string::npos);
+  CHECK(!std::filesystem::exists(kOut / "bad_cr_out" / "index.html"));
 }

@@ -114,7 +114,45 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   const YAML::Node ego = root["ego"];
   if (!ego) r.fail(root, "the scenario file has no 'ego'");
   rt::require_map(ego, file, "ego");
-  rt::check_keys(ego, {"start", "speed", "goals", "script"}, file, "ego");
+  rt::check_keys(ego, {"start", "start_at", "speed", "goals", "script", "goal_region"}, file, "ego");
+  if (ego["start_at"]) {
+    const std::string v = r.str(ego["start_at"], "ego.start_at");
+    if (v != "reference" && v != "center") r.fail(ego["start_at"], "ego.start_at: '" + v + "' is not one of reference, center");
+    s.ego_start_at_center = v == "center";
+  }
+  if (const auto gr = ego["goal_region"]) {
+    auto one = [&](const YAML::Node& g) {
+      rt::require_map(g, file, "a goal region");
+      rt::check_keys(g, {"polygons", "time_s", "velocity", "orientation_deg"}, file, "a goal region");
+      GoalRegion region;
+      if (const auto polys = g["polygons"]) {
+        if (!polys.IsSequence()) r.fail(polys, "goal_region.polygons must be a list of point lists");
+        for (const auto& poly : polys) {
+          region.polygons.push_back(r.points(poly, "goal polygon"));
+          if (region.polygons.back().size() < 3) r.fail(poly, "a goal polygon needs at least 3 points");
+        }
+      }
+      auto interval = [&](const char* key, double lo, double hi, bool& has, double& a, double& b) {
+        const auto n = g[key];
+        if (!n) return;
+        if (!n.IsSequence() || n.size() != 2) r.fail(n, std::string(key) + " must be [low, high]");
+        a = r.num(n[0], key, lo, hi);
+        b = r.num(n[1], key, lo, hi);
+        if (b < a) r.fail(n, std::string(key) + ": high is below low");
+        has = true;
+      };
+      interval("time_s", 0, 1e5, region.has_time, region.time_lo, region.time_hi);
+      interval("velocity", -100, 100, region.has_velocity, region.velocity_lo, region.velocity_hi);
+      interval("orientation_deg", -720, 720, region.has_orientation, region.orientation_lo, region.orientation_hi);
+      region.orientation_lo *= M_PI / 180;
+      region.orientation_hi *= M_PI / 180;
+      s.goal_regions.push_back(std::move(region));
+    };
+    if (gr.IsSequence())
+      for (const auto& g : gr) one(g);
+    else
+      one(gr);
+  }
   if (!ego["start"]) r.fail(ego, "ego has no 'start'");
   s.ego_start = r.pose(ego["start"], "ego.start");
   if (ego["speed"]) s.ego_speed = r.num(ego["speed"], "ego.speed", 0, 50);
@@ -140,7 +178,7 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
     for (const auto& a : actors) {
       rt::require_map(a, file, "an actor");
       rt::check_keys(a, {"id", "type", "start", "path", "goals", "speed", "initial_speed", "trigger_s", "trigger_ego_within_m",
-                                "length", "width", "height", "idm", "brake", "lane_change", "mobil", "yields"}, file,
+                                "length", "width", "height", "idm", "brake", "lane_change", "mobil", "yields", "trajectory", "class"}, file,
                      "an actor");
       Actor x;
       if (!a["id"] || !a["type"]) r.fail(a, "an actor needs id and type");
@@ -151,9 +189,34 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
       else if (type == "pedestrian") x.type = Actor::Type::kPedestrian, x.length = 0.6, x.width = 0.6, x.height = 1.8;
       else if (type == "static_object") x.type = Actor::Type::kStaticObject, x.length = 0.5, x.width = 0.5, x.height = 1.0;
       else if (type == "cyclist") x.type = Actor::Type::kCyclist, x.length = 1.8, x.width = 0.7, x.height = 1.7, x.speed = 5;
-      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object, cyclist");
+      else if (type == "replay") x.type = Actor::Type::kReplay;
+      else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object, cyclist, replay");
       const bool moving = x.type == Actor::Type::kVehicle || x.type == Actor::Type::kCyclist;
-      if (x.type != Actor::Type::kPedestrian) {
+      if (x.type == Actor::Type::kReplay) {
+        const auto tr = a["trajectory"];
+        if (!tr || !tr.IsSequence() || tr.size() == 0) r.fail(a, "replay actor '" + x.id + "' needs a trajectory");
+        for (const auto& st : tr) {
+          rt::require_map(st, file, "a trajectory state");
+          rt::check_keys(st, {"t", "x", "y", "yaw_deg", "v"}, file, "a trajectory state");
+          if (!st["t"] || !st["x"] || !st["y"]) r.fail(st, "a trajectory state needs t, x and y");
+          Actor::State q;
+          q.t = r.num(st["t"], "t", 0, 1e5);
+          q.x = r.num(st["x"], "x", -1e6, 1e6);
+          q.y = r.num(st["y"], "y", -1e6, 1e6);
+          if (st["yaw_deg"]) q.yaw = r.num(st["yaw_deg"], "yaw_deg", -720, 720) * M_PI / 180;
+          if (st["v"]) q.v = r.num(st["v"], "v", -100, 100);
+          if (!x.trajectory.empty() && q.t <= x.trajectory.back().t) r.fail(st["t"], "trajectory times must increase");
+          x.trajectory.push_back(q);
+        }
+        if (a["class"]) {
+          x.replay_class = r.str(a["class"], "class");
+          static const char* kClasses[] = {"car", "truck", "bus", "motorcycle", "bicycle", "pedestrian", "unknown"};
+          if (std::find(std::begin(kClasses), std::end(kClasses), x.replay_class) == std::end(kClasses))
+            r.fail(a["class"], "class: '" + x.replay_class + "' is not one of car, truck, bus, motorcycle, bicycle, pedestrian, unknown");
+        }
+        const auto& f = x.trajectory.front();
+        x.start = {f.x, f.y, f.yaw};
+      } else if (x.type != Actor::Type::kPedestrian) {
         if (!a["start"]) r.fail(a, "actor '" + x.id + "' needs a start pose");
         x.start = r.pose(a["start"], "actor start");
       }

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <atomic>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin_loader.hpp"
 #include "onestack/runtime/scheduler.hpp"
+#include "onestack/scenario/commonroad.hpp"
 #include "onestack/scenario/scenario.hpp"
 #include "onestack/topics.hpp"
 
@@ -29,10 +31,11 @@ using nlohmann::json;
 namespace {
 
 const char* kUsage =
-    "usage: onestack scenario run FILE.yaml... | DIR [--jobs N] [--out DIR] [--pipeline PIPELINE.yaml]\n"
+    "usage: onestack scenario run FILE.yaml|FILE.xml... | DIR [--jobs N] [--out DIR] [--pipeline PIPELINE.yaml]\n"
     "                             [--vehicle NAME] [--json] [--plugin-path DIR]\n"
     "  runs each scenario once per vehicle it lists, on the deterministic scheduler; writes\n"
-    "  DIR/<scenario>/<vehicle>/{result.json,report.html} and DIR/index.html (default DIR: scenario-reports)\n";
+    "  DIR/<scenario>/<vehicle>/{result.json,report.html} and DIR/index.html (default DIR: scenario-reports)\n"
+    "  FILE.xml: a CommonRoad scenario (2018b or 2020a), imported to DIR/commonroad/<benchmark>/{map.osm,scenario.yaml}\n";
 
 struct Job {
   fs::path scenario_file;
@@ -140,12 +143,27 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     for (const auto& in : inputs) {
       if (fs::is_directory(in)) {
         for (const auto& e : fs::directory_iterator(in))
-          if (e.path().extension() == ".yaml") files.push_back(e.path());
+          if (e.path().extension() == ".yaml" || e.path().extension() == ".xml") files.push_back(e.path());
       } else {
         files.push_back(in);
       }
     }
     std::sort(files.begin(), files.end());
+    const fs::path pipeline_hint = files.empty() ? fs::path() : files.front();
+    // CommonRoad files become a map and a scenario file of ours; every warning is shown.
+    for (auto& f : files) {
+      if (f.extension() != ".xml") continue;
+      const auto imported = scenario::import_commonroad(f, "map.osm");
+      std::string dir_name = imported.name;
+      for (auto& c : dir_name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+      const fs::path dir = out_dir / "commonroad" / dir_name;
+      fs::create_directories(dir);
+      std::ofstream(dir / "map.osm") << imported.osm;
+      std::ofstream(dir / "scenario.yaml") << imported.scenario_yaml;
+      for (const auto& w : imported.warnings) err << "warning: " << w << "\n";
+      f = dir / "scenario.yaml";
+    }
     // Vehicle names also resolve next to the pipeline and in the install tree.
     std::vector<fs::path> vehicle_dirs;
     if (!pipeline.empty()) vehicle_dirs.push_back(fs::absolute(pipeline).parent_path().parent_path() / "vehicles");
@@ -169,7 +187,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       }
     }
     if (work.empty()) throw std::invalid_argument("no scenario runs (check --vehicle)");
-    if (pipeline.empty()) pipeline = find_pipeline(work.front().scenario_file);
+    if (pipeline.empty()) pipeline = find_pipeline(pipeline_hint);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return 2;

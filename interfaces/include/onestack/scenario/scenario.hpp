@@ -17,7 +17,7 @@ struct Pose2 {
 };
 
 struct Actor {
-  enum class Type { kParkedCar, kVehicle, kPedestrian, kStaticObject, kCyclist };
+  enum class Type { kParkedCar, kVehicle, kPedestrian, kStaticObject, kCyclist, kReplay };
   std::string id;
   Type type = Type::kParkedCar;
   Pose2 start;                       // parked car pose, or where a vehicle starts
@@ -32,6 +32,13 @@ struct Actor {
   int lane_change_to = 0;                   // +1 left, -1 right
   bool mobil = true;                        // free lane changes (MOBIL, Kesting et al. 2007)
   bool yields = true;                       // yields by right of way at junctions without lights
+  // Replayed obstacles (CommonRoad's dynamic obstacles): a recorded trajectory, present only
+  // from its first to its last state; the class as the perception sees it.
+  struct State {
+    double t = 0, x = 0, y = 0, yaw = 0, v = 0;
+  };
+  std::vector<State> trajectory;
+  std::string replay_class = "car";  // car | truck | bus | motorcycle | bicycle | pedestrian | unknown
   double length = 4.5, width = 1.8, height = 1.5;
   // Intelligent driver model (vehicles)
   double idm_time_gap = 1.5, idm_min_gap = 2.0, idm_accel = 1.0, idm_decel = 2.0;
@@ -69,6 +76,17 @@ struct SensorFaults {
   double odometry_yaw_rate_bias = 0.0;  // rad/s added to the yaw rate
 };
 
+// A goal region with CommonRoad's semantics: reached when, at one sample, every given part
+// holds (time inside the closed interval, the body centre inside or on one polygon, speed and
+// heading inside their intervals; heading compared modulo 2 pi).
+struct GoalRegion {
+  std::vector<std::vector<msgs::Point2>> polygons;
+  bool has_time = false, has_velocity = false, has_orientation = false;
+  double time_lo = 0, time_hi = 0;          // s
+  double velocity_lo = 0, velocity_hi = 0;  // m/s
+  double orientation_lo = 0, orientation_hi = 0;  // rad
+};
+
 struct Scenario {
   std::string name, description, file;
   std::filesystem::path map;       // resolved
@@ -79,7 +97,9 @@ struct Scenario {
   Pose2 ego_start;
   double ego_speed = 0;
   std::vector<msgs::Point2> goals;
-  std::vector<ScriptSegment> ego_script;  // for the scripted ego (sim_scripted_ego); empty: the stack drives
+  std::vector<ScriptSegment> ego_script;
+  bool ego_start_at_center = false;       // ego.start is the body centre (CommonRoad), not the reference point
+  std::vector<GoalRegion> goal_regions;   // any one reached (CommonRoad's planning problem)  // for the scripted ego (sim_scripted_ego); empty: the stack drives
   std::vector<Actor> actors;
   std::string default_light = "green";
   std::vector<LightProgram> lights;

@@ -163,7 +163,10 @@ void Judge::write_reports(const judge::Result& r) const {
     << ", \"yaw_accel_max\": " << num(r.yaw_accel_max, 4) << ", \"red_light_violations\": " << r.red_light_violations
     << ", \"collisions\": " << r.collisions << ", \"at_fault_collisions\": " << r.at_fault_collisions
     << ", \"tracking_error_mean_m\": " << num(lat_n ? lat_sum / lat_n : 0, 3) << ", \"tracking_error_max_m\": " << num(lat_max, 3)
-    << "},\n  \"infractions\": [";
+    << "},\n  \"commonroad\": " << (r.goal_region_given ? std::string("{\"goal_reached\": ") + (r.goal_reached ? "true" : "false") +
+                                                            ", \"reached_at_s\": " + num(r.goal_reached_t, 2) + "}"
+                                                      : std::string("null"))
+    << ",\n  \"infractions\": [";
   for (std::size_t i = 0; i < r.infractions.size(); ++i) {
     const auto& f = r.infractions[i];
     j << (i ? "," : "") << "\n    {\"t\": " << num(f.t, 2) << ", \"kind\": " << json_string(f.kind) << ", \"detail\": "
@@ -221,6 +224,8 @@ void Judge::write_reports(const judge::Result& r) const {
   row("lateral acceleration / longitudinal jerk / jerk", num(r.lat_accel_max, 2) + " m/s&sup2; / " + num(r.lon_jerk_max, 2) +
                                                            " / " + num(r.jerk_max, 2) + " m/s&sup3;");
   row("yaw rate / yaw acceleration", num(r.yaw_rate_max, 3) + " rad/s / " + num(r.yaw_accel_max, 3) + " rad/s&sup2;");
+  if (r.goal_region_given)
+    row("CommonRoad goal region", r.goal_reached ? "reached at " + num(r.goal_reached_t, 1) + " s" : "NOT reached");
   row("tracking error mean / max", num(lat_n ? lat_sum / lat_n : 0, 3) + " / " + num(lat_max, 3) + " m");
   h << "</table>\n<h2>Top-down</h2>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << num(W, 0) << "' height='" << num(H, 0)
     << "' style='background:#eef0e6'>\n";

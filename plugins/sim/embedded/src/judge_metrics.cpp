@@ -477,6 +477,41 @@ void red_lights(Ctx& c) {
   c.r.no_red_light_violation = c.r.red_light_violations ? 0 : 1;
 }
 
+// CommonRoad's goal test at one sample (planning/goal.py): every attribute the goal gives
+// holds; the body centre inside or on a polygon; the heading compared modulo 2 pi.
+bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw) {
+  if (g.has_time && (t < g.time_lo - 1e-9 || t > g.time_hi + 1e-9)) return false;
+  if (g.has_velocity && (v < g.velocity_lo - 1e-9 || v > g.velocity_hi + 1e-9)) return false;
+  if (g.has_orientation) {
+    const double width = g.orientation_hi - g.orientation_lo;
+    double d = std::fmod(yaw - g.orientation_lo, 2 * M_PI);
+    if (d < 0) d += 2 * M_PI;
+    if (width < 2 * M_PI && d > width + 1e-9) return false;
+  }
+  if (g.polygons.empty()) return true;
+  for (const auto& poly : g.polygons) {
+    std::vector<Point2> ring = poly;
+    ring.push_back(poly.front());
+    if (map::point_in_polygon(ring, centre) || std::abs(map::project(ring, centre).d) < 1e-6) return true;
+  }
+  return false;
+}
+
+void goal_regions(Ctx& c) {
+  if (c.sc.goal_regions.empty()) return;
+  c.r.goal_region_given = true;
+  for (std::size_t i = 0; i < c.f.size() && !c.r.goal_reached; ++i)
+    for (const auto& g : c.sc.goal_regions)
+      if (in_goal(g, c.f[i].t, c.centres[i], c.f[i].v, c.f[i].yaw)) {
+        c.r.goal_reached = true;
+        c.r.goal_reached_t = c.f[i].t;
+        break;
+      }
+  if (!c.r.goal_reached)
+    c.r.infractions.push_back({c.f.back().t, c.f.back().x, c.f.back().y, "goal_not_reached",
+                               "the goal region was not reached inside its time, speed and heading intervals"});
+}
+
 }  // namespace
 
 Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scenario::Scenario& sc,
@@ -503,6 +538,7 @@ Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scen
   speed_limit(c);
   comfort(c);
   red_lights(c);
+  goal_regions(c);
   std::stable_sort(r.infractions.begin(), r.infractions.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   const double weighted = (5 * r.progress + 5 * r.ttc + 4 * r.speed_limit_compliance + 2 * r.comfort) / 16;
   r.score = r.no_at_fault_collisions * r.drivable_area_compliance * r.driving_direction_compliance * r.making_progress *
@@ -525,6 +561,7 @@ Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scen
   need("speed_limit_compliance", r.speed_limit_compliance, bounds.min_speed_compliance);
   need("ego_is_comfortable", r.comfort, 1);
   if (r.score < sc.min_score) r.failed.push_back("score " + fmt(r.score, 3) + " < " + fmt(sc.min_score, 3));
+  if (r.goal_region_given && !r.goal_reached) r.failed.push_back("commonroad goal region not reached");
   if (sc.must_complete && r.route_completion < 0.95) r.failed.push_back("route completion " + fmt(r.route_completion, 3) + " < 0.950");
   r.passed = r.failed.empty();
   return r;

@@ -4,6 +4,7 @@
 // the metrics see the run as nuPlan's metrics see a simulation history.
 #include <array>
 #include <cstdint>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -64,6 +65,9 @@ struct Result {
   int red_light_violations = 0, collisions = 0, at_fault_collisions = 0;
   double duration_s = 0;
   bool route_found = false;
+  // CommonRoad's own success (scenarios with goal regions)
+  bool goal_region_given = false, goal_reached = false;
+  double goal_reached_t = NAN;
   std::vector<Point2> route_line;
   std::vector<Infraction> infractions;
   // Filtered signals for the report (one value per frame)

@@ -72,7 +72,7 @@ class SimWorld final : public rt::Component {
     std::size_t goal_vertex = 0;
     double s = 0, v = 0, a = 0;
     double x = 0, y = 0, yaw = 0;
-    bool started = false, done = false;
+    bool started = false, done = false, present = true;  // present: a replayed obstacle inside its recording
     double last_lane_change = -1e9, waiting_since = -1, ignore_yield_until = -1;
   };
   struct Lead {

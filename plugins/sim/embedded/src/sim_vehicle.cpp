@@ -27,6 +27,11 @@ void SimVehicle::start() {
   s.x = scenario_.ego_start.x;
   s.y = scenario_.ego_start.y;
   s.yaw = scenario_.ego_start.yaw;
+  if (scenario_.ego_start_at_center) {  // the file gives the body centre: back to the reference point
+    const double off = model_->description().reference_to_center();
+    s.x -= off * std::cos(s.yaw);
+    s.y -= off * std::sin(s.yaw);
+  }
   s.v = scenario_.ego_speed;
   model_->reset(s);
   first_ = true;

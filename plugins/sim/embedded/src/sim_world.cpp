@@ -195,7 +195,7 @@ SimWorld::Lead SimWorld::leader(const ActorState& self, const std::vector<Point2
   };
   if (ego_) consider(ego_->pose.position.x, ego_->pose.position.y, ego_length_, ego_->linear_velocity.x);
   for (const auto& o : actors_)
-    if (&o != &self && !o.done) consider(o.x, o.y, o.spec.length, o.v);
+    if (&o != &self && !o.done && o.present) consider(o.x, o.y, o.spec.length, o.v);
   for (const auto& l : lights_) {
     const std::string st = scenario_.light_state(l.id, t);
     if (st == "green") continue;
@@ -385,6 +385,23 @@ void SimWorld::step() {
   const double t = rt::to_seconds(ctx_->now());
   for (auto& a : actors_) {
     if (a.done) continue;
+    if (a.spec.type == scenario::Actor::Type::kReplay) {
+      // Along the recording (linear between states); absent before its first and after its
+      // last state, as CommonRoad's obstacles.
+      const auto& tr = a.spec.trajectory;
+      a.present = t >= tr.front().t - 1e-9 && t <= tr.back().t + 1e-9;
+      if (!a.present) continue;
+      std::size_t k = 0;
+      while (k + 1 < tr.size() && tr[k + 1].t < t) ++k;
+      const auto& p = tr[k];
+      const auto& q = tr[std::min(k + 1, tr.size() - 1)];
+      const double u = q.t > p.t ? std::clamp((t - p.t) / (q.t - p.t), 0.0, 1.0) : 0.0;
+      a.x = p.x + u * (q.x - p.x);
+      a.y = p.y + u * (q.y - p.y);
+      a.yaw = p.yaw + u * wrap(q.yaw - p.yaw);
+      a.v = p.v + u * (q.v - p.v);
+      continue;
+    }
     if (!a.started) {
       bool go = t >= a.spec.trigger_s;
       if (go && a.spec.trigger_ego_within_m > 0)
@@ -430,7 +447,7 @@ void SimWorld::step() {
   list->objects.clear();
   for (std::size_t i = 0; i < actors_.size(); ++i) {
     const auto& a = actors_[i];
-    if (a.done) continue;
+    if (a.done || !a.present) continue;
     msgs::Object o;
     o.id = i + 1;
     using T = scenario::Actor::Type;
@@ -438,6 +455,15 @@ void SimWorld::step() {
                        : a.spec.type == T::kCyclist      ? msgs::ObjectClass::kBicycle
                        : a.spec.type == T::kStaticObject ? msgs::ObjectClass::kUnknown
                                                          : msgs::ObjectClass::kCar;
+    if (a.spec.type == T::kReplay) {
+      const auto& c = a.spec.replay_class;
+      o.classification = c == "truck"        ? msgs::ObjectClass::kTruck
+                         : c == "bus"        ? msgs::ObjectClass::kBus
+                         : c == "motorcycle" ? msgs::ObjectClass::kMotorcycle
+                         : c == "bicycle"    ? msgs::ObjectClass::kBicycle
+                         : c == "pedestrian" ? msgs::ObjectClass::kPedestrian
+                                             : msgs::ObjectClass::kCar;  // unknown movers count as vehicles
+    }
     o.class_confidence = 1;
     o.position = {a.x, a.y, a.spec.height / 2};
     o.extent = {a.spec.length, a.spec.width, a.spec.height};

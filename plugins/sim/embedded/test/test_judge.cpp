@@ -272,3 +272,27 @@ TEST_CASE("judge: a waived metric with its reason does not fail the run") {
   CHECK(waived["passed"] == true);
   CHECK(waived["waived"]["metric"] == "ego_is_comfortable");
 }
+
+TEST_CASE("judge: CommonRoad's goal region — inside its time, speed and heading intervals") {
+  // 10 m/s east from x = -240: the body centre (1.415 m ahead of the axle) is in the box
+  // x in [-200, -190] from t = 3.86 s to 4.86 s: samples 3.9 .. 4.8 s.
+  const std::string box = "polygons: [[{x: -200, y: -3.5}, {x: -190, y: -3.5}, {x: -190, y: 0}, {x: -200, y: 0}]]";
+  auto run = [&](const std::string& name, const std::string& region) {
+    return judge_run(name, "ego: {start: {x: -240, y: -1.75, yaw_deg: 0}, speed: 10, goals: [{x: -100, y: -1.75}], goal_region: {" + region +
+                               "}}\nexpect: {must_complete: false, min_score: 0}\n", 5);
+  };
+  const json in_time = run("goal_in_time", box + ", time_s: [3, 10], velocity: [9, 11], orientation_deg: [-10, 10]");
+  CHECK(in_time["commonroad"]["goal_reached"] == true);
+  CHECK(in_time["commonroad"]["reached_at_s"].get<double>() == Approx(3.9));
+  const json late = run("goal_late", box + ", time_s: [4.9, 10]");  // gone through by then
+  CHECK(late["commonroad"]["goal_reached"] == false);
+  CHECK(late["passed"] == false);
+  CHECK(late["failed_checks"].dump().find("commonroad goal region not reached") != std::string::npos);
+  const json fast = run("goal_fast", box + ", velocity: [0, 8]");
+  CHECK(fast["commonroad"]["goal_reached"] == false);
+  // Heading modulo 2 pi: [350 deg, 370 deg] holds 0.
+  const json wrapped = run("goal_wrap", box + ", orientation_deg: [350, 370]");
+  CHECK(wrapped["commonroad"]["goal_reached"] == true);
+  const json wrong_heading = run("goal_heading", box + ", orientation_deg: [80, 100]");
+  CHECK(wrong_heading["commonroad"]["goal_reached"] == false);
+}
