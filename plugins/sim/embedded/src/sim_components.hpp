@@ -32,6 +32,9 @@ class SimVehicle final : public rt::Component {
   rt::Writer<msgs::Pose> truth_out_;
 };
 
+void publish_ego(rt::Time now, const vehicles::VehicleState& s, bool autonomous, const scenario::SensorFaults& faults,
+                 rt::Writer<msgs::VehicleState>& state_out, rt::Writer<msgs::Pose>& truth_out);
+
 // A scripted ego for testing the judge: drives the scenario's ego.script (acceleration,
 // jerk and yaw-rate segments) from the ego's start, no stack; publishes what sim_vehicle does.
 class SimScriptedEgo final : public rt::Component {

@@ -4,6 +4,30 @@
 
 namespace onestack::sim {
 
+// The ego's odometry as the vehicle measures it (the scenario's speed scale and gyro bias)
+// and its exact ground truth.
+void publish_ego(rt::Time now, const vehicles::VehicleState& s, bool autonomous, const scenario::SensorFaults& faults,
+                 rt::Writer<msgs::VehicleState>& state_out, rt::Writer<msgs::Pose>& truth_out) {
+  msgs::VehicleState vs;
+  vs.stamp = now;
+  vs.speed = s.v * faults.odometry_speed_scale;
+  vs.acceleration = s.a;
+  vs.yaw_rate = s.yaw_rate + faults.odometry_yaw_rate_bias;
+  vs.front_steering = s.front_steer;
+  vs.rear_steering = s.rear_steer;
+  vs.odometer = s.odometer;
+  vs.autonomous = autonomous;
+  state_out.publish(vs);
+  msgs::Pose p;
+  p.stamp = now;
+  p.pose.position = {s.x, s.y, 0};
+  p.pose.orientation = msgs::Quaternion::from_yaw(s.yaw);
+  p.linear_velocity = {s.v, 0, 0};
+  p.angular_velocity = {0, 0, s.yaw_rate};
+  p.valid = true;
+  truth_out.publish(p);
+}
+
 rt::ParamSchema SimVehicle::schema() {
   rt::ParamSchema s;
   add_scenario_params(s, true);
@@ -43,31 +67,9 @@ void SimVehicle::step() {
   if (!first_) model_->step(dt_, now - rt::from_seconds(dt_));
   first_ = false;
   const auto& s = model_->state();
-  msgs::VehicleState vs;
-  vs.stamp = now;
-  // Odometry as the vehicle measures it (the scenario's scale error and gyro bias); the
-  // ground truth below stays exact.
-  vs.speed = s.v * scenario_.sensors.odometry_speed_scale;
-  vs.acceleration = s.a;
-  vs.yaw_rate = s.yaw_rate + scenario_.sensors.odometry_yaw_rate_bias;
-  vs.front_steering = s.front_steer;
-  vs.rear_steering = s.rear_steer;
-  vs.odometer = s.odometer;
-  vs.autonomous = true;
-  state_out_.publish(vs);
-  msgs::Pose p;
-  p.stamp = now;
-  p.pose.position = {s.x, s.y, 0};
-  p.pose.orientation = msgs::Quaternion::from_yaw(s.yaw);
-  p.linear_velocity = {s.v, 0, 0};
-  p.angular_velocity = {0, 0, s.yaw_rate};
-  p.valid = true;
-  truth_out_.publish(p);
+  publish_ego(now, s, true, scenario_.sensors, state_out_, truth_out_);
 }
 
-}  // namespace onestack::sim
-
-namespace onestack::sim {
 
 rt::ParamSchema SimScriptedEgo::schema() {
   rt::ParamSchema s;
@@ -123,23 +125,9 @@ void SimScriptedEgo::step() {
     }
   }
   first_ = false;
-  const rt::Time now = ctx_->now();
-  msgs::VehicleState vs;
-  vs.stamp = now;
-  vs.speed = v_;
-  vs.acceleration = a_;
-  vs.yaw_rate = yaw_rate_;
-  vs.odometer = odometer_;
-  vs.autonomous = false;
-  state_out_.publish(vs);
-  msgs::Pose p;
-  p.stamp = now;
-  p.pose.position = {x_, y_, 0};
-  p.pose.orientation = msgs::Quaternion::from_yaw(yaw_);
-  p.linear_velocity = {v_, 0, 0};
-  p.angular_velocity = {0, 0, yaw_rate_};
-  p.valid = true;
-  truth_out_.publish(p);
+  vehicles::VehicleState st;
+  st.x = x_, st.y = y_, st.yaw = yaw_, st.v = v_, st.a = a_, st.yaw_rate = yaw_rate_, st.odometer = odometer_;
+  publish_ego(ctx_->now(), st, false, scenario_.sensors, state_out_, truth_out_);
 }
 
 }  // namespace onestack::sim
