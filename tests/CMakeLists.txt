@@ -45,3 +45,8 @@ add_executable(onestack_fuzz_replay_osm fuzz/fuzz_osm_loader.cpp)
 target_compile_definitions(onestack_fuzz_replay_osm PRIVATE ONESTACK_FUZZ_REPLAY)
 target_link_libraries(onestack_fuzz_replay_osm PRIVATE onestack::map)
 add_test(NAME osm_loader_fuzz_corpus COMMAND onestack_fuzz_replay_osm ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/osm_corpus)
+# The same for the CommonRoad import (tests/fuzz/commonroad_corpus).
+add_executable(onestack_fuzz_replay_commonroad fuzz/fuzz_commonroad.cpp)
+target_compile_definitions(onestack_fuzz_replay_commonroad PRIVATE ONESTACK_FUZZ_REPLAY)
+target_link_libraries(onestack_fuzz_replay_commonroad PRIVATE onestack::map onestack::scenario)
+add_test(NAME commonroad_import_fuzz_corpus COMMAND onestack_fuzz_replay_commonroad ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/commonroad_corpus)

@@ -133,3 +133,91 @@ TEST_CASE("bad CommonRoad files are refused at file:line") {
   CHECK(error(head + lanelet + lanelet + pp + "</commonRoad>") == "bad.xml:4: id 1 is used twice");
   CHECK(error("<html/>") == "bad.xml:1: not a CommonRoad file (no <commonRoad> root element)");
 }
+
+namespace {
+scenario::CommonRoadImport import_text(const std::string& xml) { return scenario::import_commonroad_text(xml, "t.xml", "map.osm"); }
+const std::string kHead = "<?xml version='1.0'?>\n<commonRoad timeStepSize='0.1' commonRoadVersion='2020a' benchmarkID='ZAM_T-1_1_T-1'>\n";
+std::string lanelet(int id, double x0, double x1, double y0, double y1, const std::string& extra = "",
+                    const std::string& left_points = "") {
+  auto pt = [](double x, double y) { return "<point><x>" + std::to_string(x) + "</x><y>" + std::to_string(y) + "</y></point>"; };
+  return "<lanelet id='" + std::to_string(id) + "'><leftBound>" + (left_points.empty() ? pt(x0, y1) + pt(x1, y1) : left_points) +
+         "</leftBound><rightBound>" + pt(x0, y0) + pt(x1, y0) + "</rightBound>" + extra + "<laneletType>urban</laneletType></lanelet>\n";
+}
+const std::string kProblem =
+    "<planningProblem id='99'><initialState><position><point><x>1</x><y>1.5</y></point></position><orientation><exact>0</exact>"
+    "</orientation><velocity><exact>0</exact></velocity><time><exact>0</exact></time></initialState>\n"
+    "<goalState><position><lanelet ref='1'/></position><time><intervalStart>0</intervalStart><intervalEnd>50</intervalEnd></time>"
+    "<orientation><intervalStart>3.0</intervalStart><intervalEnd>3.6</intervalEnd></orientation></goalState></planningProblem>\n";
+}  // namespace
+
+TEST_CASE("CommonRoad import: successors within a centimetre connect, shared bounds stay shared") {
+  // Lanelet 2 starts 0.6 mm away from lanelet 1's end; lanelet 3 is 1's left neighbour, its
+  // right bound is 1's left bound, and 1's left bound has an extra point in the middle.
+  const std::string mid = "<point><x>0</x><y>3</y></point><point><x>50</x><y>3</y></point><point><x>100</x><y>3</y></point>";
+  const std::string l3 = "<lanelet id='3'><leftBound><point><x>0</x><y>6</y></point><point><x>100</x><y>6</y></point></leftBound><rightBound>" +
+                         mid + "</rightBound><laneletType>urban</laneletType></lanelet>\n";
+  const auto im = import_text(kHead + lanelet(1, 0, 100, 0, 3, "<successor ref='2'/>", mid) + lanelet(2, 100.0006, 200, 0, 3) + l3 +
+                              kProblem + "</commonRoad>");
+  const auto map = map::load_osm_string(im.osm, "map.osm");
+  map::TrafficRules rules("de", map::Participant::kVehicle);
+  const map::RoutingGraph g(*map, rules);
+  const auto v1 = g.vertex(1), v2 = g.vertex(2), v3 = g.vertex(3);
+  REQUIRE(v1);
+  REQUIRE(v2);
+  REQUIRE(v3);
+  CHECK(std::find(g.following(*v1).begin(), g.following(*v1).end(), *v2) != g.following(*v1).end());
+  CHECK((g.left(*v1) == v3 || g.adjacent_left(*v1) == v3));  // neighbours, the bound is one linestring
+  // The goal's orientation interval [3.0, 3.6] rad is shifted to start inside [-pi, pi).
+  const auto s = scenario::Scenario::parse(im.scenario_yaml, "scenario.yaml");
+  CHECK(s.goal_regions[0].orientation_lo == Approx(3.0).margin(1e-3));
+  CHECK(s.goal_regions[0].orientation_hi == Approx(3.6).margin(1e-3));
+}
+
+TEST_CASE("CommonRoad import: light offsets, derived velocities, refused values") {
+  // timeOffset 30 steps: CommonRoad's phase at step k is (k - 30) mod 660.
+  const std::string light =
+      "<trafficLight id='50'><cycle><cycleElement><duration>60</duration><color>red</color></cycleElement>"
+      "<cycleElement><duration>600</duration><color>green</color></cycleElement><timeOffset>30</timeOffset></cycle></trafficLight>\n";
+  const std::string mover =
+      "<dynamicObstacle id='60'><type>car</type><shape><rectangle><length>4</length><width>2</width></rectangle></shape>"
+      "<initialState><position><point><x>10</x><y>1.5</y></point></position><orientation><exact>0</exact></orientation><time><exact>0</exact></time></initialState>"
+      "<trajectory><state><position><point><x>20</x><y>1.5</y></point></position><time><exact>10</exact></time></state></trajectory></dynamicObstacle>\n";
+  const auto im = import_text(kHead + lanelet(1, 0, 100, 0, 3, "<trafficLightRef ref='50'/>") + light + mover + kProblem + "</commonRoad>");
+  const auto s = scenario::Scenario::parse(im.scenario_yaml, "scenario.yaml");
+  REQUIRE(s.lights.size() == 1);
+  const auto id = s.lights[0].regulatory_id;
+  CHECK(s.light_state(id, 2.9) == "green");  // step 29: (29 - 30) mod 660 = 659, the end of green
+  CHECK(s.light_state(id, 3.05) == "red");
+  CHECK(s.light_state(id, 8.95) == "red");
+  CHECK(s.light_state(id, 9.05) == "green");
+  // No <velocity> in the states: 10 m in 1 s.
+  REQUIRE(s.actors.size() == 1);
+  CHECK(s.actors[0].trajectory[0].v == Approx(10));
+  CHECK(s.actors[0].trajectory[1].v == Approx(10));
+  bool told = false;
+  for (const auto& w : im.warnings) told = told || w.find("taken from the motion") != std::string::npos;
+  CHECK(told);
+  // Refused.
+  auto err = [&](const std::string& body) {
+    try {
+      import_text(kHead + body + "</commonRoad>");
+    } catch (const runtime::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(err("<lanelet id='1e30'/>" + kProblem) == "t.xml:3: lanelet id: '1e30' is not a whole number");
+  CHECK(err(lanelet(1, 0, 100, 0, 3) + "<staticObstacle id='7'><type>unknown</type><shape><circle><radius>-1</radius></circle></shape>"
+            "<initialState><position><point><x>1</x><y>1</y></point></position><time><exact>0</exact></time></initialState></staticObstacle>\n" + kProblem)
+            .find("a circle needs a positive radius") != std::string::npos);
+  std::string no_time = kProblem;
+  no_time.replace(no_time.find("<time><intervalStart>0</intervalStart><intervalEnd>50</intervalEnd></time>"), 72, "");
+  CHECK(err(lanelet(1, 0, 100, 0, 3) + no_time).find("a goalState needs a time interval") != std::string::npos);
+  const std::string old = "<?xml version='1.0'?>\n<commonRoad timeStepSize='0.1' commonRoadVersion='2018b' benchmarkID='ZAM_T-1_1_T-1'>\n";
+  try {
+    import_text(old + lanelet(1, 0, 100, 0, 3) + "<obstacle id='8'><role>moving</role></obstacle>\n" + kProblem + "</commonRoad>");
+    FAIL("accepted");
+  } catch (const runtime::ConfigError& e) {
+    CHECK(std::string(e.what()) == "t.xml:4: obstacle role 'moving' is not one of static, dynamic");
+  }
+}

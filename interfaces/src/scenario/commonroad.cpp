@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <tuple>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -83,7 +84,11 @@ class Importer {
       if (k == "lanelet" || k == "planningProblem") continue;
       if (k == "trafficSign") read_sign(n);
       else if (k == "trafficLight") read_light(n);
-      else if (k == "obstacle" && out_.version == "2018b") read_obstacle(n, std::string(child_text(n, "role")) == "static");
+      else if (k == "obstacle" && out_.version == "2018b") {
+        const std::string role = child_text(n, "role");
+        if (role != "static" && role != "dynamic") fail(n, "obstacle role '" + role + "' is not one of static, dynamic");
+        read_obstacle(n, role == "static");
+      }
       else if (k == "staticObstacle" && out_.version == "2020a") read_obstacle(n, true);
       else if (k == "dynamicObstacle" && out_.version == "2020a") read_obstacle(n, false);
       else if (k == "environmentObstacle") read_environment(n);
@@ -162,6 +167,25 @@ class Importer {
     return v;
   }
   static const char* child_text(const pugi::xml_node& n, const char* name) { return n.child(name).text().get(); }
+  // An id or a ref: a whole number in 64 bits (2018b allows negative ones).
+  long long integer(const pugi::xml_node& where, const char* s, const std::string& what) const {
+    std::string t(s);
+    t.erase(0, t.find_first_not_of(" \t\r\n"));
+    t.erase(t.find_last_not_of(" \t\r\n") + 1);
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(t.c_str(), &end, 10);
+    if (t.empty() || *end != '\0' || errno == ERANGE) fail(where, what + ": '" + std::string(s) + "' is not a whole number");
+    return v;
+  }
+  // CommonRoad's ids share one namespace over the whole document.
+  long long unique_id(const pugi::xml_node& n, const std::string& what) {
+    const auto a = n.attribute("id");
+    if (!a) fail(n, std::string("<") + n.name() + "> has no id");
+    const long long id = integer(n, a.value(), what);
+    if (!ids_.insert(id).second) fail(n, "id " + std::to_string(id) + " is used twice");
+    return id;
+  }
   double child_number(const pugi::xml_node& n, const char* name) const {
     const auto c = n.child(name);
     if (!c) fail(n, std::string("<") + n.name() + "> has no <" + name + ">");
@@ -170,11 +194,13 @@ class Importer {
   long long ref(const pugi::xml_node& n) const {
     const auto a = n.attribute("ref");
     if (!a) fail(n, std::string("<") + n.name() + "> has no ref");
-    return static_cast<long long>(number(n, a.value(), "ref"));
+    return integer(n, a.value(), "ref");
   }
   Pt point(const pugi::xml_node& n) const {
     if (!n.child("x") || !n.child("y")) fail(n, "a point needs <x> and <y>");
-    return {child_number(n, "x"), child_number(n, "y")};  // z, when given, is dropped (2D map)
+    const Pt p{child_number(n, "x"), child_number(n, "y")};  // z, when given, is dropped (2D map)
+    if (std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6) fail(n, "a point beyond 1000 km from the origin");
+    return p;
   }
   // An exact value or an interval (its midpoint, with a warning).
   double value(const pugi::xml_node& n, const std::string& what) {
@@ -214,20 +240,6 @@ class Importer {
                      (rules_ == "de" ? "right-hand" : "left-hand") + " traffic)");
   }
 
-  static std::vector<Pt> resample(const std::vector<Pt>& p, std::size_t n) {
-    std::vector<double> s(p.size(), 0);
-    for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
-    std::vector<Pt> out;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double u = s.back() * static_cast<double>(k) / static_cast<double>(n - 1);
-      std::size_t i = 1;
-      while (i + 1 < p.size() && s[i] < u) ++i;
-      const double seg = s[i] - s[i - 1], w = seg > 0 ? (u - s[i - 1]) / seg : 0;
-      out.push_back({p[i - 1].x + w * (p[i].x - p[i - 1].x), p[i - 1].y + w * (p[i].y - p[i - 1].y)});
-    }
-    return out;
-  }
-
   void read_bound(const pugi::xml_node& b, std::vector<Pt>& pts, std::string& marking) {
     for (auto p : b.children("point")) pts.push_back(point(p));
     if (pts.size() < 2) fail(b, std::string("<") + b.name() + "> needs at least 2 points");
@@ -236,21 +248,17 @@ class Importer {
 
   void read_lanelet(const pugi::xml_node& n) {
     Lanelet l;
-    l.id = static_cast<long long>(number(n, n.attribute("id").value(), "lanelet id"));
+    l.id = unique_id(n, "lanelet id");
     l.line = line_of(n);
-    if (ids_.count(l.id)) fail(n, "id " + std::to_string(l.id) + " is used twice");
-    ids_.insert(l.id);
     const auto lb = n.child("leftBound"), rb = n.child("rightBound");
     if (!lb || !rb) fail(n, "lanelet " + std::to_string(l.id) + " needs a leftBound and a rightBound");
     read_bound(lb, l.left, l.left_marking);
     read_bound(rb, l.right, l.right_marking);
-    if (l.left.size() != l.right.size()) {
-      const std::size_t k = std::max(l.left.size(), l.right.size());
+    if (l.left.size() != l.right.size())
+      // Kept as they are: a bound may be shared with a neighbour, and the map builds the
+      // centreline from bounds of any point counts (as Lanelet2 does).
       warn(n, "lanelet " + std::to_string(l.id) + ": bounds with " + std::to_string(l.left.size()) + " and " +
-                  std::to_string(l.right.size()) + " points, both resampled by arc length to " + std::to_string(k));
-      l.left = resample(l.left, k);
-      l.right = resample(l.right, k);
-    }
+                  std::to_string(l.right.size()) + " points (CommonRoad asks for equal counts): kept as they are");
     if (const auto sl = n.child("speedLimit")) {  // 2018b
       l.speed_mps = number(sl, sl.text().get(), "speedLimit");
       if (!(l.speed_mps > 0)) fail(sl, "speedLimit must be positive");
@@ -294,7 +302,7 @@ class Importer {
   }
 
   void read_sign(const pugi::xml_node& n) {
-    const long long id = static_cast<long long>(number(n, n.attribute("id").value(), "trafficSign id"));
+    const long long id = unique_id(n, "trafficSign id");
     for (auto e : n.children("trafficSignElement")) {
       std::string sid;
       for (auto c : e.children())
@@ -314,7 +322,7 @@ class Importer {
 
   void read_light(const pugi::xml_node& n) {
     Light l;
-    l.id = static_cast<long long>(number(n, n.attribute("id").value(), "trafficLight id"));
+    l.id = unique_id(n, "trafficLight id");
     const auto cycle = n.child("cycle");
     if (!cycle) fail(n, "trafficLight " + std::to_string(l.id) + " has no cycle");
     for (auto e : cycle.children("cycleElement")) {
@@ -328,10 +336,17 @@ class Importer {
       else if (c == "inactive") st = "green", warn(e, "light " + std::to_string(l.id) + ": 'inactive' phase read as no signal (green)");
       else fail(e, "light colour '" + c + "' is not one of red, redYellow, green, yellow, inactive");
       if (!(d > 0)) fail(e, "a cycle element needs a positive duration");
+      if (d > 3600) fail(e, "a cycle element longer than an hour");
       l.phases.push_back({st, d});
     }
     if (l.phases.empty()) fail(cycle, "trafficLight " + std::to_string(l.id) + " has an empty cycle");
     if (const auto off = cycle.child("timeOffset")) l.offset_s = number(off, off.text().get(), "timeOffset") * out_.dt;
+    if (std::abs(l.offset_s) > 3600) fail(cycle, "light " + std::to_string(l.id) + ": timeOffset beyond an hour");
+    for (auto& ph : l.phases)
+      if (ph.second < 0.1) {
+        warn(cycle, "light " + std::to_string(l.id) + ": a phase shorter than 0.1 s is simulated as 0.1 s");
+        ph.second = 0.1;
+      }
     if (const auto p = n.child("position")) {
       if (const auto pt = p.child("point")) l.position = point(pt);
     }
@@ -355,7 +370,10 @@ class Importer {
       if (const auto cn = p.child("center")) c = point(cn);
       if (k == "rectangle") {
         const double l = child_number(p, "length"), w = child_number(p, "width");
+        if (!(l > 0) || !(w > 0)) fail(p, "a rectangle needs a positive length and width");
         const double o = p.child("orientation") ? child_number(p, "orientation") : 0;
+        if (length && (o != 0 || c.x != 0 || c.y != 0))
+          warn(p, "the rectangle's own orientation / centre is not carried to the simulated box (it is centred on the state)");
         if (length) *length = std::max(*length, l), *width = std::max(*width, w);
         std::vector<Pt> poly;
         for (auto [a, b] : {std::pair{0.5, 0.5}, {-0.5, 0.5}, {-0.5, -0.5}, {0.5, -0.5}}) {
@@ -365,6 +383,7 @@ class Importer {
         out.push_back(poly);
       } else if (k == "circle") {
         const double r = child_number(p, "radius");
+        if (!(r > 0)) fail(p, "a circle needs a positive radius");
         if (length) *length = std::max(*length, 2 * r), *width = std::max(*width, 2 * r);
         std::vector<Pt> poly;
         for (int i = 0; i < 16; ++i) poly.push_back(place(c.x + r * std::cos(i * M_PI / 8), c.y + r * std::sin(i * M_PI / 8)));
@@ -409,7 +428,8 @@ class Importer {
     return {x / k, y / k};
   }
 
-  std::array<double, 5> state(const pugi::xml_node& st, const std::string& what, bool initial) {
+  std::array<double, 5> state(const pugi::xml_node& st, const std::string& what, bool initial, int* missing = nullptr) {
+    if (missing) *missing = (st.child("velocity") ? 0 : 1) | (st.child("orientation") ? 0 : 2);
     const auto tn = st.child("time");
     if (!tn) fail(st, what + " has no time");
     const double step = value(tn, what + " time");
@@ -417,18 +437,21 @@ class Importer {
     const Pt p = position(st, what);
     const double yaw = st.child("orientation") ? value(st.child("orientation"), what + " orientation") : 0;
     const double v = st.child("velocity") ? value(st.child("velocity"), what + " velocity") : 0;
-    return {step * out_.dt, p.x, p.y, yaw, v};
+    if (std::abs(v) > 100) fail(st, what + ": velocity " + num(v) + " m/s is beyond 100 m/s");
+    if (step < 0 || step * out_.dt > 3600) fail(tn, what + ": time step " + num(step) + " is outside the first hour");
+    return {step * out_.dt, p.x, p.y, std::atan2(std::sin(yaw), std::cos(yaw)), v};
   }
 
   void read_obstacle(const pugi::xml_node& n, bool is_static) {
     Obstacle o;
-    o.id = std::string("cr") + n.attribute("id").value();
+    o.id = "cr" + std::to_string(unique_id(n, "obstacle id"));
     o.type = child_text(n, "type");
     o.dynamic = !is_static;
     const auto sh = n.child("shape");
     const auto init = n.child("initialState");
     if (!sh || !init) fail(n, "obstacle " + o.id.substr(2) + " needs a shape and an initialState");
-    o.states.push_back(state(init, "obstacle " + o.id.substr(2), true));
+    std::vector<int> missing(1, 0);
+    o.states.push_back(state(init, "obstacle " + o.id.substr(2), true, &missing[0]));
     shape(sh, {0, 0}, 0, &o.length, &o.width);
     static const std::set<std::string> kVehicle = {"car", "taxi", "priorityVehicle", "truck", "bus", "motorcycle"};
     if (o.type == "truck" || o.type == "bus") o.cls = o.type, o.height = 3.2;
@@ -439,10 +462,17 @@ class Importer {
     else if (o.type == "constructionZone" || o.type == "roadBoundary" || o.type == "unknown") o.cls = "unknown", o.height = 1.0;
     else if (o.type == "train") o.cls = "unknown", o.height = 3.5, warn(n, "obstacle " + o.id.substr(2) + ": type train simulated as an unknown mover");
     else warn(n, "obstacle " + o.id.substr(2) + ": type '" + o.type + "' unknown, simulated as unknown"), o.cls = "unknown";
+    if (o.length > 30 || o.width > 5) {
+      warn(n, "obstacle " + o.id.substr(2) + ": " + num(o.length, 1) + " x " + num(o.width, 1) +
+                  " m is beyond the simulator's actor size (30 x 5 m): not imported");
+      return;
+    }
     if (!is_static) {
       if (const auto tr = n.child("trajectory")) {
-        for (auto st : tr.children("state")) o.states.push_back(state(st, "obstacle " + o.id.substr(2), false));
-        std::stable_sort(o.states.begin() + 1, o.states.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+        for (auto st : tr.children("state")) {
+          missing.push_back(0);
+          o.states.push_back(state(st, "obstacle " + o.id.substr(2), false, &missing.back()));
+        }
       } else if (n.child("occupancySet")) {
         warn(n, "obstacle " + o.id.substr(2) + ": an occupancySet prediction is not imported (obstacle skipped)");
         return;
@@ -451,6 +481,18 @@ class Importer {
       }
       for (std::size_t i = 1; i < o.states.size(); ++i)
         if (o.states[i][0] <= o.states[i - 1][0]) fail(n, "obstacle " + o.id.substr(2) + ": trajectory times must increase");
+      // States without velocity or orientation: from the motion to the neighbouring state
+      // (a mover left at 0 m/s would count as a stopped track).
+      bool derived = false;
+      for (std::size_t i = 0; i < o.states.size() && o.states.size() > 1; ++i) {
+        if (!missing[i]) continue;
+        const std::size_t a = i + 1 < o.states.size() ? i : i - 1, b = a + 1;
+        const double dx = o.states[b][1] - o.states[a][1], dy = o.states[b][2] - o.states[a][2], dt = o.states[b][0] - o.states[a][0];
+        if (missing[i] & 1) o.states[i][4] = std::hypot(dx, dy) / dt;
+        if ((missing[i] & 2) && std::hypot(dx, dy) > 1e-6) o.states[i][3] = std::atan2(dy, dx);
+        derived = true;
+      }
+      if (derived) warn(n, "obstacle " + o.id.substr(2) + ": velocity or orientation missing in states, taken from the motion between them");
       if (n.child("signalSeries") || n.child("initialSignalState"))
         warn(n, "obstacle " + o.id.substr(2) + ": signal states (indicators, brake lights) not imported");
     }
@@ -458,6 +500,7 @@ class Importer {
   }
 
   void read_environment(const pugi::xml_node& n) {
+    unique_id(n, "environmentObstacle id");
     const std::string type = child_text(n, "type");
     const auto sh = n.child("shape");
     if (!sh) fail(n, "environmentObstacle needs a shape");
@@ -483,20 +526,29 @@ class Importer {
     const auto init = pp.child("initialState");
     if (!init) fail(pp, "the planning problem has no initialState");
     ego_ = state(init, "the planning problem's initialState", true);
+    if (ego_[4] > 50) fail(init, "the ego's initial velocity " + num(ego_[4]) + " m/s is beyond 50 m/s");
     for (auto g : pp.children("goalState")) {
       Goal goal;
+      if (!g.child("time")) fail(g, "a goalState needs a time interval");
       if (const auto t = g.child("time")) {
         auto [a, b] = interval(t, "goal time");
+        if (a < 0) fail(t, "goal time interval starts before 0");
         goal.has_time = true, goal.t0 = a * out_.dt, goal.t1 = b * out_.dt;
       }
       if (const auto v = g.child("velocity")) {
         auto [a, b] = interval(v, "goal velocity");
+        if (a < -100 || b > 100) fail(v, "goal velocity interval beyond +-100 m/s");
         goal.has_v = true, goal.v0 = a, goal.v1 = b;
       }
       if (const auto o = g.child("orientation")) {
         auto [a, b] = interval(o, "goal orientation");
-        goal.has_o = true, goal.o0 = a, goal.o1 = b;
+        // Shifted so that it starts in [-pi, pi); an interval of 2 pi or more holds every heading.
+        const double w = std::min(b - a, 2 * M_PI);
+        a = std::atan2(std::sin(a), std::cos(a));
+        if (a >= M_PI) a -= 2 * M_PI;
+        goal.has_o = true, goal.o0 = a, goal.o1 = a + w;
       }
+      if (goal.has_time && goal.t1 > 3600) fail(g, "goal time interval beyond the first hour");
       if (const auto pos = g.child("position")) {
         if (pos.child("point")) fail(pos, "a goal position must be an area (shapes or lanelets), not a point");
         for (auto lr : pos.children("lanelet")) {
@@ -519,12 +571,18 @@ class Importer {
   std::string write_osm() {
     std::map<std::pair<long long, long long>, int> node_ids;
     std::vector<Pt> nodes;
+    // Points closer than 1 cm are one node (so successors and neighbours connect although
+    // their copies of a point differ in the last digits); a grid of 1 cm cells finds them.
     auto node = [&](Pt p) {
-      const auto key = std::make_pair(std::llround(p.x * 1000), std::llround(p.y * 1000));
-      auto it = node_ids.find(key);
-      if (it != node_ids.end()) return it->second;
+      const long long cx = std::llround(p.x * 100), cy = std::llround(p.y * 100);
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy) {
+          auto it = node_ids.find({cx + dx, cy + dy});
+          if (it != node_ids.end() && std::hypot(nodes[it->second - 1].x - p.x, nodes[it->second - 1].y - p.y) <= 0.01) return it->second;
+        }
       nodes.push_back(p);
-      return node_ids[key] = static_cast<int>(nodes.size());
+      node_ids[{cx, cy}] = static_cast<int>(nodes.size());
+      return static_cast<int>(nodes.size());
     };
     struct Way {
       std::vector<int> nds;
@@ -586,7 +644,9 @@ class Importer {
       out_.warnings.push_back(file_ + ": " + std::to_string(unmarked) +
                               " shared bounds without a line marking: dashed between lanes of one direction, solid between opposite ones");
     // Successors must share their end points, as CommonRoad requires.
-    for (const auto& [from, to, line] : successors_) {
+    for (const auto& link : successors_) {
+      const long long from = std::get<0>(link), to = std::get<1>(link);
+      const std::size_t line = std::get<2>(link);
       auto a = std::find_if(lanelets_.begin(), lanelets_.end(), [&](const Lanelet& l) { return l.id == from; });
       auto b = std::find_if(lanelets_.begin(), lanelets_.end(), [&](const Lanelet& l) { return l.id == to; });
       if (b == lanelets_.end()) {

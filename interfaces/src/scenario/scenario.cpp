@@ -129,7 +129,15 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
         if (!polys.IsSequence()) r.fail(polys, "goal_region.polygons must be a list of point lists");
         for (const auto& poly : polys) {
           region.polygons.push_back(r.points(poly, "goal polygon"));
-          if (region.polygons.back().size() < 3) r.fail(poly, "a goal polygon needs at least 3 points");
+          const auto& pg = region.polygons.back();
+          if (pg.size() < 3) r.fail(poly, "a goal polygon needs at least 3 points");
+          double area = 0;
+          for (std::size_t i = 0; i < pg.size(); ++i) {
+            const auto& a = pg[i];
+            const auto& b = pg[(i + 1) % pg.size()];
+            area += a.x * b.y - b.x * a.y;
+          }
+          if (std::abs(area) / 2 < 1e-4) r.fail(poly, "a goal polygon encloses no area");
         }
       }
       auto interval = [&](const char* key, double lo, double hi, bool& has, double& a, double& b) {
@@ -146,6 +154,8 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
       interval("orientation_deg", -720, 720, region.has_orientation, region.orientation_lo, region.orientation_hi);
       region.orientation_lo *= M_PI / 180;
       region.orientation_hi *= M_PI / 180;
+      if (region.polygons.empty() && !region.has_time && !region.has_velocity && !region.has_orientation)
+        r.fail(g, "a goal region needs polygons, time_s, velocity or orientation_deg");
       s.goal_regions.push_back(std::move(region));
     };
     if (gr.IsSequence())
@@ -192,6 +202,10 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
       else if (type == "replay") x.type = Actor::Type::kReplay;
       else r.fail(a["type"], "actor type: '" + type + "' is not one of parked_car, vehicle, pedestrian, static_object, cyclist, replay");
       const bool moving = x.type == Actor::Type::kVehicle || x.type == Actor::Type::kCyclist;
+      if (x.type != Actor::Type::kReplay && (a["trajectory"] || a["class"]))
+        r.fail(a["trajectory"] ? a["trajectory"] : a["class"], "trajectory and class are for replay actors");
+      if (a["trigger_ego_within_m"] && (x.type == Actor::Type::kParkedCar || x.type == Actor::Type::kStaticObject || x.type == Actor::Type::kReplay))
+        r.fail(a["trigger_ego_within_m"], "trigger_ego_within_m is for vehicles, cyclists and pedestrians");
       if (x.type == Actor::Type::kReplay) {
         const auto tr = a["trajectory"];
         if (!tr || !tr.IsSequence() || tr.size() == 0) r.fail(a, "replay actor '" + x.id + "' needs a trajectory");

@@ -48,12 +48,29 @@ struct Job {
 };
 
 // The pipeline template: --pipeline, else closed_loop.yaml in configs/ above the scenario.
+// A file anywhere (a downloaded CommonRoad scenario) falls back to the binary's own tree: the
+// install prefix's share/onestack/configs or the source tree of a build.
 fs::path find_pipeline(const fs::path& scenario) {
   for (fs::path d = fs::absolute(scenario).parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path()) {
     if (fs::exists(d / "closed_loop.yaml")) return d / "closed_loop.yaml";
     if (fs::exists(d / "configs" / "closed_loop.yaml")) return d / "configs" / "closed_loop.yaml";
   }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (const fs::path& c : {exe.parent_path() / ".." / "share" / "onestack" / "configs" / "closed_loop.yaml",
+                              exe.parent_path() / ".." / ".." / ".." / "configs" / "closed_loop.yaml"})
+      if (fs::exists(c)) return c.lexically_normal();
   throw std::invalid_argument("no closed_loop.yaml found above " + scenario.string() + " (give --pipeline)");
+}
+
+// A scenario name as a folder name: letters, digits, '-', '_' and '.', never '..' or a path.
+std::string folder_name(const std::string& name) {
+  std::string out;
+  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ? c : '_';
+  if (out.empty() || out.find_first_not_of('.') == std::string::npos) out = "_" + out;
+  if (out.front() == '.') out.front() = '_';
+  return out;
 }
 
 void set_param(rt::ComponentConfig& c, const std::string& key, const std::string& value) {
@@ -154,10 +171,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     for (auto& f : files) {
       if (f.extension() != ".xml") continue;
       const auto imported = scenario::import_commonroad(f, "map.osm");
-      std::string dir_name = imported.name;
-      for (auto& c : dir_name)
-        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-      const fs::path dir = out_dir / "commonroad" / dir_name;
+      const fs::path dir = out_dir / "commonroad" / folder_name(imported.name);
       fs::create_directories(dir);
       std::ofstream(dir / "map.osm") << imported.osm;
       std::ofstream(dir / "scenario.yaml") << imported.scenario_yaml;
@@ -182,7 +196,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         j.scenario = s;
         j.vehicle = v;
         j.vehicle_file = fs::absolute(s.vehicle_file(v, vehicle_dirs));
-        j.report_dir = out_dir / s.name / fs::path(v).stem();
+        j.report_dir = out_dir / folder_name(s.name) / fs::path(v).stem();
         work.push_back(std::move(j));
       }
     }
@@ -250,9 +264,9 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     for (const auto& j : work) {
       const bool ok = j.error.empty() && j.result.value("passed", false);
       // The link as a plain string: streaming a path would quote it.
-      idx << "<tr><td><a href='" << (fs::path(j.scenario.name) / fs::path(j.vehicle).stem() / "report.html").generic_string() << "'>"
-          << j.scenario.name
-          << "</a></td><td>" << j.vehicle << "</td><td>" << (j.error.empty() ? j.result["score"].dump() : "-") << "</td><td>"
+      idx << "<tr><td><a href='" << html_escape((fs::path(folder_name(j.scenario.name)) / fs::path(j.vehicle).stem() / "report.html").generic_string())
+          << "'>" << html_escape(j.scenario.name)
+          << "</a></td><td>" << html_escape(j.vehicle) << "</td><td>" << (j.error.empty() ? j.result["score"].dump() : "-") << "</td><td>"
           << (ok ? "PASS" : "FAIL") << "</td><td>";
       if (!j.error.empty()) idx << "error: " << html_escape(j.error);
       else

@@ -84,6 +84,7 @@ void Judge::start() {
   frames_.clear();
   lat_error_.clear();
   next_sample_ = rt::Time{0};
+  goal_ = {};
 }
 
 void Judge::step() {
@@ -94,7 +95,19 @@ void Judge::step() {
   }
   const auto pose = truth_in_->latest();
   const auto state = state_in_->latest();
-  if (!pose || !state || pose->stamp < next_sample_) return;
+  if (!pose || !state) return;
+  // CommonRoad's goal test at every state (a narrow time interval may fall between frames).
+  if (!scenario_.goal_regions.empty() && !std::isfinite(goal_.reached_at)) {
+    goal_.checked = true;
+    const double yaw = pose->pose.orientation.yaw(), off = vehicle_.reference_to_center();
+    const Point2 centre{pose->pose.position.x + off * std::cos(yaw), pose->pose.position.y + off * std::sin(yaw)};
+    for (const auto& g : scenario_.goal_regions)
+      if (judge::in_goal(g, rt::to_seconds(pose->stamp), centre, std::abs(pose->linear_velocity.x), yaw)) {
+        goal_.reached_at = rt::to_seconds(pose->stamp);
+        break;
+      }
+  }
+  if (pose->stamp < next_sample_) return;
   const rt::Time period = rt::from_seconds(1.0 / rate_);
   while (next_sample_ <= pose->stamp) next_sample_ = next_sample_ + period;
   judge::Frame f;
@@ -128,7 +141,7 @@ void Judge::step() {
 void Judge::stop() {
   if (report_dir_.empty()) return;
   judge::Result r;
-  if (judge_map_) r = judge::evaluate(frames_, *judge_map_, scenario_, vehicle_, bounds_);
+  if (judge_map_) r = judge::evaluate(frames_, *judge_map_, scenario_, vehicle_, bounds_, goal_);
   else r.failed.push_back("the map never arrived");
   write_reports(r);
 }

@@ -30,6 +30,7 @@ class Judge final : public rt::Component {
   std::string report_dir_;
   double rate_ = 10;
   rt::Time next_sample_{0};
+  judge::GoalCheck goal_;
   rt::Reader<msgs::Pose>* truth_in_ = nullptr;
   rt::Reader<msgs::VehicleState>* state_in_ = nullptr;
   rt::Reader<msgs::ObjectList>* objects_in_ = nullptr;

@@ -479,7 +479,7 @@ void red_lights(Ctx& c) {
 
 // CommonRoad's goal test at one sample (planning/goal.py): every attribute the goal gives
 // holds; the body centre inside or on a polygon; the heading compared modulo 2 pi.
-bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw) {
+bool goal_test(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw) {
   if (g.has_time && (t < g.time_lo - 1e-9 || t > g.time_hi + 1e-9)) return false;
   if (g.has_velocity && (v < g.velocity_lo - 1e-9 || v > g.velocity_hi + 1e-9)) return false;
   if (g.has_orientation) {
@@ -497,12 +497,16 @@ bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, d
   return false;
 }
 
-void goal_regions(Ctx& c) {
+void goal_regions(Ctx& c, const GoalCheck& online) {
   if (c.sc.goal_regions.empty()) return;
   c.r.goal_region_given = true;
-  for (std::size_t i = 0; i < c.f.size() && !c.r.goal_reached; ++i)
+  if (online.checked) {
+    c.r.goal_reached = std::isfinite(online.reached_at);
+    c.r.goal_reached_t = online.reached_at;
+  }
+  for (std::size_t i = 0; i < c.f.size() && !c.r.goal_reached && !online.checked; ++i)
     for (const auto& g : c.sc.goal_regions)
-      if (in_goal(g, c.f[i].t, c.centres[i], c.f[i].v, c.f[i].yaw)) {
+      if (goal_test(g, c.f[i].t, c.centres[i], c.f[i].v, c.f[i].yaw)) {
         c.r.goal_reached = true;
         c.r.goal_reached_t = c.f[i].t;
         break;
@@ -514,8 +518,12 @@ void goal_regions(Ctx& c) {
 
 }  // namespace
 
+bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw) {
+  return goal_test(g, t, centre, v, yaw);
+}
+
 Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scenario::Scenario& sc,
-                const vehicles::VehicleDescription& veh, const PassBounds& bounds) {
+                const vehicles::VehicleDescription& veh, const PassBounds& bounds, const GoalCheck& goal) {
   Result r;
   if (frames.size() < 2) {
     r.failed.push_back("the run recorded fewer than two samples");
@@ -538,7 +546,7 @@ Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scen
   speed_limit(c);
   comfort(c);
   red_lights(c);
-  goal_regions(c);
+  goal_regions(c, goal);
   std::stable_sort(r.infractions.begin(), r.infractions.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   const double weighted = (5 * r.progress + 5 * r.ttc + 4 * r.speed_limit_compliance + 2 * r.comfort) / 16;
   r.score = r.no_at_fault_collisions * r.drivable_area_compliance * r.driving_direction_compliance * r.making_progress *

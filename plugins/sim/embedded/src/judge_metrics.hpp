@@ -107,8 +107,17 @@ class JudgeMap {
 Box box(double x, double y, double yaw, double length, double width);
 bool boxes_overlap(const Box& a, const Box& b);  // touching counts
 
-// Scores a recorded run. `light_state(id, t)` gives a traffic light's state.
+// CommonRoad's goal test at one state: the body centre `centre`, speed v, heading yaw.
+bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw);
+
+// The goal test done by the caller at every state (finer than the frames), if it was.
+struct GoalCheck {
+  bool checked = false;
+  double reached_at = NAN;
+};
+
+// Scores a recorded run.
 Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scenario::Scenario& scenario,
-                const vehicles::VehicleDescription& vehicle, const PassBounds& bounds);
+                const vehicles::VehicleDescription& vehicle, const PassBounds& bounds, const GoalCheck& goal = {});
 
 }  // namespace onestack::sim::judge

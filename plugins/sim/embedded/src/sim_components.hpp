@@ -112,7 +112,9 @@ class SimWorld final : public rt::Component {
     msgs::Point2 a, b;  // stop line
   };
   std::vector<Light> lights_;
-  double ego_length_ = 4.5;
+  double ego_length_ = 4.5, ego_ahead_ = 0;  // ego length and its reference point to body centre
+  double ego_x() const { return ego_->pose.position.x + ego_ahead_ * std::cos(ego_->pose.orientation.yaw()); }
+  double ego_y() const { return ego_->pose.position.y + ego_ahead_ * std::sin(ego_->pose.orientation.yaw()); }
   double politeness_ = 0.3, change_threshold_ = 0.1, safe_decel_ = 4.0, keep_lane_bias_ = 0.3;
   bool right_hand_ = true;
   bool built_ = false;

@@ -23,7 +23,8 @@ rt::ParamSchema SimWorld::schema() {
   rt::ParamSchema s;
   add_scenario_params(s, false);
   s.add_double("rate_hz", 20, "Hz", "world update rate", 1, 200)
-      .add_double("ego_length", 4.6, "m", "ego length used as a leader by the IDM vehicles", 1, 30)
+      .add_double("ego_length", 4.6, "m", "ego length as a leader when no vehicle file is given", 1, 30)
+      .add_string("vehicle", "", "vehicle file: the ego's length and body centre (set by `onestack scenario run`)")
       .add_double("mobil_politeness", 0.3, "", "MOBIL politeness factor p", 0, 1)
       .add_double("mobil_threshold", 0.1, "m/s^2", "MOBIL change threshold (Kesting et al.: 0.1)", 0, 5)
       .add_double("mobil_safe_decel", 4.0, "m/s^2", "deceleration the new follower may be asked for (Kesting et al.: 4)", 0.5, 10)
@@ -36,6 +37,11 @@ void SimWorld::configure(rt::Context& ctx) {
   scenario_ = load_scenario(ctx);
   dt_ = 1.0 / ctx.params().get_double("rate_hz");
   ego_length_ = ctx.params().get_double("ego_length");
+  if (!ctx.params().get_string("vehicle").empty()) {
+    const auto v = load_vehicle(ctx);
+    ego_length_ = v.length;
+    ego_ahead_ = v.reference_to_center();
+  }
   politeness_ = ctx.params().get_double("mobil_politeness");
   change_threshold_ = ctx.params().get_double("mobil_threshold");
   safe_decel_ = ctx.params().get_double("mobil_safe_decel");
@@ -193,7 +199,7 @@ SimWorld::Lead SimWorld::leader(const ActorState& self, const std::vector<Point2
     const double g = ds - (sp.length + length) / 2;
     if (g < best.gap) best.gap = g, best.v = v;
   };
-  if (ego_) consider(ego_->pose.position.x, ego_->pose.position.y, ego_length_, ego_->linear_velocity.x);
+  if (ego_) consider(ego_x(), ego_y(), ego_length_, ego_->linear_velocity.x);
   for (const auto& o : actors_)
     if (&o != &self && !o.done && o.present) consider(o.x, o.y, o.spec.length, o.v);
   for (const auto& l : lights_) {
@@ -267,7 +273,7 @@ double SimWorld::yield_gap(ActorState& a, double t) const {
     }
     // The ego: where its constant-velocity motion enters a conflicting lanelet.
     if (!wait && ego_) {
-      const double ex = ego_->pose.position.x, ey = ego_->pose.position.y, eyaw = ego_->pose.orientation.yaw(),
+      const double ex = ego_x(), ey = ego_y(), eyaw = ego_->pose.orientation.yaw(),
                    ev = std::abs(ego_->linear_velocity.x);
       for (double tt = 0; tt <= 6.0 && !wait; tt += 0.25) {
         const Point2 p{ex + ev * tt * std::cos(eyaw), ey + ev * tt * std::sin(eyaw)};
@@ -333,7 +339,7 @@ void SimWorld::lane_change(ActorState& a, double t, int forced) const {
       const double gap = s_new - c.s - (a.spec.length + length) / 2;
       if (gap < back_gap) back_gap = gap, back_v = v, back_spec = spec;
     };
-    if (ego_) behind(ego_->pose.position.x, ego_->pose.position.y, ego_length_, ego_->linear_velocity.x, nullptr);
+    if (ego_) behind(ego_x(), ego_y(), ego_length_, ego_->linear_velocity.x, nullptr);
     for (const auto& o : actors_)
       if (&o != &a && !o.done) behind(o.x, o.y, o.spec.length, o.v, &o.spec);
     static const scenario::Actor kDefaultFollower{};
@@ -405,13 +411,16 @@ void SimWorld::step() {
     if (!a.started) {
       bool go = t >= a.spec.trigger_s;
       if (go && a.spec.trigger_ego_within_m > 0)
-        go = ego_ && std::hypot(ego_->pose.position.x - a.x, ego_->pose.position.y - a.y) <= a.spec.trigger_ego_within_m;
+        go = ego_ && std::hypot(ego_x() - a.x, ego_y() - a.y) <= a.spec.trigger_ego_within_m;
       if (!go) continue;
       a.started = true;
     }
     if (moving(a)) {
       if (a.spec.lane_change_at_s >= 0 && t >= a.spec.lane_change_at_s && a.last_lane_change < a.spec.lane_change_at_s) {
         lane_change(a, t, a.spec.lane_change_to);
+        if (a.last_lane_change < a.spec.lane_change_at_s)
+          ctx_->log().warn("actor '{}': the lane change to the {} at {:.1f} s is not possible here (no such lane, or too little road)",
+                           a.spec.id, a.spec.lane_change_to > 0 ? "left" : "right", t);
         a.last_lane_change = std::max(a.last_lane_change, a.spec.lane_change_at_s);  // once, done or not
       } else if (a.spec.mobil && a.v > 1) {
         lane_change(a, t, 0);

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -29,7 +31,7 @@ const double kLimit = 50 / 3.6;
 // returns result.json.
 json judge_run(const std::string& name, const std::string& body, double duration, const std::string& vehicle = "cocar") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "onestack_judge_test" / name;
+  const fs::path dir = fs::temp_directory_path() / ("onestack_judge_test_" + std::to_string(::getpid())) / name;
   fs::create_directories(dir);
   const std::string scen = (dir / "s.yaml").string();
   std::ofstream(scen) << "scenario: " << name << "\nmap: " << kSrc << "/configs/maps/town_right.osm\nduration_s: " << duration
@@ -275,7 +277,7 @@ TEST_CASE("judge: a waived metric with its reason does not fail the run") {
 
 TEST_CASE("judge: CommonRoad's goal region — inside its time, speed and heading intervals") {
   // 10 m/s east from x = -240: the body centre (1.415 m ahead of the axle) is in the box
-  // x in [-200, -190] from t = 3.86 s to 4.86 s: samples 3.9 .. 4.8 s.
+  // x in [-200, -190] from t = 3.8585 s to 4.8585 s; the judge tests every 100 Hz state.
   const std::string box = "polygons: [[{x: -200, y: -3.5}, {x: -190, y: -3.5}, {x: -190, y: 0}, {x: -200, y: 0}]]";
   auto run = [&](const std::string& name, const std::string& region) {
     return judge_run(name, "ego: {start: {x: -240, y: -1.75, yaw_deg: 0}, speed: 10, goals: [{x: -100, y: -1.75}], goal_region: {" + region +
@@ -283,11 +285,15 @@ TEST_CASE("judge: CommonRoad's goal region — inside its time, speed and headin
   };
   const json in_time = run("goal_in_time", box + ", time_s: [3, 10], velocity: [9, 11], orientation_deg: [-10, 10]");
   CHECK(in_time["commonroad"]["goal_reached"] == true);
-  CHECK(in_time["commonroad"]["reached_at_s"].get<double>() == Approx(3.9));
+  CHECK(in_time["commonroad"]["reached_at_s"].get<double>() == Approx(3.86));
   const json late = run("goal_late", box + ", time_s: [4.9, 10]");  // gone through by then
   CHECK(late["commonroad"]["goal_reached"] == false);
   CHECK(late["passed"] == false);
   CHECK(late["failed_checks"].dump().find("commonroad goal region not reached") != std::string::npos);
+  // A 10 ms window between two 0.1 s frames is still seen.
+  const json narrow = run("goal_narrow", box + ", time_s: [4.015, 4.025]");
+  CHECK(narrow["commonroad"]["goal_reached"] == true);
+  CHECK(narrow["commonroad"]["reached_at_s"].get<double>() == Approx(4.02));
   const json fast = run("goal_fast", box + ", velocity: [0, 8]");
   CHECK(fast["commonroad"]["goal_reached"] == false);
   // Heading modulo 2 pi: [350 deg, 370 deg] holds 0.
@@ -295,4 +301,44 @@ TEST_CASE("judge: CommonRoad's goal region — inside its time, speed and headin
   CHECK(wrapped["commonroad"]["goal_reached"] == true);
   const json wrong_heading = run("goal_heading", box + ", orientation_deg: [80, 100]");
   CHECK(wrong_heading["commonroad"]["goal_reached"] == false);
+}
+
+TEST_CASE("judge: lateral collisions — at fault while changing lanes, not while in lane") {
+  // Replayed car in the inner lane at 10 m/s, its centre 2 m behind the ego's body centre
+  // (x = -240 + 1.415 - 2): its front stays behind the ego's front edge, so a contact is
+  // lateral (bearing from the ego's rear axle about 106 deg: not behind).
+  const std::string beside = "{id: side, type: replay, length: 4.5, width: 1.8, trajectory: [{t: 0, x: -240.585, y: -1.75, v: 10}, "
+                             "{t: 10, x: -140.585, y: -1.75, v: 10}]}";
+  // The ego steers left (0.2 rad/s for 1 s, back for 1 s): it straddles the lane line.
+  const json ego_moves = judge_run("lateral_ego", "ego: {start: {x: -240, y: -5.25, yaw_deg: 0}, speed: 10, goals: [{x: -100, y: -5.25}], "
+                                                  "script: [{duration_s: 1, yaw_rate: 0.2}, {duration_s: 1, yaw_rate: -0.2}]}\n"
+                                                  "actors: [" + beside + "]\n", 3);
+  INFO(ego_moves["infractions"].dump());
+  CHECK(ego_moves["measures"]["collisions"] == 1);
+  CHECK(ego_moves["infractions"].dump().find("lateral collision with vehicle") != std::string::npos);
+  CHECK(ego_moves["multipliers"]["no_ego_at_fault_collisions"] == 0);
+  // The other car drifts into the ego, which keeps to its lane: not at fault.
+  const std::string drifter = "{id: side, type: replay, length: 4.5, width: 1.8, trajectory: [{t: 0, x: -240.585, y: -1.75, v: 10}, "
+                              "{t: 2, x: -220.585, y: -4.5, yaw_deg: -7.8, v: 10}]}";
+  const json other_moves = judge_run("lateral_other", "ego: {start: {x: -240, y: -5.25, yaw_deg: 0}, speed: 10, goals: [{x: -100, y: -5.25}]}\n"
+                                                      "actors: [" + drifter + "]\n", 2);
+  INFO(other_moves["infractions"].dump());
+  CHECK(other_moves["measures"]["collisions"] == 1);
+  CHECK(other_moves["infractions"].dump().find("lateral collision with vehicle") != std::string::npos);
+  CHECK(other_moves["multipliers"]["no_ego_at_fault_collisions"] == 1);
+}
+
+TEST_CASE("judge: bounds are strict, the progress gate is 0.2") {
+  // Exactly 2.40 m/s^2 is outside nuPlan's (-4.05, 2.40).
+  const json at_bound = judge_run("at_bound", "ego: {start: {x: -240, y: -1.75, yaw_deg: 0}, speed: 2, goals: [{x: -100, y: -1.75}], "
+                                              "script: [{duration_s: 10, accel: 2.4}]}\n", 2);
+  CHECK(at_bound["measures"]["lon_accel_max"].get<double>() == Approx(2.4));
+  CHECK(at_bound["weighted"]["ego_is_comfortable"] == 0);
+  // 20 m at 5 m/s in 4 s: of 99 m (0.202) making progress, of 101 m (0.198) not.
+  const std::string ego = "ego: {start: {x: -240, y: -1.75, yaw_deg: 0}, speed: 5, goals: [{x: -100, y: -1.75}]}\n";
+  const json above = judge_run("gate_above", ego + "expect: {reference_progress_m: 99}\n", 4);
+  CHECK(above["weighted"]["ego_progress"].get<double>() == Approx(20.0 / 99).margin(1e-3));
+  CHECK(above["multipliers"]["ego_is_making_progress"] == 1);
+  const json below = judge_run("gate_below", ego + "expect: {reference_progress_m: 101}\n", 4);
+  CHECK(below["multipliers"]["ego_is_making_progress"] == 0);
 }

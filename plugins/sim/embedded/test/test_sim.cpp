@@ -359,3 +359,15 @@ TEST_CASE("sensors: RTK float windows and outages from the scenario, odometry wi
   }
   CHECK(moving > 10);
 }
+
+TEST_CASE("the ego starts at its body centre when the scenario says so (CommonRoad)") {
+  PluginRegistry reg;
+  reg.scan({ONESTACK_PLUGIN_DIR});
+  const auto s = scenario_file("start_center", "ego: {start: {x: -200, y: -5.25, yaw_deg: 0}, start_at: center, goals: [{x: -100, y: -5.25}]}\n");
+  auto p = pipeline(reg, s, "cocar", "");
+  auto* truth = static_cast<Topic<msgs::Pose>*>(p->topic("sim/ground_truth"))->add_reader("test", ReaderOptions::queue(10));
+  make_scheduler(p->config().scheduler)->run(*p, from_seconds(0.001));
+  auto first = truth->take();
+  REQUIRE(first);
+  CHECK(first->pose.position.x == Approx(-200 - (4.63 / 2 - 0.90)));  // the rear axle, 1.415 m behind the centre
+}
