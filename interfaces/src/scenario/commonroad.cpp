@@ -371,6 +371,7 @@ class Importer {
       if (k == "rectangle") {
         const double l = child_number(p, "length"), w = child_number(p, "width");
         if (!(l > 0) || !(w > 0)) fail(p, "a rectangle needs a positive length and width");
+        if (l > 1e4 || w > 1e4) fail(p, "a rectangle longer or wider than 10 km");
         const double o = p.child("orientation") ? child_number(p, "orientation") : 0;
         if (length && (o != 0 || c.x != 0 || c.y != 0))
           warn(p, "the rectangle's own orientation / centre is not carried to the simulated box (it is centred on the state)");
@@ -384,6 +385,7 @@ class Importer {
       } else if (k == "circle") {
         const double r = child_number(p, "radius");
         if (!(r > 0)) fail(p, "a circle needs a positive radius");
+        if (r > 1e4) fail(p, "a circle wider than 10 km");
         if (length) *length = std::max(*length, 2 * r), *width = std::max(*width, 2 * r);
         std::vector<Pt> poly;
         for (int i = 0; i < 16; ++i) poly.push_back(place(c.x + r * std::cos(i * M_PI / 8), c.y + r * std::sin(i * M_PI / 8)));
