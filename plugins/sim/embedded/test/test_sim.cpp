@@ -371,3 +371,27 @@ TEST_CASE("the ego starts at its body centre when the scenario says so (CommonRo
   REQUIRE(first);
   CHECK(first->pose.position.x == Approx(-200 - (4.63 / 2 - 0.90)));  // the rear axle, 1.415 m behind the centre
 }
+
+TEST_CASE("LiDAR rays hit the map's static geometry: the urban town's noise wall") {
+  // The CoCar at x = -200 in the arterial's outer eastbound lane (y = -5.25); the noise wall
+  // runs along y = -12 (0.2 m thick, 3 m high). The front-right sensor (3.40, -0.85), yawed
+  // -60 deg, sees it straight to the car's right at sensor azimuth -30 deg: 5.8 m.
+  PluginRegistry reg;
+  reg.scan({ONESTACK_PLUGIN_DIR});
+  const auto s = urban_scenario("lidar_wall", "ego: {start: {x: -200, y: -5.25, yaw_deg: 0}, goals: [{x: -100, y: -5.25}]}\n");
+  const std::string v = kSrc + "/vehicles/cocar.yaml";
+  const std::string yaml = "components:\n  - {name: map, component: lanelet2_map_loader, params: {file: " + kSrc +
+                           "/configs/maps/urban_right.osm}}\n  - {name: ego, component: sim_scripted_ego, params: {scenario: " + s +
+                           "}}\n  - {name: lidar, component: sim_lidar, params: {scenario: " + s + ", vehicle: " + v + "}}\n";
+  Pipeline p(PipelineConfig::parse(yaml, kSrc + "/configs/test.yaml"), reg);
+  auto* right = static_cast<Topic<msgs::PointCloud>*>(p.topic("sensors/lidar/2"))->add_reader("test", ReaderOptions::latest());
+  make_scheduler(p.config().scheduler)->run(p, from_seconds(0.3));
+  auto cloud = right->latest();
+  REQUIRE(cloud);
+  bool wall = false;
+  for (const auto& pt : cloud->points) {
+    const double az = std::atan2(pt.y, pt.x) * 180 / M_PI, r = std::hypot(pt.x, pt.y);
+    if (std::abs(az + 30) < 0.5 && pt.z > -0.2 && std::abs(r - 5.8) < 0.3) wall = true;
+  }
+  CHECK(wall);
+}
