@@ -198,15 +198,8 @@ TEST_CASE("CommonRoad import: light offsets, derived velocities, refused values"
   for (const auto& w : im.warnings) told = told || w.find("taken from the motion") != std::string::npos;
   CHECK(told);
   // Refused.
-  auto err = [&](const std::string& body) {
-    try {
-      import_text(kHead + body + "</commonRoad>");
-    } catch (const runtime::ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  CHECK(err("<lanelet id='1e30'/>" + kProblem) == "t.xml:3: lanelet id: '1e30' is not a whole number");
+  auto err = [&](const std::string& body) { return error(kHead + body + "</commonRoad>"); };
+  CHECK(err("<lanelet id='1e30'/>" + kProblem) == "bad.xml:3: lanelet id: '1e30' is not a whole number");
   CHECK(err(lanelet(1, 0, 100, 0, 3) + "<staticObstacle id='7'><type>unknown</type><shape><circle><radius>-1</radius></circle></shape>"
             "<initialState><position><point><x>1</x><y>1</y></point></position><time><exact>0</exact></time></initialState></staticObstacle>\n" + kProblem)
             .find("a circle needs a positive radius") != std::string::npos);
@@ -214,10 +207,6 @@ TEST_CASE("CommonRoad import: light offsets, derived velocities, refused values"
   no_time.replace(no_time.find("<time><intervalStart>0</intervalStart><intervalEnd>50</intervalEnd></time>"), 72, "");
   CHECK(err(lanelet(1, 0, 100, 0, 3) + no_time).find("a goalState needs a time interval") != std::string::npos);
   const std::string old = "<?xml version='1.0'?>\n<commonRoad timeStepSize='0.1' commonRoadVersion='2018b' benchmarkID='ZAM_T-1_1_T-1'>\n";
-  try {
-    import_text(old + lanelet(1, 0, 100, 0, 3) + "<obstacle id='8'><role>moving</role></obstacle>\n" + kProblem + "</commonRoad>");
-    FAIL("accepted");
-  } catch (const runtime::ConfigError& e) {
-    CHECK(std::string(e.what()) == "t.xml:4: obstacle role 'moving' is not one of static, dynamic");
-  }
+  CHECK(error(old + lanelet(1, 0, 100, 0, 3) + "<obstacle id='8'><role>moving</role></obstacle>\n" + kProblem + "</commonRoad>") ==
+        "bad.xml:4: obstacle role 'moving' is not one of static, dynamic");
 }
