@@ -595,11 +595,10 @@ class Importer {
     std::vector<Way> ways;
     std::map<std::vector<int>, int> by_seq;
     // A bound: the way with the same nodes (either direction) if there is one.
-    auto bound = [&](const std::vector<Pt>& pts, const std::string& marking, bool* reused_reversed) {
+    auto bound = [&](const std::vector<Pt>& pts, const std::string& marking) {
       std::vector<int> seq;
       for (const auto& p : pts) seq.push_back(node(p));
       std::vector<int> rev(seq.rbegin(), seq.rend());
-      *reused_reversed = false;
       if (auto it = by_seq.find(seq); it != by_seq.end()) {
         ++ways[it->second].users;
         return it->second;
@@ -607,7 +606,6 @@ class Importer {
       if (auto it = by_seq.find(rev); it != by_seq.end()) {
         ++ways[it->second].users;
         ways[it->second].opposite_users = true;
-        *reused_reversed = true;
         return it->second;
       }
       Way w;
@@ -628,9 +626,8 @@ class Importer {
     };
     std::vector<Rel> rels;
     for (const auto& l : lanelets_) {
-      bool rl = false, rr = false;
-      const int left = bound(l.left, l.left_marking, &rl);
-      const int right = bound(l.right, l.right_marking, &rr);
+      const int left = bound(l.left, l.left_marking);
+      const int right = bound(l.right, l.right_marking);
       rels.push_back({l.id, left, right, &l});
     }
     // Bounds without a marking: a road border when only one lanelet uses them, else a dashed
@@ -665,12 +662,12 @@ class Importer {
     // Buildings, traffic lights (stop lines and the light).
     std::ostringstream o;
     const double lat0 = 49.0, lon0 = 8.4;
-    std::vector<std::pair<int, std::vector<int>>> building_ways;
+    std::vector<std::vector<int>> building_ways;
     for (const auto& b : buildings_) {
       std::vector<int> seq;
       for (const auto& p : b) seq.push_back(node(p));
       seq.push_back(seq.front());
-      building_ways.push_back({0, seq});
+      building_ways.push_back(seq);
     }
     struct LightRel {
       long long id;
@@ -707,7 +704,7 @@ class Importer {
       o << "</way>\n";
     }
     std::vector<int> building_way_ids;
-    for (const auto& [unused, seq] : building_ways) {
+    for (const auto& seq : building_ways) {
       building_way_ids.push_back(wid);
       o << "  <way id='" << wid++ << "'>";
       for (int n : seq) o << "<nd ref='" << n << "'/>";
