@@ -151,27 +151,23 @@ class Importer {
   [[noreturn]] void fail(const pugi::xml_node& n, const std::string& m) const { throw rt::ConfigError({file_, static_cast<int>(line_of(n)), 0}, m); }
   void warn(const pugi::xml_node& n, const std::string& m) { out_.warnings.push_back(file_ + ":" + std::to_string(line_of(n)) + ": " + m); }
 
+  static std::string trim(const char* s) {
+    std::string t(s);
+    t.erase(0, t.find_first_not_of(" \t\r\n"));
+    t.erase(t.find_last_not_of(" \t\r\n") + 1);
+    return t;
+  }
   double number(const pugi::xml_node& where, const char* s, const std::string& what) const {
+    const std::string t = trim(s);
     char* end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (!s[0] || end == s || *end != '\0' || !std::isfinite(v)) {
-      // tolerate surrounding whitespace
-      std::string t(s);
-      t.erase(0, t.find_first_not_of(" \t\r\n"));
-      t.erase(t.find_last_not_of(" \t\r\n") + 1);
-      char* e2 = nullptr;
-      const double w = std::strtod(t.c_str(), &e2);
-      if (t.empty() || *e2 != '\0' || !std::isfinite(w)) fail(where, what + ": '" + std::string(s) + "' is not a number");
-      return w;
-    }
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(v)) fail(where, what + ": '" + std::string(s) + "' is not a number");
     return v;
   }
   static const char* child_text(const pugi::xml_node& n, const char* name) { return n.child(name).text().get(); }
   // An id or a ref: a whole number in 64 bits (2018b allows negative ones).
   long long integer(const pugi::xml_node& where, const char* s, const std::string& what) const {
-    std::string t(s);
-    t.erase(0, t.find_first_not_of(" \t\r\n"));
-    t.erase(t.find_last_not_of(" \t\r\n") + 1);
+    const std::string t = trim(s);
     errno = 0;
     char* end = nullptr;
     const long long v = std::strtoll(t.c_str(), &end, 10);

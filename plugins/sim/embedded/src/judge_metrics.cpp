@@ -10,6 +10,7 @@
 
 #include "onestack/map/map_queries.hpp"
 #include "savgol.hpp"
+#include "sim_common.hpp"
 
 namespace onestack::sim::judge {
 
@@ -35,7 +36,6 @@ bool segment_meets_box(Point2 a, Point2 b, const Box& q) {
   return false;
 }
 
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 // Projection onto a polyline restricted to arc lengths near `near_s` (a route can pass the
 // same place twice; the ego's progress is continuous).
@@ -104,17 +104,6 @@ JudgeMap::JudgeMap(const map::LaneletMap& m, const std::string& rules)
 }
 
 std::vector<std::size_t> JudgeMap::associate(Point2 p, double yaw, std::optional<std::size_t> prefer) const {
-  std::vector<std::size_t> out;
-  for (std::size_t v = 0; v < polygons_.size(); ++v) {
-    if (!map::point_in_polygon(polygons_[v], p)) continue;
-    // A two-way lanelet has a vertex per direction: keep the one the participant drives.
-    const auto& l = graph_.at(v);
-    if (auto twin = graph_.vertex(map_.lanelets[l.lanelet].id, !l.inverted)) {
-      const double h = map::project(baselines_[v], p).heading, ht = map::project(baselines_[*twin], p).heading;
-      if (std::abs(wrap(yaw - h)) > std::abs(wrap(yaw - ht))) continue;
-    }
-    out.push_back(v);
-  }
   // The previous frame's object first, then its successors (nuPlan's association order);
   // among equals, the object whose baseline runs closest to the heading (Lanelet2 maps let
   // junction lanelets overlap, where nuPlan's connectors would be tried in no order).
@@ -124,15 +113,29 @@ std::vector<std::size_t> JudgeMap::associate(Point2 p, double yaw, std::optional
     const auto& f = graph_.following(*prefer);
     return std::find(f.begin(), f.end(), v) != f.end() ? 1 : 2;
   };
-  std::vector<std::pair<int, double>> key(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
-    key[i] = {rank(out[i]), std::abs(wrap(yaw - map::project(baselines_[out[i]], p).heading))};
-  std::vector<std::size_t> order(out.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  std::vector<std::size_t> sorted;
-  for (auto i : order) sorted.push_back(out[i]);
-  out.swap(sorted);
+  struct Candidate {
+    int rank;
+    double heading_error;
+    std::size_t vertex;
+  };
+  std::vector<Candidate> found;
+  for (std::size_t v = 0; v < polygons_.size(); ++v)
+    if (map::point_in_polygon(polygons_[v], p))
+      found.push_back({rank(v), std::abs(wrap_angle(yaw - map::project(baselines_[v], p).heading)), v});
+  // A two-way lanelet has a vertex per direction (both hold p): keep the one the participant drives.
+  auto twin_closer = [&](const Candidate& c) {
+    for (const auto& o : found)
+      if (o.vertex != c.vertex && graph_.at(o.vertex).lanelet == graph_.at(c.vertex).lanelet && o.heading_error < c.heading_error)
+        return true;
+    return false;
+  };
+  std::vector<Candidate> kept;
+  for (const auto& c : found)
+    if (!twin_closer(c)) kept.push_back(c);
+  std::stable_sort(kept.begin(), kept.end(),
+                   [](const Candidate& a, const Candidate& b) { return std::pair(a.rank, a.heading_error) < std::pair(b.rank, b.heading_error); });
+  std::vector<std::size_t> out;
+  for (const auto& c : kept) out.push_back(c.vertex);
   return out;
 }
 
@@ -190,7 +193,7 @@ bool corners_consistent(const Ctx& c, const Box& b, double yaw) {
 }
 
 // Angle between the ego heading and the vector from the reference point to the track.
-double bearing(const Frame& e, const Track& t) { return std::abs(wrap(std::atan2(t.y - e.y, t.x - e.x) - e.yaw)); }
+double bearing(const Frame& e, const Track& t) { return std::abs(wrap_angle(std::atan2(t.y - e.y, t.x - e.x) - e.yaw)); }
 
 bool track_stopped(const Track& t) { return !t.agent || std::abs(t.v) <= 0.05; }
 

@@ -21,6 +21,9 @@ namespace rt = onestack::runtime;
 inline constexpr const char* kGroundTruth = "sim/ground_truth";  // Pose of the ego (exact)
 inline constexpr const char* kSimObjects = "sim/objects";        // ObjectList, every actor (exact)
 
+// An angle in (-pi, pi].
+inline double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
 // A scenario (and vehicle) file given as parameters, resolved against the pipeline file.
 inline rt::ParamSchema& add_scenario_params(rt::ParamSchema& s, bool vehicle) {
   s.add_string("scenario", "", "scenario file (set by `onestack scenario run`)");

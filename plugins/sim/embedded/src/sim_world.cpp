@@ -16,7 +16,6 @@ namespace onestack::sim {
 
 namespace {
 using msgs::Point2;
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
 rt::ParamSchema SimWorld::schema() {
@@ -106,7 +105,7 @@ void SimWorld::follow_lane(ActorState& a, std::size_t from, double length) const
     for (auto v : next) {
       auto c = map_->lanelets[graph_->at(v).lanelet].centerline;
       if (graph_->at(v).inverted) std::reverse(c.begin(), c.end());
-      const double turn = c.size() >= 2 ? std::abs(wrap(std::atan2(c.back().y - c.front().y, c.back().x - c.front().x) - h)) : 0;
+      const double turn = c.size() >= 2 ? std::abs(wrap_angle(std::atan2(c.back().y - c.front().y, c.back().x - c.front().x) - h)) : 0;
       if (turn < best_turn) best_turn = turn, best = v;
     }
     if (std::find(chain.begin(), chain.end(), best) != chain.end()) break;  // a loop (roundabout)
@@ -247,7 +246,13 @@ double SimWorld::yield_gap(ActorState& a, double t) const {
       }
       return r;
     };
-    const int mine = std::min(role(va), role(vj)) < 0 ? -1 : std::max(role(va), role(vj));
+    // An approach yields when its lanelet or the junction lanelet is a yield one, else it has
+    // priority when either is a right_of_way one.
+    auto approach_role = [&](std::size_t before, std::size_t at) {
+      const int a0 = role(before), a1 = role(at);
+      return std::min(a0, a1) < 0 ? -1 : std::max(a0, a1);
+    };
+    const int mine = approach_role(va, vj);
     auto has_priority = [&](double px, double py, int theirs) {
       if (mine != theirs) return theirs > mine;
       const double cross = std::cos(heading) * (py - at.y) - std::sin(heading) * (px - at.x);
@@ -265,8 +270,7 @@ double SimWorld::yield_gap(ActorState& a, double t) const {
         if (br > b.entry_s[k] + len) continue;  // already through
         const bool inside = bf >= b.entry_s[k];
         const double t_b = inside ? 0 : (b.entry_s[k] - bf) / std::max(b.v, 0.5);
-        const int theirs = k > 0 ? std::min(role(b.route[k - 1]), role(b.route[k])) < 0 ? -1 : std::max(role(b.route[k - 1]), role(b.route[k]))
-                                 : role(b.route[k]);
+        const int theirs = k > 0 ? approach_role(b.route[k - 1], b.route[k]) : role(b.route[k]);
         if (inside || (t_b < t_a + 2.5 && has_priority(b.x, b.y, theirs))) wait = true;
       }
       if (wait) break;
@@ -279,7 +283,7 @@ double SimWorld::yield_gap(ActorState& a, double t) const {
         const Point2 p{ex + ev * tt * std::cos(eyaw), ey + ev * tt * std::sin(eyaw)};
         for (auto c : conflicts) {
           if (!map::point_in_polygon(polygons_[c], p)) continue;
-          if (std::abs(wrap(eyaw - map::project(map_->lanelets[g.at(c).lanelet].centerline, p).heading)) > M_PI / 2 && !g.at(c).inverted)
+          if (std::abs(wrap_angle(eyaw - map::project(map_->lanelets[g.at(c).lanelet].centerline, p).heading)) > M_PI / 2 && !g.at(c).inverted)
             continue;  // not driving along it
           if (tt == 0 || (tt < t_a + 2.5 && has_priority(ex, ey, role(c)))) wait = true;
           break;
@@ -404,7 +408,7 @@ void SimWorld::step() {
       const double u = q.t > p.t ? std::clamp((t - p.t) / (q.t - p.t), 0.0, 1.0) : 0.0;
       a.x = p.x + u * (q.x - p.x);
       a.y = p.y + u * (q.y - p.y);
-      a.yaw = p.yaw + u * wrap(q.yaw - p.yaw);
+      a.yaw = p.yaw + u * wrap_angle(q.yaw - p.yaw);
       a.v = p.v + u * (q.v - p.v);
       continue;
     }
