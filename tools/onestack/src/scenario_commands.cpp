@@ -21,6 +21,7 @@
 #include "onestack/scenario/commonroad.hpp"
 #include "onestack/scenario/scenario.hpp"
 #include "onestack/topics.hpp"
+#include "onestack/vehicles/vehicle.hpp"
 
 namespace onestack::cli {
 
@@ -82,6 +83,9 @@ void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     rt::PipelineConfig cfg = rt::PipelineConfig::load(pipeline_file);
+    // A LiDAR stage reads as many scans as the run's vehicle has LiDARs.
+    std::size_t lidars = 0;
+    for (const auto& m : onestack::vehicles::VehicleDescription::load(job.vehicle_file).sensors) lidars += m.type == "lidar";
     for (auto& c : cfg.components) {
       const rt::ComponentFactory* f = reg.try_find(c.component);
       if (!f) continue;  // Pipeline reports it with its place
@@ -89,6 +93,7 @@ void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg) {
       if (schema.find("scenario")) set_param(c, "scenario", fs::absolute(job.scenario_file).string());
       if (schema.find("vehicle")) set_param(c, "vehicle", job.vehicle_file.string());
       if (schema.find("rules")) set_param(c, "rules", job.scenario.rules);
+      if (schema.find("lidar_count")) set_param(c, "lidar_count", std::to_string(lidars));
       if (schema.find("report_dir")) set_param(c, "report_dir", fs::absolute(job.report_dir).string());
       if (c.component == "lanelet2_map_loader") set_param(c, "file", fs::absolute(job.scenario.map).string());
     }

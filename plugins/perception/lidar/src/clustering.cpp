@@ -42,11 +42,13 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
   };
   // 1: connected; 0: not; -1: b is an occluder well in front of a (a map connection may
   // look past it).
-  const auto close = [&](std::int32_t a, std::int32_t b, double alpha) {
+  // alpha: the angle between the beams of a and b outside occluders; hidden: the angle an
+  // occluder covers between them, which widens the gate by the surface's own spacing only.
+  const auto close = [&](std::int32_t a, std::int32_t b, double alpha, double hidden) {
     const Point& p = pts[static_cast<std::size_t>(a)];
     const Point& q = pts[static_cast<std::size_t>(b)];
     const double ra = img.range(static_cast<std::size_t>(a)), rb = img.range(static_cast<std::size_t>(b));
-    const double thr = p_.d_min + p_.k * std::min(ra, rb) * alpha;
+    const double thr = p_.d_min + std::min(ra, rb) * (p_.k * alpha + hidden);
     const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
     if (dx * dx + dy * dy + dz * dz < thr * thr) return 1;
     return rb < ra - thr ? -1 : 0;
@@ -68,7 +70,7 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
           ++gaps;
           continue;
         }
-        const int k = close(a, b, (1 + gaps) * layout.az_step);  // occluded pixels do not widen the gate
+        const int k = close(a, b, (1 + gaps) * layout.az_step, occluders * layout.az_step);
         if (k < 0) {
           ++occluders;
           continue;
@@ -77,7 +79,7 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
         break;
       }
       // along the column: the next valid pixel within skip + 1 rows
-      double alpha = 0;
+      double alpha = 0, hidden = 0;
       for (int s = 1, gaps = 0, occluders = 0; gaps <= p_.skip && occluders <= p_.occluder_skip && r + s < rows; ++s) {
         const std::int32_t b = valid(r + s, c);
         if (b == RangeImage::kEmpty) {
@@ -85,8 +87,9 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
           ++gaps;
           continue;
         }
-        const int k = close(a, b, alpha + row_gap_[r + s - 1]);
+        const int k = close(a, b, alpha + row_gap_[r + s - 1], hidden);
         if (k < 0) {
+          hidden += row_gap_[r + s - 1];
           ++occluders;
           continue;
         }

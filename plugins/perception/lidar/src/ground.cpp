@@ -41,7 +41,8 @@ struct Moments {
 };
 }  // namespace
 
-bool GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<const Point> pts, int zone_ring, Plane& plane) {
+GroundSegmenter::Fit GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<const Point> pts, int zone_ring, const Plane& ref,
+                                                  Plane& plane) {
   // Lowest-point representative: the mean of the num_lpr lowest z. Near the car, points far
   // below the expected ground are reflections and do not count; anywhere, a handful of low
   // points that seed fewer than min_points are isolated noise and are skipped.
@@ -51,12 +52,12 @@ bool GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<
   for (auto i : idx)
     if (!zone0 || pts[i].z > floor_z) zbuf_.push_back(pts[i].z);
   const auto min_pts = static_cast<std::size_t>(p_.min_points);
-  if (zbuf_.size() < min_pts) return false;
+  if (zbuf_.size() < min_pts) return Fit::kTooFew;
   std::size_t start = 0;
   float seed_top = 0;
   bool sorted = false;
   for (;;) {
-    if (zbuf_.size() - start < min_pts) return false;
+    if (zbuf_.size() - start < min_pts) return Fit::kTooFew;
     const std::size_t k = std::min<std::size_t>(p_.num_lpr, zbuf_.size() - start);
     if (!sorted) std::nth_element(zbuf_.begin(), zbuf_.begin() + static_cast<std::ptrdiff_t>(k - 1), zbuf_.end());
     double lpr = 0;
@@ -76,7 +77,7 @@ bool GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<
     if (pts[i].z < seed_top && pts[i].z >= seed_bottom && (!zone0 || pts[i].z > floor_z)) mo.add(pts[i]);
   const float th = static_cast<float>(p_.th_dist);
   for (int it = 0; it < p_.num_iter; ++it) {
-    if (mo.n < 3) return false;
+    if (mo.n < 3) return Fit::kTooFew;
     const Eigen::Vector3d m(mo.sx / mo.n, mo.sy / mo.n, mo.sz / mo.n);
     Eigen::Matrix3d c;
     c(0, 0) = mo.xx / mo.n - m.x() * m.x();
@@ -94,13 +95,17 @@ bool GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<
     plane.nz = static_cast<float>(nrm.z());
     plane.d = static_cast<float>(-nrm.dot(m));
     if (it + 1 == p_.num_iter) {
-      // Ground likelihood: upright, and near the car not elevated unless flat.
+      // Seeds along one scan line leave the plane's tilt undetermined.
+      if (es.eigenvalues()(1) < p_.min_spread * es.eigenvalues()(2)) return Fit::kDegenerate;
+      // Ground likelihood: upright, and near the car not elevated above the reference
+      // ground unless flat.
       const bool upright = nrm.z() >= p_.min_normal_z;
       const bool near = zone_ring < p_.elevation_rings;
-      const bool elevated = m.z() > -p_.sensor_height + p_.max_elevation;
+      const double above_ref = (ref.nx * m.x() + ref.ny * m.y() + ref.nz * m.z() + ref.d);
+      const bool elevated = above_ref > p_.max_elevation;
       const bool flat = es.eigenvalues()(0) < p_.max_flatness;
       plane.valid = upright && (!near || !elevated || flat);
-      return true;
+      return plane.valid ? Fit::kAccepted : Fit::kRejected;
     }
     mo = {};
     for (auto i : idx) {  // the band around the plane re-fits it
@@ -108,26 +113,39 @@ bool GroundSegmenter::fit_segment(std::span<const std::uint32_t> idx, std::span<
       if (h < th && h > -th) mo.add(pts[i]);
     }
   }
-  return true;
+  return Fit::kTooFew;  // not reached: the last iteration returns
 }
 
 std::size_t GroundSegmenter::remove_feet(std::span<const Point> pts, const RangeImage& img, std::vector<std::uint8_t>& ground) const {
   const float slope = static_cast<float>(std::tan(p_.foot_angle_deg * std::numbers::pi / 180));
   const float min_rise = static_cast<float>(p_.foot_min_rise);
   std::size_t feet = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!ground[i]) continue;
-    const std::int32_t px = img.pixel_of(i);
-    if (px == RangeImage::kEmpty) continue;
-    const int row = px / img.cols() + img.up(), col = px % img.cols();
-    if (row < 0 || row >= img.rows()) continue;
-    const std::int32_t q = img.at(row, col);
-    if (q == RangeImage::kEmpty || ground[static_cast<std::size_t>(q)]) continue;  // only a structure above makes a foot
+  // a ground candidate below a steep rise to a non-ground return is a foot
+  const auto foot = [&](std::size_t i, int row, int col) {
+    const int up_row = row + img.up();
+    if (up_row < 0 || up_row >= img.rows()) return false;
+    const std::int32_t q = img.at(up_row, col);
+    if (q == RangeImage::kEmpty || ground[static_cast<std::size_t>(q)]) return false;  // only a structure above makes a foot
     const Point& a = pts[i];
     const Point& b = pts[static_cast<std::size_t>(q)];
     const float rise = b.z - a.z;
     const float run = std::abs(std::sqrt(b.x * b.x + b.y * b.y) - std::sqrt(a.x * a.x + a.y * a.y));
-    if (rise > min_rise && rise > slope * run) ground[i] = 0, ++feet;
+    return rise > min_rise && rise > slope * run;
+  };
+  // Each column from its highest ring down, so a wall's returns turn non-ground one after
+  // the other from the top (the ground in front of it does not rise steeply and stops it).
+  for (int col = 0; col < img.cols(); ++col)
+    for (int k = 0; k < img.rows(); ++k) {
+      const int row = img.up() > 0 ? img.rows() - 1 - k : k;
+      const std::int32_t i = img.at(row, col);
+      if (i == RangeImage::kEmpty || !ground[static_cast<std::size_t>(i)]) continue;
+      if (foot(static_cast<std::size_t>(i), row, col)) ground[static_cast<std::size_t>(i)] = 0, ++feet;
+    }
+  // Points sharing a pixel with a nearer one: the same test against the ring above.
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::int32_t px = img.pixel_of(i);
+    if (!ground[i] || px == RangeImage::kEmpty || img.at(px / img.cols(), px % img.cols()) == static_cast<std::int32_t>(i)) continue;
+    if (foot(i, px / img.cols(), px % img.cols())) ground[i] = 0, ++feet;
   }
   return feet;
 }
@@ -165,19 +183,40 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
     for (std::size_t i = 0; i < n; ++i) order_[fill[bin_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
   planes_.assign(static_cast<std::size_t>(bins_), Plane{});
+  // Rings outward: each segment's reference is the ground of the segment inward at the same
+  // angle (the flat ground at -sensor_height for the first ring), so that elevation is
+  // judged against the ground nearer the sensor, and segments with too few points or a
+  // degenerate spread (one scan line) are classified against it.
+  const Plane flat{0, 0, 1, static_cast<float>(p_.sensor_height), true};
+  const auto classify = [&](std::span<const std::uint32_t> idx, const Plane& pl) {
+    for (auto i : idx) {
+      const float h = pl.nx * pts[i].x + pl.ny * pts[i].y + pl.nz * pts[i].z + pl.d;
+      ground[i] = h < p_.th_dist && h > -p_.mirror_margin;
+    }
+  };
   for (int ring = 0; ring < static_cast<int>(ring_bounds_.size()); ++ring) {
     for (int s = 0; s < ring_sectors_[ring]; ++s) {
       const int b = ring_first_bin_[ring] + s;
+      const Plane& ref = ring == 0 ? flat
+                                   : planes_[ring_first_bin_[ring - 1] +
+                                             std::min(ring_sectors_[ring - 1] - 1, (2 * s + 1) * ring_sectors_[ring - 1] / (2 * ring_sectors_[ring]))];
       const std::span<const std::uint32_t> idx(order_.data() + bin_start_[b], bin_start_[b + 1] - bin_start_[b]);
-      if (idx.size() < static_cast<std::size_t>(p_.min_points)) continue;
       Plane& pl = planes_[b];
-      if (!fit_segment(idx, pts, ring, pl)) continue;
-      if (pl.valid) ++st.segments_fitted;
-      else ++st.segments_rejected;
-      if (!pl.valid) continue;
-      for (auto i : idx) {
-        const float h = pl.nx * pts[i].x + pl.ny * pts[i].y + pl.nz * pts[i].z + pl.d;
-        ground[i] = h < p_.th_dist && h > -p_.mirror_margin;
+      pl = ref;
+      if (idx.size() < static_cast<std::size_t>(p_.min_points)) {
+        classify(idx, ref);
+        continue;
+      }
+      Plane fit;
+      const Fit f = fit_segment(idx, pts, ring, ref, fit);
+      if (f == Fit::kAccepted) {
+        ++st.segments_fitted;
+        pl = fit;
+        classify(idx, fit);
+      } else if (f == Fit::kRejected) {
+        ++st.segments_rejected;  // an object's segment: non-ground; the ground beyond keeps the reference
+      } else {
+        classify(idx, ref);
       }
     }
   }

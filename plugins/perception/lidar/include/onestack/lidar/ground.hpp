@@ -25,12 +25,15 @@ struct GroundParams {
   double th_dist = 0.125;  // m above the plane that is still ground
   int min_points = 10;     // fewer points in a segment: no plane fitted there
   double min_normal_z = 0.707;  // uprightness: a plane steeper than 45 deg is not ground
-  // A near segment (the first `elevation_rings` rings) whose plane's centroid is more than
-  // max_elevation above the expected ground (-sensor_height) is not ground, unless it is
-  // flat (smallest eigenvalue below max_flatness, m^2).
+  // A near segment (the first `elevation_rings` rings) whose centroid is more than
+  // max_elevation above its reference ground (the segment inward, or -sensor_height for the
+  // first ring) is not ground, unless it is flat (smallest eigenvalue below max_flatness, m^2).
   int elevation_rings = 4;
   double max_elevation = 0.5;
   double max_flatness = 0.0005;
+  // Seeds whose middle eigenvalue is below this fraction of the largest lie along one scan
+  // line: the segment is classified against its reference ground instead.
+  double min_spread = 0.01;
   // Points farther than this below a segment's plane are reflections (mirror points).
   double mirror_margin = 0.8;
   // With a range image: a ground candidate whose neighbour one ring up (same column) rises
@@ -58,7 +61,8 @@ class GroundSegmenter {
     float nx = 0, ny = 0, nz = 1, d = 0;
     bool valid = false;
   };
-  bool fit_segment(std::span<const std::uint32_t> idx, std::span<const Point> pts, int zone_ring, Plane& plane);
+  enum class Fit { kAccepted, kRejected, kTooFew, kDegenerate };
+  Fit fit_segment(std::span<const std::uint32_t> idx, std::span<const Point> pts, int zone_ring, const Plane& ref, Plane& plane);
   std::size_t remove_feet(std::span<const Point> pts, const RangeImage& img, std::vector<std::uint8_t>& ground) const;
   GroundParams p_;
   std::vector<double> ring_bounds_;  // per ring of all zones: outer radius

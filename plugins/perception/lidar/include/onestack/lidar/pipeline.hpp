@@ -1,0 +1,87 @@
+#pragma once
+// The whole LiDAR pipeline of paper Sec. II-C for one vehicle: per sensor ground, range
+// image and clusters; clusters to the odometry frame, merged across sensors, boxed and
+// classified; tracked; dynamic tracks out as objects, the rest into the costmap.
+#include <array>
+#include <chrono>
+#include <span>
+#include <vector>
+
+#include "onestack/lidar/clustering.hpp"
+#include "onestack/lidar/costmap.hpp"
+#include "onestack/lidar/gmphd.hpp"
+#include "onestack/lidar/ground.hpp"
+#include "onestack/lidar/lshape.hpp"
+
+namespace onestack::lidar {
+
+struct SensorSetup {
+  SensorLayout layout;
+  double x = 0, y = 0, z = 0, yaw = 0;  // mount in the vehicle frame
+  GroundParams ground;
+};
+
+struct PipelineParams {
+  ClusterParams clusters;
+  BoxParams boxes;
+  TrackerParams tracker;
+  CostmapParams costmap;
+  double merge_distance = 0.5;   // m: clusters of two sensors closer than this are one object
+  double static_speed = 1.0;     // m/s: slower confirmed tracks are static (costmap only)
+  double min_object_height = 0.3;// m: lower clusters (kerbs) are costmap only
+  double max_object_length = 20; // m: longer clusters (walls, buildings) are costmap only
+  // The ego's own body, as a box in the vehicle frame, is cut out of every scan.
+  double ego_center_x = 0, ego_length = 0, ego_width = 0, ego_margin = 0.2;
+};
+
+struct StageTimes {  // ms of the last frame
+  double ground = 0, clusters = 0, objects = 0, tracks = 0, costmap = 0;
+  double total() const { return ground + clusters + objects + tracks + costmap; }
+};
+
+class LidarPipeline {
+ public:
+  LidarPipeline(PipelineParams p, std::vector<SensorSetup> sensors);
+  const std::vector<SensorSetup>& sensors() const { return sensors_; }
+  // One frame: the ego pose in the odometry frame, each sensor's latest scan (empty: none),
+  // dt since the last frame.
+  void process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans);
+  const std::vector<Detection>& detections() const { return detections_; }
+  // Confirmed tracks at or above static_speed.
+  const std::vector<const Track*>& dynamic_tracks() const { return dynamic_; }
+  const GmPhdTracker& tracker() const { return tracker_; }
+  const RollingCostmap& costmap() const { return costmap_; }
+  const StageTimes& times() const { return times_; }
+  void fill_objects(msgs::ObjectList& out) const;
+
+ private:
+  struct PerSensor {
+    std::vector<Point> pts;  // the scan without the ego's body
+    RangeImage image;
+    std::vector<std::uint8_t> ground, skip_mark;
+    std::vector<std::uint32_t> label;
+    GroundSegmenter segmenter;
+    Clusterer clusterer;
+    std::size_t first_cluster = 0, clusters = 0;  // into clusters_
+  };
+  struct Cluster {
+    std::size_t sensor = 0;
+    std::uint32_t offset = 0, count = 0;  // into xy_
+    double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300, z_min = 1e300, z_max = -1e300;
+  };
+  PipelineParams p_;
+  std::vector<SensorSetup> sensors_;
+  std::vector<PerSensor> per_;
+  std::vector<Cluster> clusters_;
+  std::vector<Vec2> xy_, merged_xy_;
+  std::vector<std::uint32_t> cluster_parent_, cluster_fill_, cluster_of_detection_;
+  std::vector<std::uint32_t> detection_of_cluster_;
+  std::vector<Detection> detections_;
+  std::vector<const Track*> dynamic_;
+  std::vector<SensorRays> rays_;
+  GmPhdTracker tracker_;
+  RollingCostmap costmap_;
+  StageTimes times_;
+};
+
+}  // namespace onestack::lidar

@@ -1,0 +1,192 @@
+#include "onestack/lidar/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace onestack::lidar {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point& t) {
+  const auto now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+}  // namespace
+
+LidarPipeline::LidarPipeline(PipelineParams p, std::vector<SensorSetup> sensors)
+    : p_(p), sensors_(std::move(sensors)), tracker_(p.tracker), costmap_(p.costmap) {
+  if (sensors_.empty()) throw std::invalid_argument("lidar pipeline: no sensor");
+  if (!(p_.merge_distance >= 0 && p_.static_speed >= 0)) throw std::invalid_argument("lidar pipeline: merge_distance and static_speed must be >= 0");
+  for (const auto& s : sensors_) {
+    if (s.layout.rows < 1 || s.layout.cols < 1 || !(s.layout.az_step > 0))
+      throw std::invalid_argument("lidar pipeline: sensor '" + s.layout.name + "' needs rows, columns and an azimuth step");
+    per_.push_back({{}, {}, {}, {}, {}, GroundSegmenter(s.ground), Clusterer(p_.clusters), 0, 0});
+  }
+}
+
+void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans) {
+  if (scans.size() != sensors_.size()) throw std::invalid_argument("lidar pipeline: one scan (or an empty one) per sensor");
+  auto t = Clock::now();
+  times_ = {};
+  const double ce = std::cos(ego_yaw), se = std::sin(ego_yaw);
+  // Per sensor: cut out the ego, range image, ground.
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    const auto& m = sensors_[k];
+    auto& s = per_[k];
+    s.pts.clear();
+    const double cm = std::cos(m.yaw), sm = std::sin(m.yaw);
+    const double hl = p_.ego_length / 2 + p_.ego_margin, hw = p_.ego_width / 2 + p_.ego_margin;
+    for (const auto& p : scans[k]) {
+      const double vx = m.x + p.x * cm - p.y * sm - p_.ego_center_x, vy = m.y + p.x * sm + p.y * cm;
+      if (p_.ego_length > 0 && std::abs(vx) < hl && std::abs(vy) < hw) continue;
+      s.pts.push_back(p);
+    }
+    s.image.build(m.layout, s.pts);
+    s.segmenter.segment(s.pts, s.ground, &s.image);
+  }
+  times_.ground = ms_since(t);
+  // Per sensor: clusters; then their points to the odometry frame.
+  clusters_.clear();
+  xy_.clear();
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    const auto& m = sensors_[k];
+    auto& s = per_[k];
+    const auto st = s.clusterer.cluster(s.pts, s.image, m.layout, s.ground, s.label);
+    s.first_cluster = clusters_.size();
+    s.clusters = st.clusters;
+    for (std::size_t c = 0; c < st.clusters; ++c) clusters_.push_back(Cluster{k});
+    // points grouped by cluster: counts, offsets, fill
+    for (std::size_t i = 0; i < s.pts.size(); ++i)
+      if (s.label[i]) ++clusters_[s.first_cluster + s.label[i] - 1].count;
+    std::uint32_t off = static_cast<std::uint32_t>(xy_.size());
+    for (std::size_t c = 0; c < st.clusters; ++c) clusters_[s.first_cluster + c].offset = off, off += clusters_[s.first_cluster + c].count;
+    xy_.resize(off);
+    cluster_fill_.assign(st.clusters, 0);
+    const double cm = std::cos(m.yaw), sm = std::sin(m.yaw);
+    for (std::size_t i = 0; i < s.pts.size(); ++i) {
+      if (!s.label[i]) continue;
+      const auto& p = s.pts[i];
+      const double vx = m.x + p.x * cm - p.y * sm, vy = m.y + p.x * sm + p.y * cm;
+      const double wx = ego_x + vx * ce - vy * se, wy = ego_y + vx * se + vy * ce, wz = m.z + p.z;
+      Cluster& c = clusters_[s.first_cluster + s.label[i] - 1];
+      xy_[c.offset + cluster_fill_[s.label[i] - 1]++] = {wx, wy};
+      c.min_x = std::min(c.min_x, wx), c.max_x = std::max(c.max_x, wx);
+      c.min_y = std::min(c.min_y, wy), c.max_y = std::max(c.max_y, wy);
+      c.z_min = std::min(c.z_min, wz), c.z_max = std::max(c.z_max, wz);
+    }
+  }
+  times_.clusters = ms_since(t);
+  // Merge clusters of different sensors whose closest points are within merge_distance.
+  const std::size_t nc = clusters_.size();
+  cluster_parent_.resize(nc);
+  for (std::uint32_t i = 0; i < nc; ++i) cluster_parent_[i] = i;
+  const double md = p_.merge_distance, md2 = md * md;
+  for (std::size_t a = 0; a < nc; ++a)
+    for (std::size_t b = a + 1; b < nc; ++b) {
+      const Cluster &A = clusters_[a], &B = clusters_[b];
+      if (A.sensor == B.sensor) continue;
+      if (A.min_x - md > B.max_x || B.min_x - md > A.max_x || A.min_y - md > B.max_y || B.min_y - md > A.max_y) continue;
+      if (find(cluster_parent_, static_cast<std::uint32_t>(a)) == find(cluster_parent_, static_cast<std::uint32_t>(b))) continue;
+      bool near = false;
+      const std::uint32_t sa = std::max<std::uint32_t>(1, A.count / 64), sb = std::max<std::uint32_t>(1, B.count / 64);
+      for (std::uint32_t i = 0; i < A.count && !near; i += sa)
+        for (std::uint32_t j = 0; j < B.count; j += sb) {
+          const double dx = xy_[A.offset + i].x - xy_[B.offset + j].x, dy = xy_[A.offset + i].y - xy_[B.offset + j].y;
+          if (dx * dx + dy * dy < md2) {
+            near = true;
+            break;
+          }
+        }
+      if (near) cluster_parent_[find(cluster_parent_, static_cast<std::uint32_t>(b))] = find(cluster_parent_, static_cast<std::uint32_t>(a));
+    }
+  // One detection per merged group that looks like an object.
+  detections_.clear();
+  detection_of_cluster_.assign(nc, ~0u);
+  for (std::size_t root = 0; root < nc; ++root) {
+    if (find(cluster_parent_, static_cast<std::uint32_t>(root)) != root) continue;
+    merged_xy_.clear();
+    double z_min = 1e300, z_max = -1e300;
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (find(cluster_parent_, static_cast<std::uint32_t>(c)) != root) continue;
+      const Cluster& C = clusters_[c];
+      merged_xy_.insert(merged_xy_.end(), xy_.begin() + C.offset, xy_.begin() + C.offset + C.count);
+      z_min = std::min(z_min, C.z_min), z_max = std::max(z_max, C.z_max);
+    }
+    if (z_max - z_min < p_.min_object_height) continue;
+    Box b = fit_box(merged_xy_, p_.boxes);
+    b.z_min = z_min, b.z_max = z_max;
+    if (std::max(b.length, b.width) > p_.max_object_length) continue;
+    Detection d;
+    d.x = b.cx, d.y = b.cy, d.z = (z_min + z_max) / 2, d.box = b;
+    d.cls = classify_box(b, &d.class_confidence);
+    for (std::size_t c = 0; c < nc; ++c)
+      if (find(cluster_parent_, static_cast<std::uint32_t>(c)) == root) detection_of_cluster_[c] = static_cast<std::uint32_t>(detections_.size());
+    detections_.push_back(d);
+  }
+  times_.objects = ms_since(t);
+  tracker_.step(dt, detections_);
+  dynamic_.clear();
+  for (const auto& tr : tracker_.tracks())
+    if (tr.confirmed && tr.misses == 0 && tr.speed() >= p_.static_speed) dynamic_.push_back(&tr);
+  times_.tracks = ms_since(t);
+  // Costmap: every sensor's rays; points of dynamic objects block rays but are not marked.
+  rays_.clear();
+  const auto& labels = tracker_.detection_labels();
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    auto& s = per_[k];
+    s.skip_mark.assign(s.pts.size(), 0);
+    for (std::size_t i = 0; i < s.pts.size(); ++i) {
+      if (!s.label[i]) continue;
+      const std::uint32_t d = detection_of_cluster_[s.first_cluster + s.label[i] - 1];
+      if (d == ~0u || d >= labels.size()) continue;
+      for (const Track* tr : dynamic_)
+        if (tr->label == labels[d]) s.skip_mark[i] = 1;
+    }
+    const auto& m = sensors_[k];
+    SensorRays r;
+    r.points = s.pts;
+    r.image = &s.image;
+    r.ground = s.ground;
+    r.skip_mark = s.skip_mark;
+    r.x = ego_x + m.x * ce - m.y * se;
+    r.y = ego_y + m.x * se + m.y * ce;
+    r.yaw = ego_yaw + m.yaw;
+    r.height = m.z;
+    rays_.push_back(r);
+  }
+  costmap_.update(ego_x, ego_y, rays_);
+  times_.costmap = ms_since(t);
+}
+
+void LidarPipeline::fill_objects(msgs::ObjectList& out) const {
+  out.objects.clear();
+  for (const Track* t : dynamic_) {
+    msgs::Object o;
+    o.id = t->label;
+    o.classification = t->cls;
+    o.class_confidence = t->class_confidence;
+    o.position = {t->x[0], t->x[1], t->z};
+    o.extent = {t->length, t->width, t->height};
+    o.heading = t->heading;
+    const double c = std::cos(t->heading), s = std::sin(t->heading);
+    o.velocity = t->x[2] * c + t->x[3] * s;
+    // covariance over x, y, heading, v, yaw rate (row-major 5 x 5)
+    o.covariance[0] = t->P(0, 0), o.covariance[1] = t->P(0, 1);
+    o.covariance[5] = t->P(1, 0), o.covariance[6] = t->P(1, 1);
+    const double vv = c * c * t->P(2, 2) + 2 * c * s * t->P(2, 3) + s * s * t->P(3, 3);
+    const double speed = std::max(t->speed(), 0.5);
+    o.covariance[12] = (s * s * t->P(2, 2) - 2 * c * s * t->P(2, 3) + c * c * t->P(3, 3)) / (speed * speed);  // heading from velocity
+    o.covariance[18] = vv;
+    o.covariance[24] = 0.1;  // yaw rate is not estimated by the CV model
+    out.objects.push_back(o);
+  }
+}
+
+}  // namespace onestack::lidar
