@@ -20,11 +20,12 @@ add_executable(onestack_integration_tests
   test_configs.cpp
   test_bad_yaml.cpp
   test_map_cli.cpp
+  test_lidar_cli.cpp
   test_scenarios.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
   sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
-  collision_guard pure_pursuit)
+  collision_guard pure_pursuit lidar_perception)
 catch_discover_tests(onestack_integration_tests)
 
 # The DDS edge across processes (the stack and the tools on loopback).

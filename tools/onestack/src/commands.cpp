@@ -8,6 +8,7 @@
 #include "dds_commands.hpp"
 #include "json_report.hpp"
 #include "map_commands.hpp"
+#include "lidar_commands.hpp"
 #include "scenario_commands.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin_loader.hpp"
@@ -38,6 +39,7 @@ const char* kUsage =
     "  describe NAME                        parameters of a component (or of a plugin's components)\n"
     "  map info|route|render MAP ...        HD map: counts and issues, routes, SVG (onestack map for usage)\n"
     "  scenario run FILE...|DIR [--jobs N]  closed-loop scenarios on the simulator, scores and reports\n"
+    "  lidar segment|bench SCAN.bin ...     ground and clusters of KITTI-format scans (onestack lidar for usage)\n"
     "  topics | echo TOPIC | monitor | send external tools over DDS (onestack topics --help)\n"
     "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
 
@@ -245,6 +247,7 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return 0;
   }
   if (cmd == "map") return map_main(argc, argv, out, err);
+  if (cmd == "lidar") return lidar_main(argc, argv, out, err);
   if (cmd == "scenario") return scenario_main(argc, argv, out, err);
   if (cmd == "topics" || cmd == "echo" || cmd == "monitor" || cmd == "send") return dds_main(argc, argv, out, err);
   if (cmd == "--version") {

@@ -1,0 +1,1 @@
+lidar_perception: {vehicle: ../../../../vehicles/cocar.yaml, lidar_count: 5, merge_distance: 0.5, static_speed: 1.0, min_object_height: 0.3, max_object_length: 20, cluster_distance: 0.2, p_detection: 0.9, sigma_accel: 2.0, confirm_hits: 3, max_misses: 5, costmap_resolution: 0.2, costmap_size: 80, max_scan_age: 0.25}
