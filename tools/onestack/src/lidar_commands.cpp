@@ -14,6 +14,7 @@
 
 #include "onestack/lidar/clustering.hpp"
 #include "onestack/lidar/ground.hpp"
+#include "onestack/lidar/pipeline.hpp"
 
 namespace onestack::cli {
 
@@ -115,10 +116,27 @@ int bench(const std::vector<std::string>& scans, const l::SensorLayout& layout, 
     };
     std::vector<double> total(img.size());
     for (std::size_t i = 0; i < img.size(); ++i) total[i] = img[i] + gr[i] + cl[i];
+    // The whole pipeline of the perception plugin (ground, clusters, boxes, tracks, an 80 m
+    // costmap) on the same scan as one sensor mounted at its height, frame after frame.
+    l::SensorSetup setup;
+    setup.layout = layout;
+    setup.z = layout.height;
+    setup.ground = Segmenter::params(layout);
+    l::LidarPipeline pipe(l::PipelineParams{}, {setup});
+    const std::span<const l::Point> one(pts);
+    pipe.process(0, 0, 0, 0.1, std::span<const std::span<const l::Point>>(&one, 1));  // warm-up
+    std::vector<double> full, boxes, tracks, costmap;
+    for (int r = 0; r < runs; ++r) {
+      pipe.process(0, 0, 0, 0.1, std::span<const std::span<const l::Point>>(&one, 1));
+      const auto& t = pipe.times();
+      full.push_back(t.total()), boxes.push_back(t.objects), tracks.push_back(t.tracks), costmap.push_back(t.costmap);
+    }
     rows.push_back({{"scan", file},
                     {"points", pts.size()},
                     {"runs", runs},
-                    {"median_ms", {{"range_image", median(img)}, {"ground", median(gr)}, {"clusters", median(cl)}, {"total", median(total)}}}});
+                    {"median_ms", {{"range_image", median(img)}, {"ground", median(gr)}, {"clusters", median(cl)}, {"total", median(total)}}},
+                    {"pipeline_median_ms", {{"boxes", median(boxes)}, {"tracks", median(tracks)}, {"costmap", median(costmap)}, {"total", median(full)}}},
+                    {"detections", pipe.detections().size()}});
   }
   if (as_json) {
     out << json{{"sensor", layout.name}, {"scans", rows}}.dump(2) << "\n";
@@ -126,12 +144,13 @@ int bench(const std::vector<std::string>& scans, const l::SensorLayout& layout, 
   }
   out << "median over " << runs << " runs, one thread, " << layout.name << "\n";
   out << std::left << std::setw(40) << "scan" << std::right << std::setw(9) << "points" << std::setw(12) << "image ms" << std::setw(12)
-      << "ground ms" << std::setw(13) << "clusters ms" << std::setw(11) << "total ms" << "\n";
+      << "ground ms" << std::setw(13) << "clusters ms" << std::setw(11) << "total ms" << std::setw(14) << "pipeline ms" << "\n";
   for (const auto& r : rows) {
     const auto& m = r["median_ms"];
     out << std::left << std::setw(40) << r["scan"].get<std::string>() << std::right << std::setw(9) << r["points"].get<std::size_t>()
         << std::fixed << std::setprecision(2) << std::setw(12) << m["range_image"].get<double>() << std::setw(12) << m["ground"].get<double>()
-        << std::setw(13) << m["clusters"].get<double>() << std::setw(11) << m["total"].get<double>() << "\n";
+        << std::setw(13) << m["clusters"].get<double>() << std::setw(11) << m["total"].get<double>() << std::setw(14)
+        << r["pipeline_median_ms"]["total"].get<double>() << "\n";
   }
   return 0;
 }
