@@ -11,3 +11,18 @@ target_link_libraries(onestack_bench_bridge PRIVATE onestack::interfaces nlohman
 target_compile_definitions(onestack_bench_bridge PRIVATE ONESTACK_PLUGIN_DIR="${ONESTACK_PLUGIN_OUTPUT_DIR}"
   ONESTACK_BINARY="$<TARGET_FILE:onestack>")
 add_dependencies(onestack_bench_bridge dds_bridge onestack)
+# LiDAR: onestack's ground + clusters against PCL (PCL only here, never in a public header).
+# PCL's own CMake config drags in VTK (and MPI); the few libraries the baseline needs are
+# found directly.
+find_path(PCL_INCLUDE_DIR pcl/segmentation/sac_segmentation.h PATH_SUFFIXES pcl-1.13 pcl-1.12 pcl-1.11 REQUIRED)
+set(ONESTACK_PCL_LIBS)
+foreach(lib common search kdtree segmentation filters sample_consensus)
+  find_library(PCL_${lib}_LIBRARY pcl_${lib} REQUIRED)
+  list(APPEND ONESTACK_PCL_LIBS ${PCL_${lib}_LIBRARY})
+endforeach()
+find_package(Boost REQUIRED)
+add_executable(onestack_bench_lidar lidar_bench.cpp)
+target_include_directories(onestack_bench_lidar PRIVATE ${CMAKE_SOURCE_DIR}/plugins/perception/lidar/test)
+target_include_directories(onestack_bench_lidar SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
+target_link_libraries(onestack_bench_lidar PRIVATE onestack::lidar ${ONESTACK_PCL_LIBS} Boost::boost nlohmann_json::nlohmann_json)
+target_compile_definitions(onestack_bench_lidar PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,4 +1,5 @@
-# Simulation-speed benchmark: the closed loop plus ray-cast LiDARs (five Lux-class on the car).
+# Simulation-speed benchmark: the closed loop with ray-cast LiDARs (five Lux-class on the car)
+# and the LiDAR perception pipeline.
 # build/release/bin/onestack run benchmarks/sim_car_lidar.yaml --duration 60 --json
 pipeline: closed_loop
 clock: simulated
@@ -15,7 +16,7 @@ components:
   - {name: mission_request, component: sim_mission_request, params: {scenario: ../configs/scenarios/parked_car_block.yaml}}
   # the driving stack: one line per stage
   - {name: localization, component: ekf_gnss_odom, params: {vehicle: ../vehicles/cocar.yaml}}
-  - {name: perception, component: ground_truth_perception}
+  - {name: perception, component: lidar_perception, params: {vehicle: ../vehicles/cocar.yaml, lidar_count: 5}}
   - {name: prediction, component: constant_velocity_prediction}
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}

@@ -15,7 +15,7 @@ components:
   - {name: mission_request, component: sim_mission_request, params: {scenario: ../configs/scenarios/parked_car_block.yaml}}
   # the driving stack: one line per stage
   - {name: localization, component: ekf_gnss_odom, params: {vehicle: ../vehicles/ez10_shuttle.yaml}}
-  - {name: perception, component: ground_truth_perception}
+  - {name: perception, component: lidar_perception, params: {vehicle: ../vehicles/ez10_shuttle.yaml, lidar_count: 6}}
   - {name: prediction, component: constant_velocity_prediction}
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}

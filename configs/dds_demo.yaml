@@ -14,9 +14,10 @@ components:
   - {name: map, component: lanelet2_map_loader, params: {file: maps/town_right.osm}}
   - {name: sim_vehicle, component: sim_vehicle, params: {scenario: scenarios/lane_follow_curve.yaml, vehicle: ../vehicles/cocar.yaml}}
   - {name: sim_world, component: sim_world, params: {scenario: scenarios/lane_follow_curve.yaml}}
+  - {name: sim_lidar, component: sim_lidar, params: {scenario: scenarios/lane_follow_curve.yaml, vehicle: ../vehicles/cocar.yaml}}
   - {name: sim_gnss_imu, component: sim_gnss_imu, params: {scenario: scenarios/lane_follow_curve.yaml, vehicle: ../vehicles/cocar.yaml}}
   - {name: localization, component: ekf_gnss_odom, params: {vehicle: ../vehicles/cocar.yaml}}
-  - {name: perception, component: ground_truth_perception}
+  - {name: perception, component: lidar_perception, params: {vehicle: ../vehicles/cocar.yaml, lidar_count: 5}}
   - {name: prediction, component: constant_velocity_prediction}
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}

@@ -20,7 +20,8 @@ class CollisionGuard final : public stages::GuardStage {
         .add_double("ego_length", 4.6, "m", "length covered by the circles", 0.5, 30)
         .add_double("margin", 0.3, "m", "extra clearance", 0, 5)
         .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration", 0.5, 10)
-        .add_double("recover_accel", 1.0, "m/s^2", "acceleration profile after a release", 0.1, 10);
+        .add_double("recover_accel", 1.0, "m/s^2", "acceleration profile after a release", 0.1, 10)
+        .add_bool("use_costmap", true, "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the body's centre line");
     return s;
   }
   void configure(rt::Context& ctx) override {
@@ -31,11 +32,13 @@ class CollisionGuard final : public stages::GuardStage {
     margin_ = p.get_double("margin");
     brake_ = p.get_double("brake_decel");
     recover_ = p.get_double("recover_accel");
+    use_costmap_ = p.get_bool("use_costmap");
   }
   void start() override { state_ = State::kTriggered; }
 
   bool guard(const stages::GuardInputs& in, msgs::Curvepoints& out) override {
-    const bool violation = in.objects && collides(*in.trajectory, *in.objects);
+    const bool violation = (in.objects && collides(*in.trajectory, *in.objects)) ||
+                           (use_costmap_ && in.costmap && blocked(*in.trajectory, *in.costmap));
     const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0;
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
@@ -73,6 +76,30 @@ class CollisionGuard final : public stages::GuardStage {
     return false;
   }
 
+  // The costmap is inflated by the vehicle's inscribed radius: a cell of 253 or 254 on the
+  // body's centre line means the body touches an obstacle there (255, unknown, does not).
+  bool blocked(const msgs::Curvepoints& t, const msgs::OccupancyGrid& g) const {
+    if (g.width == 0 || g.cells.size() != static_cast<std::size_t>(g.width) * g.height || !(g.resolution > 0)) return false;
+    const auto cost = [&](double x, double y) -> int {
+      const double gx = (x - g.origin.position.x) / g.resolution, gy = (y - g.origin.position.y) / g.resolution;
+      if (gx < 0 || gy < 0 || gx >= g.width || gy >= g.height) return 0;
+      return g.cells[static_cast<std::size_t>(gy) * g.width + static_cast<std::size_t>(gx)];
+    };
+    double time = 0;
+    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= horizon_; ++i) {
+      const auto& p = t.points[i];
+      const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
+      if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
+      const double c = std::cos(p.heading), s = std::sin(p.heading);
+      for (double along = -1.0; along <= length_ - 1.0 + 1e-9; along += g.resolution) {
+        const int k = cost(p.x + along * c, p.y + along * s);
+        if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return true;
+      }
+      time += t.spacing / v;
+    }
+    return false;
+  }
+
   static msgs::Point2 predicted(const msgs::Object& o, double t) {
     if (!o.predictions.empty() && o.predictions.front().points.size() >= 2) {
       const auto& pts = o.predictions.front().points;
@@ -87,6 +114,7 @@ class CollisionGuard final : public stages::GuardStage {
   }
 
   double horizon_ = 3, radius_ = 1.1, length_ = 4.6, margin_ = 0.3, brake_ = 4, recover_ = 1;
+  bool use_costmap_ = true;
   State state_ = State::kTriggered;
 };
 

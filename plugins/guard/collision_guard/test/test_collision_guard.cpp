@@ -61,3 +61,41 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
   CHECK(out.points[10].velocity == Approx(std::sqrt(4 + 2 * 1.0 * 5)).margin(1e-6));
   CHECK(out.points[100].velocity == Approx(8.0));
 }
+
+TEST_CASE("the guard brakes for the costmap: an inscribed or lethal cell under the body's path, not for unknown") {
+  plugins::CollisionGuard g;
+  g.start();
+  stages::GuardInputs in;
+  in.trajectory = straight();
+  auto state = std::make_shared<msgs::VehicleState>();
+  state->speed = 8.0;
+  in.vehicle = state;
+  auto grid = std::make_shared<msgs::OccupancyGrid>();
+  grid->resolution = 0.2, grid->width = grid->height = 200;
+  grid->origin.position = {-5, -20, 0};
+  grid->cells.assign(200 * 200, msgs::OccupancyGrid::kFree);
+  const auto cell = [&](double x, double y) -> std::uint8_t& {
+    return grid->cells[static_cast<std::size_t>((y + 20) / 0.2) * 200 + static_cast<std::size_t>((x + 5) / 0.2)];
+  };
+  in.costmap = grid;
+  msgs::Curvepoints out = *in.trajectory;
+  CHECK_FALSE(g.guard(in, out));  // all free: the plan passes (after the initial recovery)
+  // unknown ahead (behind an obstacle, never seen) is no reason to brake
+  for (double x = 10; x < 14; x += 0.2) cell(x, 0.1) = msgs::OccupancyGrid::kUnknown;
+  out = *in.trajectory;
+  CHECK_FALSE(g.guard(in, out));
+  // an inscribed cell 12 m ahead on the path: brake
+  cell(12.1, 0.1) = msgs::OccupancyGrid::kInscribed;
+  out = *in.trajectory;
+  CHECK(g.guard(in, out));
+  CHECK(out.points[30].velocity < 8.0);
+  // the same cell 3 m to the side of the path: no brake (the inflation says the body clears it)
+  cell(12.1, 0.1) = msgs::OccupancyGrid::kFree;
+  cell(12.1, 3.1) = msgs::OccupancyGrid::kLethal;
+  for (int k = 0; k < 3; ++k) {
+    out = *in.trajectory;
+    g.guard(in, out);
+  }
+  out = *in.trajectory;
+  CHECK_FALSE(g.guard(in, out));
+}

@@ -31,6 +31,24 @@ RollingCostmap::RollingCostmap(CostmapParams p) : p_(p) {
 }
 
 void RollingCostmap::clear_ray(double sx, double sy, double ex, double ey, bool include_end) {
+  // Clip the ray to the window (Liang-Barsky); a ray leaving it ends at the edge, all of
+  // whose cells it clears.
+  const double lo_x = ox_, lo_y = oy_, hi_x = ox_ + n_ * p_.resolution - 1e-6, hi_y = oy_ + n_ * p_.resolution - 1e-6;
+  double t0 = 0, t1 = 1;
+  const double rdx = ex - sx, rdy = ey - sy;
+  const double pq[4][2] = {{-rdx, sx - lo_x}, {rdx, hi_x - sx}, {-rdy, sy - lo_y}, {rdy, hi_y - sy}};
+  for (const auto& [pp, q] : pq) {
+    if (pp == 0) {
+      if (q < 0) return;  // parallel to and outside an edge
+      continue;
+    }
+    const double r = q / pp;
+    if (pp < 0) t0 = std::max(t0, r);
+    else t1 = std::min(t1, r);
+  }
+  if (t0 > t1) return;
+  if (t1 < 1) include_end = true, ex = sx + t1 * rdx, ey = sy + t1 * rdy;
+  if (t0 > 0) sx = sx + t0 * rdx, sy = sy + t0 * rdy;
   // Walk the cells from the sensor to the end point (exclusive unless include_end).
   const double fx = (sx - ox_) / p_.resolution, fy = (sy - oy_) / p_.resolution;
   const double tx = (ex - ox_) / p_.resolution, ty = (ey - oy_) / p_.resolution;
@@ -52,41 +70,68 @@ void RollingCostmap::clear_ray(double sx, double sy, double ex, double ey, bool 
   }
 }
 
-void RollingCostmap::update(double ego_x, double ego_y, std::span<const SensorRays> sensors) {
+void RollingCostmap::update(double cx, double cy, std::span<const SensorRays> sensors) {
   // The window snaps to whole cells so that the grid does not smear as the ego moves.
-  ox_ = std::floor(ego_x / p_.resolution) * p_.resolution - n_ / 2 * p_.resolution;
-  oy_ = std::floor(ego_y / p_.resolution) * p_.resolution - n_ / 2 * p_.resolution;
+  ox_ = std::floor(cx / p_.resolution) * p_.resolution - n_ / 2 * p_.resolution;
+  oy_ = std::floor(cy / p_.resolution) * p_.resolution - n_ / 2 * p_.resolution;
   std::fill(cells_.begin(), cells_.end(), Grid::kUnknown);
   lethal_.clear();
   // Clearing first (every sensor), then marking, so a lethal cell wins over a free one.
   for (const auto& s : sensors) {
     const RangeImage& img = *s.image;
     const int cols = img.cols();
+    // One ray per column: to the column's nearest obstacle return, else its farthest ground
+    // return (in the sensor frame).
     col_obstacle_.assign(static_cast<std::size_t>(cols), 1e30f);
     col_ground_.assign(static_cast<std::size_t>(cols), 0.f);
+    col_end_.assign(static_cast<std::size_t>(cols) * 2, 0.f);
+    col_ground_end_.assign(static_cast<std::size_t>(cols) * 2, 0.f);
     for (std::size_t i = 0; i < s.points.size(); ++i) {
       const std::int32_t px = img.pixel_of(i);
       if (px == RangeImage::kEmpty) continue;
       const auto& p = s.points[i];
       const float r = std::sqrt(p.x * p.x + p.y * p.y);
-      const int c = px % cols;
-      if (s.ground[i]) col_ground_[c] = std::max(col_ground_[c], r);
-      else if (p.z + s.height <= p_.max_obstacle_height) col_obstacle_[c] = std::min(col_obstacle_[c], r);
+      const auto c = static_cast<std::size_t>(px % cols);
+      if (s.ground[i]) {
+        if (r > col_ground_[c]) col_ground_[c] = r, col_ground_end_[2 * c] = p.x, col_ground_end_[2 * c + 1] = p.y;
+      } else if (p.z + s.height <= p_.max_obstacle_height && r < col_obstacle_[c]) {
+        col_obstacle_[c] = r, col_end_[2 * c] = p.x, col_end_[2 * c + 1] = p.y;
+      }
     }
-    const double cy = std::cos(s.yaw), sy = std::sin(s.yaw);
-    for (std::size_t i = 0; i < s.points.size(); ++i) {
-      // one ray per column: through the column's nearest obstacle, else its farthest ground
-      const std::int32_t px = img.pixel_of(i);
-      if (px == RangeImage::kEmpty) continue;
-      const int c = px % cols;
-      const auto& p = s.points[i];
-      const float r = std::sqrt(p.x * p.x + p.y * p.y);
-      const bool obstacle = col_obstacle_[c] < 1e29f;
-      const float target = obstacle ? col_obstacle_[c] : col_ground_[c];
-      if (target <= 0 || r != target) continue;
-      col_obstacle_[c] = col_ground_[c] = -1.f;  // this column is done
-      const double wx = s.x + p.x * cy - p.y * sy, wy = s.y + p.x * sy + p.y * cy;
-      clear_ray(s.x, s.y, wx, wy, !obstacle);
+    col_range_.assign(static_cast<std::size_t>(cols), 0.f);
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cols); ++c) {
+      if (col_obstacle_[c] < 1e29f) col_range_[c] = col_obstacle_[c];
+      else if (col_ground_[c] > 0) col_range_[c] = col_ground_[c], col_end_[2 * c] = col_ground_end_[2 * c], col_end_[2 * c + 1] = col_ground_end_[2 * c + 1];
+    }
+    // Near the sensor neighbouring rays cross the same cells. A ray whose index has j
+    // trailing zero bits starts where the coarser rays beside it (index +- 2^j, spaced
+    // 2^(j+1) columns) stop covering every cell: at half a cell of spacing, or earlier if
+    // one of them ends before that.
+    const double step = std::max(1e-6, img.cols() > 0 ? 2 * 3.14159265358979 / cols : 1.0);
+    const double az = s.az_step > 0 ? s.az_step : step;
+    const double c0 = std::cos(s.yaw), s0 = std::sin(s.yaw);
+    for (int k = 0; k < cols; ++k) {
+      const float r = col_range_[static_cast<std::size_t>(k)];
+      if (r <= 0) continue;
+      double start = 0;
+      if (k != 0) {
+        const int span = k & -k;  // 2^j
+        const auto side = [&](int q) -> float {
+          if (q < 0 || q >= cols) {
+            if (!img.wraps()) return 0.f;
+            q = (q % cols + cols) % cols;
+          }
+          return col_range_[static_cast<std::size_t>(q)];
+        };
+        const double covered = 0.5 * p_.resolution / (2.0 * span * az);
+        start = std::min({covered, static_cast<double>(side(k - span)), static_cast<double>(side(k + span))});
+      }
+      const bool obstacle = col_obstacle_[static_cast<std::size_t>(k)] < 1e29f;
+      const double ex = col_end_[2 * static_cast<std::size_t>(k)], ey = col_end_[2 * static_cast<std::size_t>(k) + 1];
+      if (start >= r) continue;
+      const double f = start / r;
+      const double wx = s.x + ex * c0 - ey * s0, wy = s.y + ex * s0 + ey * c0;
+      clear_ray(s.x + f * (wx - s.x), s.y + f * (wy - s.y), wx, wy, !obstacle);
     }
   }
   for (const auto& s : sensors) {
@@ -109,6 +154,12 @@ void RollingCostmap::inflate() {
   // Inflation writes on free cells only: unknown stays unknown, lethal stays lethal.
   for (const auto idx : lethal_) {
     const int x = static_cast<int>(idx % n_), y = static_cast<int>(idx / n_);
+    // a lethal cell with lethal cells all around adds nothing its neighbours do not
+    if (x > 0 && y > 0 && x + 1 < n_ && y + 1 < n_) {
+      const std::size_t i = idx;
+      const auto L = Grid::kLethal;
+      if (cells_[i - 1] == L && cells_[i + 1] == L && cells_[i - n_] == L && cells_[i + n_] == L) continue;
+    }
     for (const auto& k : kernel_) {
       const int gx = x + k.dx, gy = y + k.dy;
       if (gx < 0 || gy < 0 || gx >= n_ || gy >= n_) continue;

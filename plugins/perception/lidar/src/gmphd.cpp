@@ -15,7 +15,10 @@ GmPhdTracker::GmPhdTracker(TrackerParams p) : p_(p) {
     throw std::invalid_argument("tracker: need 0 < p_survival <= 1 and 0 < p_detection < 1");
   if (!(p_.sigma_position > 0 && p_.sigma_accel >= 0 && p_.clutter_density > 0 && p_.max_components >= 1))
     throw std::invalid_argument("tracker: need sigma_position > 0, sigma_accel >= 0, clutter_density > 0, max_components >= 1");
-  comps_.reserve(static_cast<std::size_t>(p_.max_components) * 4);
+  // Room for the mixture, its children and the tracks up front: a warm frame allocates nothing.
+  const auto room = static_cast<std::size_t>(p_.max_components) * 4 + 512;
+  comps_.reserve(room), next_.reserve(room), merged_.reserve(room), used_.reserve(room);
+  tracks_.reserve(512), best_w_.reserve(512), best_label_.reserve(512);
 }
 
 void GmPhdTracker::reset() {
@@ -28,6 +31,12 @@ double GmPhdTracker::expected_count() const {
   double s = 0;
   for (const auto& c : comps_) s += c.w;
   return s;
+}
+
+void GmPhdTracker::shift(std::uint64_t label, double dx, double dy) {
+  for (auto& c : comps_)
+    if (c.label == label) c.m[0] += dx, c.m[1] += dy;
+  if (Track* t = track_of(label)) t->x[0] += dx, t->x[1] += dy;
 }
 
 Track* GmPhdTracker::track_of(std::uint64_t label) {
@@ -111,7 +120,11 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
     if (!t) continue;
     const Box& b = z[k].box;
     const double a = t->hits == 0 ? 1.0 : p_.smoothing;
-    const double lon = std::max(b.length, b.width), lat = std::min(b.length, b.width);
+    // Which side of the box runs along the object: with a known heading (the track moved, or
+    // its box is clearly long) the side nearer that heading; else the longer side.
+    const bool on_e1 = t->heading_known ? std::abs(std::cos(t->heading - b.yaw)) >= std::abs(std::sin(t->heading - b.yaw))
+                                        : b.length >= b.width;
+    const double lon = on_e1 ? b.length : b.width, lat = on_e1 ? b.width : b.length;
     // A box sees only the visible sides: the extent takes a larger box at once and decays
     // towards a smaller one.
     t->length = std::max(lon, (1 - a) * t->length + a * lon);
@@ -120,8 +133,9 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
     t->z = (1 - a) * t->z + a * z[k].z;
     if (z[k].class_confidence >= t->class_confidence || t->cls == msgs::ObjectClass::kUnknown)
       t->cls = z[k].cls, t->class_confidence = z[k].class_confidence;
-    // Box yaw has a quarter-turn ambiguity: the long side's direction closest to the old heading.
-    double yaw = b.length >= b.width ? b.yaw : b.yaw + std::numbers::pi / 2;
+    // Heading from the box while the track does not move: the along-side's direction, the
+    // one of its two senses nearer the old heading (a box has a quarter-turn ambiguity).
+    double yaw = on_e1 ? b.yaw : b.yaw + std::numbers::pi / 2;
     if (t->hits > 0) {
       double best = yaw, err = 1e9;
       for (int k2 = 0; k2 < 2; ++k2) {
@@ -132,6 +146,7 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
       yaw = best;
     }
     t->heading = std::remainder(yaw, 2 * std::numbers::pi);
+    if (t->length >= p_.long_ratio * t->width && t->length >= p_.long_min) t->heading_known = true;
     used_[static_cast<std::size_t>(t - tracks_.data())] = 1;
   }
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -145,7 +160,7 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
     }
     t.born = false;
     if (t.hits >= p_.confirm_hits) t.confirmed = true;
-    if (t.speed() > p_.heading_speed) t.heading = std::atan2(t.x[3], t.x[2]);
+    if (t.speed() > p_.heading_speed) t.heading = std::atan2(t.x[3], t.x[2]), t.heading_known = true;
   }
   // Track management: drop labels unseen for max_misses cycles, with their components.
   std::erase_if(tracks_, [&](const Track& t) { return t.misses > p_.max_misses || (!t.confirmed && t.misses > 1); });
@@ -184,61 +199,6 @@ void GmPhdTracker::prune_and_merge() {
     if (static_cast<int>(merged_.size()) >= p_.max_components) break;
   }
   comps_.swap(merged_);
-}
-
-namespace {
-// Minimum-cost assignment of the rows of an n x m cost matrix (n <= m), Hungarian method
-// with potentials; returns the total cost.
-double assignment_cost(const std::vector<double>& cost, std::size_t n, std::size_t m) {
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(n + 1, 0), v(m + 1, 0);
-  std::vector<std::size_t> match(m + 1, 0), way(m + 1, 0);
-  for (std::size_t i = 1; i <= n; ++i) {
-    match[0] = i;
-    std::size_t j0 = 0;
-    std::vector<double> minv(m + 1, inf);
-    std::vector<char> done(m + 1, 0);
-    do {
-      done[j0] = 1;
-      const std::size_t i0 = match[j0];
-      double delta = inf;
-      std::size_t j1 = 0;
-      for (std::size_t j = 1; j <= m; ++j) {
-        if (done[j]) continue;
-        const double cur = cost[(i0 - 1) * m + (j - 1)] - u[i0] - v[j];
-        if (cur < minv[j]) minv[j] = cur, way[j] = j0;
-        if (minv[j] < delta) delta = minv[j], j1 = j;
-      }
-      for (std::size_t j = 0; j <= m; ++j) {
-        if (done[j]) u[match[j]] += delta, v[j] -= delta;
-        else minv[j] -= delta;
-      }
-      j0 = j1;
-    } while (match[j0] != 0);
-    do {
-      const std::size_t j1 = way[j0];
-      match[j0] = match[j1];
-      j0 = j1;
-    } while (j0);
-  }
-  double total = 0;
-  for (std::size_t j = 1; j <= m; ++j)
-    if (match[j]) total += cost[(match[j] - 1) * m + (j - 1)];
-  return total;
-}
-}  // namespace
-
-double ospa(std::span<const Vec2> a, std::span<const Vec2> b, double c, double p) {
-  if (a.empty() && b.empty()) return 0;
-  if (a.empty() || b.empty()) return c;
-  if (a.size() > b.size()) std::swap(a, b);
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<double> cost(n * m);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < m; ++j)
-      cost[i * m + j] = std::pow(std::min(c, std::hypot(a[i].x - b[j].x, a[i].y - b[j].y)), p);
-  const double total = assignment_cost(cost, n, m) + std::pow(c, p) * static_cast<double>(m - n);
-  return std::pow(total / static_cast<double>(m), 1 / p);
 }
 
 }  // namespace onestack::lidar

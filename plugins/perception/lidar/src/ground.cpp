@@ -154,6 +154,7 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
   GroundStats st;
   const std::size_t n = pts.size();
   ground.assign(n, 0);
+  zbuf_.reserve(n);  // a segment holds at most every point
   bin_of_.resize(n);
   bin_start_.assign(static_cast<std::size_t>(bins_) + 2, 0);
   const auto none = static_cast<std::uint32_t>(bins_);

@@ -29,6 +29,17 @@ LidarPipeline::LidarPipeline(PipelineParams p, std::vector<SensorSetup> sensors)
       throw std::invalid_argument("lidar pipeline: sensor '" + s.layout.name + "' needs rows, columns and an azimuth step");
     per_.push_back({{}, {}, {}, {}, {}, GroundSegmenter(s.ground), Clusterer(p_.clusters), 0, 0});
   }
+  // Buffers sized for the sensors' full range images up front: a frame within them never
+  // allocates (larger scans grow them once).
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    const auto n = static_cast<std::size_t>(sensors_[k].layout.rows) * sensors_[k].layout.cols;
+    per_[k].pts.reserve(n), per_[k].ground.reserve(n), per_[k].skip_mark.reserve(n), per_[k].label.reserve(n);
+    per_[k].image.reserve(n), per_[k].segmenter.reserve(n);
+    total += n;
+  }
+  xy_.reserve(total), merged_xy_.reserve(total);
+  clusters_.reserve(4096), detections_.reserve(1024), motion_.reserve(512), dynamic_.reserve(512), rays_.reserve(sensors_.size());
 }
 
 void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans) {
@@ -41,6 +52,7 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     const auto& m = sensors_[k];
     auto& s = per_[k];
     s.pts.clear();
+    s.pts.reserve(scans[k].size());
     const double cm = std::cos(m.yaw), sm = std::sin(m.yaw);
     const double hl = p_.ego_length / 2 + p_.ego_margin, hw = p_.ego_width / 2 + p_.ego_margin;
     for (const auto& p : scans[k]) {
@@ -55,6 +67,9 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
   // Per sensor: clusters; then their points to the odometry frame.
   clusters_.clear();
   xy_.clear();
+  std::size_t total = 0;
+  for (const auto& s : per_) total += s.pts.size();
+  xy_.reserve(total), merged_xy_.reserve(total);
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
     const auto& m = sensors_[k];
     auto& s = per_[k];
@@ -130,11 +145,10 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
       if (find(cluster_parent_, static_cast<std::uint32_t>(c)) == root) detection_of_cluster_[c] = static_cast<std::uint32_t>(detections_.size());
     detections_.push_back(d);
   }
+  anchor_to_tracks(ego_x, ego_y);
   times_.objects = ms_since(t);
   tracker_.step(dt, detections_);
-  dynamic_.clear();
-  for (const auto& tr : tracker_.tracks())
-    if (tr.confirmed && tr.misses == 0 && tr.speed() >= p_.static_speed) dynamic_.push_back(&tr);
+  classify_motion();
   times_.tracks = ms_since(t);
   // Costmap: every sensor's rays; points of dynamic objects block rays but are not marked.
   rays_.clear();
@@ -159,10 +173,80 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     r.y = ego_y + m.x * se + m.y * ce;
     r.yaw = ego_yaw + m.yaw;
     r.height = m.z;
+    r.az_step = m.layout.az_step;
     rays_.push_back(r);
   }
-  costmap_.update(ego_x, ego_y, rays_);
+  // The window reaches further ahead than behind: its centre leads the ego by costmap_ahead.
+  costmap_.update(ego_x + p_.costmap_ahead * ce, ego_y + p_.costmap_ahead * se, rays_);
   times_.costmap = ms_since(t);
+}
+
+// Static or dynamic with hysteresis: a box's centre jitters as the view changes, so a
+// track turns dynamic only after moving_frames frames at or above static_speed, and static
+// again after static_frames frames below it. A pedestrian (a confident class) turns
+// dynamic sooner (moving_frames_pedestrian) and, once it has walked, stays an object while
+// it stands: it may step out at any moment. (A standing pedestrian never seen walking is a
+// costmap obstacle: small upright things, like the pieces of a fence, look the same.)
+void LidarPipeline::classify_motion() {
+  std::erase_if(motion_, [&](const Motion& m) {
+    for (const auto& tr : tracker_.tracks())
+      if (tr.label == m.label) return false;
+    return true;
+  });
+  dynamic_.clear();
+  for (const auto& tr : tracker_.tracks()) {
+    Motion* m = nullptr;
+    for (auto& x : motion_)
+      if (x.label == tr.label) m = &x;
+    if (!m) m = &motion_.emplace_back(Motion{tr.label});
+    if (tr.misses > 0) continue;  // coasting: keep the state
+    if (tr.speed() >= p_.static_speed) ++m->fast, m->slow = 0;
+    else ++m->slow, m->fast = 0;
+    const bool pedestrian = tr.cls == msgs::ObjectClass::kPedestrian && tr.class_confidence >= 0.5;
+    if (!m->dynamic && m->fast >= (pedestrian ? p_.moving_frames_pedestrian : p_.moving_frames)) m->dynamic = m->moved = true;
+    if (m->dynamic && m->slow >= p_.static_frames) m->dynamic = false;
+    if (tr.confirmed && (m->dynamic || (pedestrian && m->moved))) dynamic_.push_back(&tr);
+  }
+}
+
+// A box from the visible sides is biased: its centre moves as more of the object comes
+// into view (a parked car's centre "drives" forward as the ego passes it). The corner of the
+// box nearest the sensor is a fixed point of the object, so a detection near a track with a
+// larger extent is re-centred from that corner with the track's extent.
+void LidarPipeline::anchor_to_tracks(double ego_x, double ego_y) {
+  for (auto& d : detections_) {
+    const Track* best = nullptr;
+    double best_d = p_.anchor_distance;
+    for (const auto& tr : tracker_.tracks()) {
+      const double dist = std::hypot(tr.x[0] - d.x, tr.x[1] - d.y);
+      if (tr.hits > 0 && dist < best_d) best_d = dist, best = &tr;
+    }
+    if (!best || !best->heading_known) continue;  // which side is the length is still a guess
+    const Box& b = d.box;
+    // the box's axes: e1 along yaw, e2 across; which one is the track's length axis
+    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const bool len_on_e1 = std::abs(std::cos(best->heading - b.yaw)) >= std::abs(std::sin(best->heading - b.yaw));
+    const double known1 = len_on_e1 ? best->length : best->width, known2 = len_on_e1 ? best->width : best->length;
+    const double full1 = std::max(b.length, known1), full2 = std::max(b.width, known2);
+    // nearest corner to the ego
+    double cx = 0, cy = 0, best_r = 1e300;
+    int s1 = 0, s2 = 0;
+    for (int i : {-1, 1})
+      for (int j : {-1, 1}) {
+        const double x = b.cx + i * b.length / 2 * c - j * b.width / 2 * s, y = b.cy + i * b.length / 2 * s + j * b.width / 2 * c;
+        const double r = std::hypot(x - ego_x, y - ego_y);
+        if (r < best_r) best_r = r, cx = x, cy = y, s1 = i, s2 = j;
+      }
+    // from that corner into the box by the full extent
+    const double h1 = -s1 * full1 / 2, h2 = -s2 * full2 / 2;
+    d.x = cx + h1 * c - h2 * s;
+    d.y = cy + h1 * s + h2 * c;
+    d.box.cx = d.x, d.box.cy = d.y, d.box.length = full1, d.box.width = full2;
+    // More of the object came into view: its centre moves by half the growth, away from the
+    // corner. That is not motion; the track moves with it.
+    const double g1 = -s1 * (full1 - known1) / 2, g2 = -s2 * (full2 - known2) / 2;
+    if (best->hits > 1 && (std::abs(g1) > 1e-6 || std::abs(g2) > 1e-6)) tracker_.shift(best->label, g1 * c - g2 * s, g1 * s + g2 * c);
+  }
 }
 
 void LidarPipeline::fill_objects(msgs::ObjectList& out) const {

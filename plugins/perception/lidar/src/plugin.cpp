@@ -38,7 +38,9 @@ class LidarPerception final : public stages::PerceptionStage {
     rt::ParamSchema s;
     s.add_string("vehicle", "", "vehicle file: its LiDARs (mounts, layers, field of view) and its footprint")
         .add_double("merge_distance", 0.5, "m", "clusters of two sensors closer than this are one object", 0, 5)
-        .add_double("static_speed", 1.0, "m/s", "confirmed tracks slower than this are static: costmap only", 0, 20)
+        .add_double("static_speed", 0.5, "m/s", "confirmed tracks slower than this (but pedestrians) are static: costmap only", 0, 20)
+        .add_int("moving_frames", 5, "", "frames at or above static_speed before a track is dynamic", 1, 100)
+        .add_int("static_frames", 10, "", "frames below static_speed before a dynamic track is static again", 1, 100)
         .add_double("min_object_height", 0.3, "m", "lower clusters (kerbs) are costmap only", 0, 5)
         .add_double("max_object_length", 20, "m", "longer clusters (walls) are costmap only", 1, 200)
         .add_double("cluster_distance", 0.2, "m", "clustering: d_min of the distance gate", 0.01, 5)
@@ -47,7 +49,8 @@ class LidarPerception final : public stages::PerceptionStage {
         .add_int("confirm_hits", 3, "", "tracker: extractions before a track is reported", 1, 50)
         .add_int("max_misses", 5, "", "tracker: cycles without extraction before a track is dropped", 0, 100)
         .add_double("costmap_resolution", 0.2, "m", "costmap cell size", 0.05, 2)
-        .add_double("costmap_size", 80, "m", "side of the rolling costmap window", 5, 400)
+        .add_double("costmap_size", 120, "m", "side of the rolling costmap window", 5, 400)
+        .add_double("costmap_ahead", 20, "m", "the window's centre leads the ego by this along its heading", -200, 200)
         .add_double("max_scan_age", 0.25, "s", "older scans are ignored", 0.01, 10);
     return s;
   }
@@ -67,6 +70,8 @@ class LidarPerception final : public stages::PerceptionStage {
     PipelineParams pp;
     pp.merge_distance = p.get_double("merge_distance");
     pp.static_speed = p.get_double("static_speed");
+    pp.moving_frames = static_cast<int>(p.get_int("moving_frames"));
+    pp.static_frames = static_cast<int>(p.get_int("static_frames"));
     pp.min_object_height = p.get_double("min_object_height");
     pp.max_object_length = p.get_double("max_object_length");
     pp.clusters.d_min = p.get_double("cluster_distance");
@@ -76,6 +81,7 @@ class LidarPerception final : public stages::PerceptionStage {
     pp.tracker.max_misses = static_cast<int>(p.get_int("max_misses"));
     pp.costmap.resolution = p.get_double("costmap_resolution");
     pp.costmap.size = p.get_double("costmap_size");
+    pp.costmap_ahead = p.get_double("costmap_ahead");
     pp.costmap.inscribed_radius = v.width / 2;
     pp.costmap.circumscribed_radius = std::hypot(v.length / 2, v.width / 2);
     pp.costmap.inflation_radius = pp.costmap.circumscribed_radius + pp.costmap.resolution;
@@ -100,12 +106,16 @@ class LidarPerception final : public stages::PerceptionStage {
     pipeline_->fill_objects(*out.objects);
     pipeline_->costmap().to_message(*out.costmap);
     out.publish_objects = out.publish_costmap = true;
-    const auto& t = pipeline_->times();
+    const double ms = pipeline_->times().total();
+    if (++frames_ > 5) sum_ms_ += ms, max_ms_ = std::max(max_ms_, ms);  // after the warm-up
+    const double mean = frames_ > 5 ? sum_ms_ / static_cast<double>(frames_ - 5) : 0;
     ctx_->status().report(rt::Level::kOk, "lidar pipeline",
                           {{"detections", std::to_string(pipeline_->detections().size())},
                            {"objects", std::to_string(out.objects->objects.size())},
                            {"lethal_cells", std::to_string(pipeline_->costmap().lethal_cells())},
-                           {"frame_ms", std::to_string(t.total())}});
+                           {"frame_ms", std::to_string(ms)},
+                           {"frame_ms_mean", std::to_string(mean)},
+                           {"frame_ms_max", std::to_string(max_ms_)}});
   }
 
  private:
@@ -114,6 +124,8 @@ class LidarPerception final : public stages::PerceptionStage {
   std::vector<std::span<const Point>> scans_;
   std::optional<double> last_;
   double max_age_ = 0.25;
+  std::size_t frames_ = 0;
+  double sum_ms_ = 0, max_ms_ = 0;
 };
 
 }  // namespace onestack::plugins

@@ -11,6 +11,7 @@
 #include "onestack/lidar/gmphd.hpp"
 #include "onestack/lidar/ground.hpp"
 #include "onestack/lidar/lshape.hpp"
+#include "onestack/metrics/ospa.hpp"
 #include "synthetic.hpp"
 
 using namespace onestack::lidar;
@@ -157,12 +158,14 @@ TEST_CASE("L-shape: two sides of a 4.5 x 1.8 box at 30 deg with 2 cm noise") {
 }
 
 TEST_CASE("OSPA: zero on equal sets, c against an empty set, a known value") {
-  const std::vector<Vec2> x{{0, 0}, {10, 0}}, y{{0, 1}, {10, 0}, {50, 50}}, none;
+  using onestack::metrics::ospa;
+  using P = onestack::msgs::Point2;
+  const std::vector<P> x{{0, 0}, {10, 0}}, y{{0, 1}, {10, 0}, {50, 50}}, none;
   CHECK(ospa(x, x, 5, 1) == Approx(0));
   CHECK(ospa(none, x, 5, 1) == 5);
   CHECK(ospa(none, none, 5, 1) == 0);
   CHECK(ospa(x, y, 5, 1) == Approx((1 + 0 + 5) / 3.0));  // optimal pairing + one missed at c
-  const std::vector<Vec2> swapped{{10, 0.5}, {0, 0.5}};
+  const std::vector<P> swapped{{10, 0.5}, {0, 0.5}};
   CHECK(ospa(x, swapped, 5, 2) == Approx(0.5));
 }
 

@@ -33,7 +33,9 @@ class CenterlinePlanner final : public stages::PlannerStage {
         .add_double("stop_margin", 2.5, "m", "stop this far before a stop line", 0, 20)
         .add_double("corridor", 1.6, "m", "lateral half width in which objects block the path", 0.5, 10)
         .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane")
-        .add_double("pass_ramp", 25, "m", "length of each lateral transition when passing", 5, 100);
+        .add_double("pass_ramp", 25, "m", "length of each lateral transition when passing", 5, 100)
+        .add_bool("use_costmap", true, "lethal costmap cells inside the driving area are standing obstacles")
+        .add_double("costmap_inset", 0.4, "m", "lethal cells nearer than this to the driving area's edge (kerbs) are ignored", 0, 3);
     return s;
   }
 
@@ -63,6 +65,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
     corridor_ = p.get_double("corridor");
     pass_ = p.get_bool("pass_obstacles");
     pass_ramp_ = p.get_double("pass_ramp");
+    use_costmap_ = p.get_bool("use_costmap");
+    costmap_inset_ = p.get_double("costmap_inset");
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
   }
@@ -98,8 +102,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
     // Objects: standing ones in the corridor may be passed; everything else is followed.
     std::vector<double> offset(pts.size(), 0.0);
     double stop_s = INFINITY, lead_v = 0;
-    if (in.objects) {
-      for (const auto& o : in.objects->objects) {
+    obstacles_.clear();
+    if (in.objects)
+      for (const auto& o : in.objects->objects) obstacles_.push_back(&o);
+    if (use_costmap_ && in.costmap && in.area) costmap_obstacles(*in.costmap, *in.area, c.s, s_end);
+    for (const auto& o : costmap_objects_) obstacles_.push_back(&o);
+    {
+      for (const msgs::Object* op : obstacles_) {
+        const auto& o = *op;
         const double r = std::hypot(o.extent.x, o.extent.y) / 2;
         // Where the object is now and where it will be within the horizon.
         // Pedestrians get a wider corridor and a longer look: they change their minds.
@@ -221,6 +231,57 @@ class CenterlinePlanner final : public stages::PlannerStage {
     return true;
   }
 
+  // Static obstacles come from the costmap (perception keeps only moving objects in its
+  // list): lethal cells inside the driving area, at least costmap_inset from its edges,
+  // within the corridor of the lane. Each run of blocked samples along the lane becomes one
+  // standing obstacle (a box along the lane) for the same follow / stop / pass logic as
+  // objects. The scan starts a pass's length behind the vehicle, so an obstacle being passed
+  // holds the offset until the vehicle is clear of it.
+  void costmap_obstacles(const msgs::OccupancyGrid& g, const msgs::DrivingArea& area, double s_here, double s_end) {
+    costmap_objects_.clear();
+    ring_ = area.left;
+    ring_.insert(ring_.end(), area.right.rbegin(), area.right.rend());
+    if (ring_.size() < 3 || g.width == 0 || g.cells.size() != static_cast<std::size_t>(g.width) * g.height) return;
+    const auto lethal = [&](double x, double y) {
+      const double gx = (x - g.origin.position.x) / g.resolution, gy = (y - g.origin.position.y) / g.resolution;
+      if (gx < 0 || gy < 0 || gx >= g.width || gy >= g.height) return false;
+      return g.cells[static_cast<std::size_t>(gy) * g.width + static_cast<std::size_t>(gx)] == msgs::OccupancyGrid::kLethal;
+    };
+    const double reach = corridor_ + 0.3;
+    bool open = false;
+    double s0 = 0, s1 = 0, d0 = 0, d1 = 0;
+    const auto close_run = [&]() {
+      if (!open) return;
+      open = false;
+      const double sm = 0.5 * (s0 + s1), dm = 0.5 * (d0 + d1), h = heading(sm);
+      const Point2 m = at(sm);
+      msgs::Object o;
+      o.position = {m.x - std::sin(h) * dm, m.y + std::cos(h) * dm, 0};
+      o.extent = {s1 - s0 + g.resolution, d1 - d0 + g.resolution, 1.0};
+      o.heading = h;
+      costmap_objects_.push_back(o);
+    };
+    const double behind = pass_ramp_ + 2 * front_ + 8;
+    for (double si = std::max(0.0, s_here - behind); si <= s_end + 1e-9; si += ds_) {
+      const Point2 here = at(si);
+      const double h = heading(si), nx = -std::sin(h), ny = std::cos(h);
+      bool hit = false;
+      double lo = 0, hi = 0;
+      for (double d = -reach; d <= reach + 1e-9; d += g.resolution) {
+        const double x = here.x + nx * d, y = here.y + ny * d;
+        if (!lethal(x, y)) continue;
+        const double in_x = costmap_inset_ * nx, in_y = costmap_inset_ * ny;
+        if (!map::point_in_polygon(ring_, {x + in_x, y + in_y}) || !map::point_in_polygon(ring_, {x - in_x, y - in_y})) continue;
+        if (!hit) lo = hi = d, hit = true;
+        lo = std::min(lo, d), hi = std::max(hi, d);
+      }
+      if (hit && !open) open = true, s0 = s1 = si, d0 = lo, d1 = hi;
+      else if (hit) s1 = si, d0 = std::min(d0, lo), d1 = std::max(d1, hi);
+      else close_run();
+    }
+    close_run();
+  }
+
   // Tries to move the path sideways past a standing obstacle at arc length s_obj.
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
                 double obj_len, double obj_d, const msgs::DrivingArea* area) {
@@ -319,6 +380,11 @@ class CenterlinePlanner final : public stages::PlannerStage {
   rt::Reader<msgs::Route>* route_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;
   std::optional<map::RoutingGraph> graph_;
+  bool use_costmap_ = true;
+  double costmap_inset_ = 0.4;
+  std::vector<const msgs::Object*> obstacles_;
+  std::vector<msgs::Object> costmap_objects_;
+  std::vector<Point2> ring_;
   std::uint64_t revision_ = ~0ull;
   std::vector<Point2> line_;
   std::vector<double> s_, limits_;

@@ -56,7 +56,10 @@ rt::ParamSchema Judge::schema() {
   s.add_string("report_dir", "", "where result.json and report.html go (empty: no files)")
       .add_double("rate_hz", 10, "Hz", "evaluation rate (nuPlan: 10)", 1, 100)
       .add_double("pass_min_progress", 0.95, "", "ego progress / reference progress a passing run reaches", 0, 1)
-      .add_double("pass_min_speed_compliance", 0.95, "", "speed-limit compliance a passing run reaches", 0, 1);
+      .add_double("pass_min_speed_compliance", 0.95, "", "speed-limit compliance a passing run reaches", 0, 1)
+      .add_double("perception_range", 40, "m", "perception check: actors farther from the ego are not judged", 1, 500)
+      .add_double("perception_gate", 3.0, "m", "perception check: a reported object this near an actor matches it", 0.1, 20)
+      .add_int("perception_lost_frames", 3, "", "perception check: frames unmatched in a row while visible that make a lost track", 1, 100);
   return s;
 }
 
@@ -74,6 +77,11 @@ void Judge::configure(rt::Context& ctx) {
   objects_in_ = ctx.reader<msgs::ObjectList>(kSimObjects, rt::ReaderOptions::latest().as_optional());
   map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
   traj_in_ = ctx.reader<msgs::Curvepoints>(topics::kGuardedTrajectory, rt::ReaderOptions::latest().as_optional());
+  perceived_in_ = ctx.reader<msgs::ObjectList>(topics::kObjects, rt::ReaderOptions::latest().as_optional());
+  costmap_in_ = ctx.reader<msgs::OccupancyGrid>(topics::kCostmap, rt::ReaderOptions::latest().as_optional());
+  perception_params_.range = ctx.params().get_double("perception_range");
+  perception_params_.gate = ctx.params().get_double("perception_gate");
+  perception_params_.lost_frames = static_cast<int>(ctx.params().get_int("perception_lost_frames"));
   // Sampled on the ego's own state messages, at the first one at or after each 1/rate
   // instant: a periodic trigger could run before the simulator's step of the same instant
   // and see the state one integration step old.
@@ -83,6 +91,8 @@ void Judge::configure(rt::Context& ctx) {
 void Judge::start() {
   frames_.clear();
   lat_error_.clear();
+  perception_.clear();
+  last_costmap_.reset();
   next_sample_ = rt::Time{0};
   goal_ = {};
 }
@@ -118,7 +128,9 @@ void Judge::step() {
   f.v = std::abs(pose->linear_velocity.x);  // the exact values, not the (biased) odometry
   f.a = state->acceleration;
   f.yaw_rate = pose->angular_velocity.z;
-  if (auto objs = objects_in_->latest())
+  const auto truth_objects = objects_in_->latest();
+  sample_perception(*pose, truth_objects.get());
+  if (const auto& objs = truth_objects)
     for (const auto& o : objs->objects) {
       judge::Track t;
       t.id = o.id;
@@ -138,6 +150,61 @@ void Judge::step() {
   lat_error_.push_back(lat);
 }
 
+// One perception sample per frame while a perception stage publishes: which actors a LiDAR
+// of the vehicle could see (in range, a line of sight from a mount to the box's centre or a
+// corner at the mount's height), whether the costmap holds a standing one, and the objects.
+void Judge::sample_perception(const msgs::Pose& ego, const msgs::ObjectList* truth) {
+  const auto seen = perceived_in_->latest();
+  if (!seen) return;
+  if (auto c = costmap_in_->latest()) last_costmap_ = c;
+  if (!static_built_ && map_) static_obstacles_ = static_obstacles(*map_), static_built_ = true;
+  judge::PerceptionSample s;
+  s.t = rt::to_seconds(ego.stamp);
+  s.ego_x = ego.pose.position.x, s.ego_y = ego.pose.position.y;
+  for (const auto& o : seen->objects) s.seen.push_back({o.id, o.position.x, o.position.y});
+  if (truth) {
+    const double yaw = ego.pose.orientation.yaw(), c = std::cos(yaw), sn = std::sin(yaw);
+    std::vector<Obstacle> actors;
+    for (const auto& o : truth->objects) actors.push_back(actor_obstacle(o));
+    std::vector<const Obstacle*> blockers;
+    for (const auto& ob : actors) blockers.push_back(&ob);
+    for (const auto& ob : static_obstacles_)
+      if (std::hypot(ob.cx - s.ego_x, ob.cy - s.ego_y) - ob.reach <= perception_params_.range) blockers.push_back(&ob);
+    const auto* grid = last_costmap_.get();
+    for (const auto& o : truth->objects) {
+      judge::TruthSample t;
+      t.id = o.id, t.x = o.position.x, t.y = o.position.y, t.speed = std::abs(o.velocity);
+      const double oc = std::cos(o.heading), os = std::sin(o.heading), hl = 0.9 * o.extent.x / 2, hw = 0.9 * o.extent.y / 2;
+      const double pts[5][2] = {{0, 0}, {hl, hw}, {hl, -hw}, {-hl, hw}, {-hl, -hw}};
+      if (std::hypot(t.x - s.ego_x, t.y - s.ego_y) <= perception_params_.range)
+        for (const auto& m : vehicle_.sensors) {
+          if (m.type != "lidar" || t.visible) continue;
+          const double mx = s.ego_x + m.x * c - m.y * sn, my = s.ego_y + m.x * sn + m.y * c;
+          const double tz = std::clamp(m.z, 0.1, 0.9 * o.extent.z);
+          for (const auto& q : pts)
+            if (line_of_sight(blockers, mx, my, m.z, o.position.x + q[0] * oc - q[1] * os, o.position.y + q[0] * os + q[1] * oc, tz, o.id)) {
+              t.visible = true;
+              break;
+            }
+        }
+      if (grid && grid->width > 0 && grid->cells.size() == static_cast<std::size_t>(grid->width) * grid->height) {
+        for (double u = -o.extent.x / 2; u <= o.extent.x / 2 + 1e-9 && !t.in_costmap; u += grid->resolution)
+          for (double v = -o.extent.y / 2; v <= o.extent.y / 2 + 1e-9; v += grid->resolution) {
+            const double gx = (o.position.x + u * oc - v * os - grid->origin.position.x) / grid->resolution;
+            const double gy = (o.position.y + u * os + v * oc - grid->origin.position.y) / grid->resolution;
+            if (gx < 0 || gy < 0 || gx >= grid->width || gy >= grid->height) continue;
+            if (grid->cells[static_cast<std::size_t>(gy) * grid->width + static_cast<std::size_t>(gx)] == msgs::OccupancyGrid::kLethal) {
+              t.in_costmap = true;
+              break;
+            }
+          }
+      }
+      s.truth.push_back(t);
+    }
+  }
+  perception_.push_back(std::move(s));
+}
+
 void Judge::stop() {
   if (report_dir_.empty()) return;
   judge::Result r;
@@ -153,6 +220,16 @@ void Judge::write_reports(const judge::Result& r) const {
   std::size_t lat_n = 0;
   for (double e : lat_error_)
     if (std::isfinite(e)) lat_sum += e, lat_max = std::max(lat_max, e), ++lat_n;
+  const judge::PerceptionResult pr = judge::evaluate_perception(perception_, perception_params_);
+  std::string perception_json = "null";
+  if (pr.evaluated)
+    perception_json = "{\"frames\": " + std::to_string(pr.frames) + ", \"moving_actors\": " + std::to_string(pr.moving_actors) +
+                      ", \"ospa_mean_m\": " + num(pr.ospa_mean, 3) + ", \"ospa_max_m\": " + num(pr.ospa_max, 3) +
+                      ", \"ospa_c_m\": " + num(perception_params_.ospa_c, 1) + ", \"id_switches\": " + std::to_string(pr.id_switches) +
+                      ", \"lost_tracks\": " + std::to_string(pr.lost_tracks) + ", \"never_matched\": " + std::to_string(pr.never_matched) +
+                      ", \"latency_mean_s\": " + num(pr.latency_mean_s, 2) + ", \"latency_max_s\": " + num(pr.latency_max_s, 2) +
+                      ", \"standing_covered\": " + num(pr.standing_covered, 3) +
+                      ", \"false_objects_per_frame\": " + num(pr.false_objects_per_frame, 2) + "}";
   std::ofstream j(fs::path(report_dir_) / "result.json");
   j << "{\n  \"scenario\": " << json_string(scenario_.name) << ",\n  \"vehicle\": " << json_string(vehicle_.name)
     << ",\n  \"passed\": " << (r.passed ? "true" : "false") << ",\n  \"score\": " << num(r.score, 4)
@@ -179,6 +256,7 @@ void Judge::write_reports(const judge::Result& r) const {
     << "},\n  \"commonroad\": " << (r.goal_region_given ? std::string("{\"goal_reached\": ") + (r.goal_reached ? "true" : "false") +
                                                             ", \"reached_at_s\": " + num(r.goal_reached_t, 2) + "}"
                                                       : std::string("null"))
+    << ",\n  \"perception\": " << perception_json
     << ",\n  \"infractions\": [";
   for (std::size_t i = 0; i < r.infractions.size(); ++i) {
     const auto& f = r.infractions[i];
@@ -240,6 +318,13 @@ void Judge::write_reports(const judge::Result& r) const {
   if (r.goal_region_given)
     row("CommonRoad goal region", r.goal_reached ? "reached at " + num(r.goal_reached_t, 1) + " s" : "NOT reached");
   row("tracking error mean / max", num(lat_n ? lat_sum / lat_n : 0, 3) + " / " + num(lat_max, 3) + " m");
+  if (pr.evaluated) {
+    row("perception: OSPA mean / max (c = " + num(perception_params_.ospa_c, 0) + " m, moving actors)", num(pr.ospa_mean, 2) + " / " + num(pr.ospa_max, 2) + " m");
+    row("perception: id switches / lost tracks / never matched", std::to_string(pr.id_switches) + " / " + std::to_string(pr.lost_tracks) +
+                                                                  " / " + std::to_string(pr.never_matched) + " of " + std::to_string(pr.moving_actors));
+    row("perception: latency mean / max", num(pr.latency_mean_s, 2) + " / " + num(pr.latency_max_s, 2) + " s");
+    row("perception: standing actors in the costmap", num(100 * pr.standing_covered, 1) + " %");
+  }
   h << "</table>\n<h2>Top-down</h2>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << num(W, 0) << "' height='" << num(H, 0)
     << "' style='background:#eef0e6'>\n";
   if (map_) {
@@ -268,13 +353,45 @@ void Judge::write_reports(const judge::Result& r) const {
     for (const auto& c : a) h << px(c.x) << "," << py(c.y) << " ";
     h << "' style='fill:#e07b00;fill-opacity:0.6;stroke:#a05000'/>\n";
   }
+  // What perception reported: each object as a dot per frame (purple).
+  for (const auto& smp : perception_)
+    for (const auto& o : smp.seen)
+      h << "<circle cx='" << px(o.x) << "' cy='" << py(o.y) << "' r='1.5' style='fill:#8e24aa;fill-opacity:0.5'/>\n";
   std::vector<Point2> ego;
   for (const auto& f : frames_) ego.push_back({f.x, f.y});
   polyline(ego, "stroke:#1f5fd1;stroke-width:2.5");
   for (const auto& f : r.infractions)
     h << "<circle cx='" << px(f.x) << "' cy='" << py(f.y) << "' r='7' style='fill:none;stroke:#d00;stroke-width:2.5'><title>"
       << num(f.t, 1) << " s " << html(f.kind) << ": " << html(f.detail) << "</title></circle>\n";
-  h << "</svg>\n<p>blue: ego, orange: actors, green: route, red circles: infractions</p>\n<h2>Over time</h2>\n";
+  h << "</svg>\n<p>blue: ego, orange: actors, green: route, purple: reported objects, red circles: infractions</p>\n";
+  if (last_costmap_ && last_costmap_->width > 0 &&
+      last_costmap_->cells.size() == static_cast<std::size_t>(last_costmap_->width) * last_costmap_->height) {
+    // The last costmap: free light, inflation shaded, lethal black, unknown grey (rows run-length coded).
+    const auto& g = *last_costmap_;
+    const double cs = std::max(1.0, 600.0 / g.width);
+    h << "<h2>Costmap at the end (" << g.width << " x " << g.height << " cells of " << num(g.resolution, 2)
+      << " m)</h2>\n<svg xmlns='http://www.w3.org/2000/svg' width='" << num(g.width * cs, 0) << "' height='" << num(g.height * cs, 0)
+      << "' style='background:#9e9e9e'>\n";
+    const auto colour = [](std::uint8_t c) -> const char* {
+      if (c == msgs::OccupancyGrid::kUnknown) return nullptr;
+      if (c == msgs::OccupancyGrid::kLethal) return "#000";
+      if (c == msgs::OccupancyGrid::kInscribed) return "#c62828";
+      if (c > 0) return "#ef9a9a";
+      return "#fff";
+    };
+    for (std::uint32_t y = 0; y < g.height; ++y)
+      for (std::uint32_t x = 0; x < g.width;) {
+        const std::uint8_t c = g.cells[static_cast<std::size_t>(y) * g.width + x];
+        std::uint32_t e = x + 1;
+        while (e < g.width && colour(g.cells[static_cast<std::size_t>(y) * g.width + e]) == colour(c)) ++e;
+        if (const char* col = colour(c))
+          h << "<rect x='" << num(x * cs, 1) << "' y='" << num((g.height - 1 - y) * cs, 1) << "' width='" << num((e - x) * cs, 1)
+            << "' height='" << num(cs, 1) << "' fill='" << col << "'/>";
+        x = e;
+      }
+    h << "\n</svg>\n<p>white: seen free, pink/red: inflation, black: lethal, grey: unknown (never seen or behind an obstacle)</p>\n";
+  }
+  h << "<h2>Over time</h2>\n";
   auto plot = [&](const std::string& title, const std::string& unit, auto get) {
     const double pw = 900, ph = 140;
     double lo = INFINITY, hi = -INFINITY;

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "judge_metrics.hpp"
+#include "perception_eval.hpp"
+#include "raycast.hpp"
 #include "sim_common.hpp"
 #include "onestack/msgs/curvepoints.hpp"
 #include "onestack/msgs/sensors.hpp"
@@ -22,6 +24,7 @@ class Judge final : public rt::Component {
 
  private:
   void write_reports(const judge::Result& r) const;
+  void sample_perception(const msgs::Pose& ego, const msgs::ObjectList* truth);
 
   rt::Context* ctx_ = nullptr;
   scenario::Scenario scenario_;
@@ -40,6 +43,14 @@ class Judge final : public rt::Component {
   std::unique_ptr<judge::JudgeMap> judge_map_;
   std::vector<judge::Frame> frames_;
   std::vector<double> lat_error_;  // to the guarded trajectory, per frame (NaN: none)
+  // perception against the ground truth (when a perception stage publishes)
+  rt::Reader<msgs::ObjectList>* perceived_in_ = nullptr;
+  rt::Reader<msgs::OccupancyGrid>* costmap_in_ = nullptr;
+  judge::PerceptionParams perception_params_;
+  std::vector<judge::PerceptionSample> perception_;
+  std::shared_ptr<const msgs::OccupancyGrid> last_costmap_;
+  std::vector<Obstacle> static_obstacles_;
+  bool static_built_ = false;
 };
 
 }  // namespace onestack::sim

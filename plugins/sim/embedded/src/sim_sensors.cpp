@@ -156,19 +156,24 @@ void SimLidar::step() {
       const double az = az0 + i * m.resolution;
       const double ca = std::cos(az), sa = std::sin(az);
       const double wc = std::cos(syaw + az), ws = std::sin(syaw + az);
-      // Obstacles this azimuth can reach: a cheap angular test per obstacle.
+      // Obstacles this azimuth can reach (a cheap 2-D test, once for every layer).
+      thread_local std::vector<const Obstacle*> near;
+      near.clear();
+      for (const auto& ob : obs) {
+        const double rx = ob.cx - sx, ry = ob.cy - sy;
+        if (rx * wc + ry * ws < -ob.reach) continue;          // behind the sensor
+        if (std::abs(-rx * ws + ry * wc) > ob.reach) continue;  // off this ray's line
+        near.push_back(&ob);
+      }
       for (int l = 0; l < m.layers; ++l) {
         const double ce = cos_el_[k][l], se = sin_el_[k][l];
         const double dx = wc * ce, dy = ws * ce, dz = se;
         double best = m.range;
         if (dz < -1e-6) best = std::min(best, -sz / dz);  // ground plane z = 0
-        for (const auto& ob : obs) {
-          // skip obstacles far off this ray's line
-          const double rx = ob.cx - sx, ry = ob.cy - sy;
-          const double along = rx * wc + ry * ws;
-          if (along < -ob.reach || along - ob.reach > best) continue;
-          if (std::abs(-rx * ws + ry * wc) > ob.reach) continue;
-          best = std::min(best, hit(ob, sx, sy, sz, dx, dy, dz));
+        for (const Obstacle* ob : near) {
+          const double along = (ob->cx - sx) * wc + (ob->cy - sy) * ws;
+          if (along - ob->reach > best) continue;  // beyond the nearest hit so far
+          best = std::min(best, hit(*ob, sx, sy, sz, dx, dy, dz));
         }
         if (best >= m.range) continue;  // no return
         const double r = best + noise_->normal(m.noise);

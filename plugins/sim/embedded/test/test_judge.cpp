@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../src/perception_eval.hpp"
 #include "../src/savgol.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -341,4 +342,39 @@ TEST_CASE("judge: bounds are strict, the progress gate is 0.2") {
   CHECK(above["multipliers"]["ego_is_making_progress"] == 1);
   const json below = judge_run("gate_below", ego + "expect: {reference_progress_m: 101}\n", 4);
   CHECK(below["multipliers"]["ego_is_making_progress"] == 0);
+}
+
+TEST_CASE("perception check: OSPA, id switches, lost tracks and latency against the ground truth") {
+  using namespace onestack::sim::judge;
+  PerceptionParams p;
+  std::vector<PerceptionSample> s;
+  // One actor driving at 5 m/s along x, visible throughout. Reported from t = 0.5 s, by
+  // track 7 until 2.0 s, missing 2.0-2.5 s (5 frames), then by track 9.
+  for (int k = 0; k <= 40; ++k) {
+    PerceptionSample f;
+    f.t = 0.1 * k;
+    const double x = 10 + 0.5 * k;
+    f.truth.push_back({1, x, 0, 5.0, true, false});
+    f.truth.push_back({2, 20, 5, 0.0, true, k % 2 == 0});  // standing: in the costmap every other frame
+    if (f.t >= 0.5 - 1e-9 && f.t < 2.0 - 1e-9) f.seen.push_back({7, x + 0.3, 0.4});
+    if (f.t >= 2.5 - 1e-9) f.seen.push_back({9, x, 0.0});
+    s.push_back(f);
+  }
+  const auto r = evaluate_perception(s, p);
+  REQUIRE(r.evaluated);
+  CHECK(r.moving_actors == 1);
+  CHECK(r.latency_mean_s == Approx(0.5).margin(1e-9));
+  CHECK(r.id_switches == 1);
+  CHECK(r.lost_tracks == 1);  // five frames unmatched after the first match: one loss
+  CHECK(r.never_matched == 0);
+  CHECK(r.standing_covered == Approx(21.0 / 41).margin(1e-9));
+  CHECK(r.ospa_max == Approx(p.ospa_c));  // a frame with the actor and nothing reported
+  CHECK(r.ospa_mean > 0);
+  // Reported exactly, every frame, one track: all zero.
+  for (auto& f : s) f.seen = {{7, f.truth[0].x, 0}};
+  const auto ok = evaluate_perception(s, p);
+  CHECK(ok.id_switches == 0);
+  CHECK(ok.lost_tracks == 0);
+  CHECK(ok.latency_mean_s == 0);
+  CHECK(ok.ospa_mean == Approx(0));
 }

@@ -31,14 +31,15 @@ struct SensorRays {
   std::span<const std::uint8_t> ground;
   std::span<const std::uint8_t> skip_mark;  // optional: 1 = do not mark (a dynamic object's point)
   double x = 0, y = 0, yaw = 0, height = 0;
+  double az_step = 0;  // rad between the range image's columns (0: 360 deg / columns)
 };
 
 class RollingCostmap {
  public:
   explicit RollingCostmap(CostmapParams p = {});
   const CostmapParams& params() const { return p_; }
-  // Rebuild around (ego_x, ego_y) from every sensor's rays, then inflate.
-  void update(double ego_x, double ego_y, std::span<const SensorRays> sensors);
+  // Rebuild the window centred on (cx, cy) from every sensor's rays, then inflate.
+  void update(double cx, double cy, std::span<const SensorRays> sensors);
   // Fill a message (cells, size, origin); reuses the message's cell buffer.
   void to_message(msgs::OccupancyGrid& out) const;
   std::uint8_t at_world(double x, double y) const;  // kUnknown outside the window
@@ -61,7 +62,7 @@ class RollingCostmap {
     std::uint8_t cost;
   };
   std::vector<KernelCell> kernel_;
-  std::vector<float> col_obstacle_, col_ground_;
+  std::vector<float> col_obstacle_, col_ground_, col_range_, col_end_, col_ground_end_;
 };
 
 }  // namespace onestack::lidar

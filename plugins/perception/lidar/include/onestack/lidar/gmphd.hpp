@@ -39,6 +39,7 @@ struct TrackerParams {
   int confirm_hits = 3, max_misses = 5;
   double heading_speed = 1.0;      // m/s: faster tracks take the heading of their velocity
   double smoothing = 0.3;          // weight of a new box on the smoothed extent
+  double long_ratio = 1.5, long_min = 2.5;  // a track at least this much longer than wide (and this long, m) knows its heading axis
 };
 
 struct Track {
@@ -52,6 +53,7 @@ struct Track {
   int hits = 0, misses = 0, age = 0;
   bool confirmed = false;
   bool born = false;  // born in this cycle
+  bool heading_known = false;  // moved, or clearly long: the heading axis is not a guess
   double speed() const { return std::hypot(x[2], x[3]); }
 };
 
@@ -66,6 +68,8 @@ class GmPhdTracker {
   // Per detection of the last step: the label that explains it best (a birth's own label).
   const std::vector<std::uint64_t>& detection_labels() const { return best_label_; }
   double expected_count() const;  // sum of the weights
+  // Moves every component of a label (and its track) by (dx, dy): re-centring, not motion.
+  void shift(std::uint64_t label, double dx, double dy);
   std::size_t components() const { return comps_.size(); }
   void reset();
 
@@ -86,9 +90,5 @@ class GmPhdTracker {
   std::vector<std::uint8_t> used_;
   std::uint64_t next_label_ = 1;
 };
-
-// OSPA distance (Schuhmacher, Vo & Vo 2008) between two point sets with cut-off c and
-// order p, using an optimal assignment.
-double ospa(std::span<const Vec2> a, std::span<const Vec2> b, double c, double p);
 
 }  // namespace onestack::lidar

@@ -51,6 +51,7 @@ class GroundSegmenter {
  public:
   explicit GroundSegmenter(GroundParams p = {});
   const GroundParams& params() const { return p_; }
+  void reserve(std::size_t points) { bin_of_.reserve(points), order_.reserve(points), zbuf_.reserve(points); }
   // ground[i] = 1 where points[i] is ground. Points are in a gravity-aligned sensor frame
   // (z up, origin at the sensor). Buffers are kept: no allocation once warm.
   // With `image` (built from the same points), feet of vertical structures are non-ground.

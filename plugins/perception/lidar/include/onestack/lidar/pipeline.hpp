@@ -27,7 +27,12 @@ struct PipelineParams {
   TrackerParams tracker;
   CostmapParams costmap;
   double merge_distance = 0.5;   // m: clusters of two sensors closer than this are one object
-  double static_speed = 1.0;     // m/s: slower confirmed tracks are static (costmap only)
+  double anchor_distance = 3.0;  // m: a detection this near a track is re-centred with the track's extent
+  double costmap_ahead = 20;     // m: the costmap window's centre leads the ego by this along its heading
+  double static_speed = 0.5;     // m/s: slower confirmed tracks (but pedestrians) are static: costmap only
+  int moving_frames = 5;         // frames at or above static_speed before a track is dynamic
+  int moving_frames_pedestrian = 2;  // the same for a track classified pedestrian
+  int static_frames = 10;        // frames below it before a dynamic track is static again
   double min_object_height = 0.3;// m: lower clusters (kerbs) are costmap only
   double max_object_length = 20; // m: longer clusters (walls, buildings) are costmap only
   // The ego's own body, as a box in the vehicle frame, is cut out of every scan.
@@ -47,7 +52,7 @@ class LidarPipeline {
   // dt since the last frame.
   void process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans);
   const std::vector<Detection>& detections() const { return detections_; }
-  // Confirmed tracks at or above static_speed.
+  // Confirmed tracks seen this frame that move (with hysteresis), and pedestrians that walked.
   const std::vector<const Track*>& dynamic_tracks() const { return dynamic_; }
   const GmPhdTracker& tracker() const { return tracker_; }
   const RollingCostmap& costmap() const { return costmap_; }
@@ -69,6 +74,14 @@ class LidarPipeline {
     std::uint32_t offset = 0, count = 0;  // into xy_
     double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300, z_min = 1e300, z_max = -1e300;
   };
+  void anchor_to_tracks(double ego_x, double ego_y);
+  void classify_motion();
+  struct Motion {
+    std::uint64_t label = 0;
+    int fast = 0, slow = 0;
+    bool dynamic = false, moved = false;
+  };
+  std::vector<Motion> motion_;
   PipelineParams p_;
   std::vector<SensorSetup> sensors_;
   std::vector<PerSensor> per_;

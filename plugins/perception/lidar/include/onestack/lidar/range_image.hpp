@@ -15,6 +15,7 @@ class RangeImage {
   // Points in the sensor frame. Rings at or beyond layout.rows and azimuths outside the field
   // of view get no pixel (pixel_of = kEmpty). Buffers are kept across calls.
   void build(const SensorLayout& layout, std::span<const Point> points);
+  void reserve(std::size_t points) { pixel_.reserve(points), range_.reserve(points); }
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   bool wraps() const { return wraps_; }
