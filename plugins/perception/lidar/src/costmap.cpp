@@ -14,20 +14,22 @@ RollingCostmap::RollingCostmap(CostmapParams p) : p_(p) {
     throw std::invalid_argument("costmap: need resolution > 0, size >= resolution, 0 <= inscribed <= circumscribed, inflation >= inscribed");
   n_ = static_cast<int>(std::ceil(p_.size / p_.resolution));
   cells_.assign(static_cast<std::size_t>(n_) * n_, Grid::kUnknown);
-  // Inflation kernel: cost by distance from a lethal cell (costmap_2d's formula), with the
-  // decay chosen so the cost is 128 at the circumscribed radius.
+  // Inflation: cost by distance from a lethal cell (costmap_2d's formula), with the decay
+  // chosen so the cost is 128 at the circumscribed radius.
   const double span = p_.circumscribed_radius - p_.inscribed_radius;
   const double k = span > 1e-6 ? std::log(252.0 / 128.0) / span : 10.0;
+  // cost by squared distance in cells (integers: cell centres)
   const int reach = static_cast<int>(std::ceil(p_.inflation_radius / p_.resolution));
-  for (int dy = -reach; dy <= reach; ++dy)
-    for (int dx = -reach; dx <= reach; ++dx) {
-      if (dx == 0 && dy == 0) continue;
-      const double d = std::hypot(dx, dy) * p_.resolution;
-      if (d >= p_.inflation_radius) continue;
-      const std::uint8_t cost = d <= p_.inscribed_radius ? Grid::kInscribed
-                                                         : static_cast<std::uint8_t>(std::lround(252.0 * std::exp(-k * (d - p_.inscribed_radius))));
-      if (cost > 0) kernel_.push_back({dx, dy, cost});
-    }
+  cost_of_d2_.assign(static_cast<std::size_t>(reach) * reach + 1, 0);
+  const auto cells = static_cast<std::size_t>(n_) * n_;
+  dist_.reserve(cells), line_.reserve(static_cast<std::size_t>(n_)), env_v_.reserve(static_cast<std::size_t>(n_) + 1),
+      env_z_.reserve(static_cast<std::size_t>(n_) + 2);
+  for (std::size_t d2 = 1; d2 < cost_of_d2_.size(); ++d2) {
+    const double d = std::sqrt(static_cast<double>(d2)) * p_.resolution;
+    if (d >= p_.inflation_radius) continue;
+    cost_of_d2_[d2] = d <= p_.inscribed_radius ? Grid::kInscribed
+                                               : static_cast<std::uint8_t>(std::lround(252.0 * std::exp(-k * (d - p_.inscribed_radius))));
+  }
 }
 
 void RollingCostmap::clear_ray(double sx, double sy, double ex, double ey, bool include_end) {
@@ -150,21 +152,61 @@ void RollingCostmap::update(double cx, double cy, std::span<const SensorRays> se
   inflate();
 }
 
+namespace {
+constexpr double kFar = 1e12;  // "no lethal cell": larger than any squared distance in cells
+// Squared distance transform of one line (Felzenszwalb & Huttenlocher's lower envelope of
+// parabolas): d[q] = min_p (q - p)^2 + f[p].
+void distance_1d(const double* f, int n, std::ptrdiff_t stride, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0, z[0] = -kFar, z[1] = kFar;
+  for (int q = 1; q < n; ++q) {
+    double s = ((f[q * stride] + double(q) * q) - (f[v[k] * stride] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = ((f[q * stride] + double(q) * q) - (f[v[k] * stride] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
+    }
+    ++k;
+    v[k] = q, z[k] = s, z[k + 1] = kFar;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k] * stride];
+  }
+}
+}  // namespace
+
 void RollingCostmap::inflate() {
-  // Inflation writes on free cells only: unknown stays unknown, lethal stays lethal.
+  // Exact Euclidean distance (in cells) to the nearest lethal cell over the part of the
+  // window that lethal cells can reach, then costmap_2d's cost by distance. Inflation writes
+  // on free cells only: unknown stays unknown, lethal stays lethal.
+  if (lethal_.empty()) return;
+  const int reach = static_cast<int>(std::ceil(p_.inflation_radius / p_.resolution));
+  int x0 = n_, y0 = n_, x1 = -1, y1 = -1;
   for (const auto idx : lethal_) {
     const int x = static_cast<int>(idx % n_), y = static_cast<int>(idx / n_);
-    // a lethal cell with lethal cells all around adds nothing its neighbours do not
-    if (x > 0 && y > 0 && x + 1 < n_ && y + 1 < n_) {
-      const std::size_t i = idx;
-      const auto L = Grid::kLethal;
-      if (cells_[i - 1] == L && cells_[i + 1] == L && cells_[i - n_] == L && cells_[i + n_] == L) continue;
-    }
-    for (const auto& k : kernel_) {
-      const int gx = x + k.dx, gy = y + k.dy;
-      if (gx < 0 || gy < 0 || gx >= n_ || gy >= n_) continue;
-      auto& cell = cells_[static_cast<std::size_t>(gy) * n_ + gx];
-      if (cell < k.cost) cell = k.cost;  // k.cost <= 253: never over lethal (254) or unknown (255)
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  x0 = std::max(0, x0 - reach), y0 = std::max(0, y0 - reach), x1 = std::min(n_ - 1, x1 + reach), y1 = std::min(n_ - 1, y1 + reach);
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  dist_.resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      dist_[static_cast<std::size_t>(y) * w + x] = cells_[static_cast<std::size_t>(y + y0) * n_ + (x + x0)] == Grid::kLethal ? 0 : kFar;
+  const int longest = std::max(w, h);
+  line_.resize(static_cast<std::size_t>(longest)), env_v_.resize(static_cast<std::size_t>(longest) + 1), env_z_.resize(static_cast<std::size_t>(longest) + 2);
+  for (int x = 0; x < w; ++x) {  // columns
+    distance_1d(&dist_[static_cast<std::size_t>(x)], h, w, line_.data(), env_v_.data(), env_z_.data());
+    for (int y = 0; y < h; ++y) dist_[static_cast<std::size_t>(y) * w + x] = line_[static_cast<std::size_t>(y)];
+  }
+  for (int y = 0; y < h; ++y) {  // rows
+    double* row = &dist_[static_cast<std::size_t>(y) * w];
+    distance_1d(row, w, 1, line_.data(), env_v_.data(), env_z_.data());
+    for (int x = 0; x < w; ++x) {
+      auto& cell = cells_[static_cast<std::size_t>(y + y0) * n_ + (x + x0)];
+      if (cell != Grid::kFree) continue;
+      const double d2 = line_[static_cast<std::size_t>(x)];
+      if (d2 < static_cast<double>(cost_of_d2_.size())) cell = cost_of_d2_[static_cast<std::size_t>(d2)];
     }
   }
 }

@@ -74,6 +74,7 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
       Eigen::Matrix2d S = c.P.topLeftCorner<2, 2>();
       S(0, 0) += r, S(1, 1) += r;
       const Eigen::Vector2d d(z[k].x - c.m[0], z[k].y - c.m[1]);
+      if (d.squaredNorm() > p_.gate * S.trace()) continue;  // d'S^-1 d >= |d|^2 / trace(S): outside the gate
       const Eigen::Matrix2d Si = S.inverse();
       const double m2 = d.dot(Si * d);
       if (m2 > p_.gate) continue;
@@ -182,7 +183,8 @@ void GmPhdTracker::prune_and_merge() {
     for (std::size_t l = i; l < comps_.size(); ++l) {
       if (used_[l]) continue;
       const Eigen::Vector4d d = comps_[l].m - comps_[i].m;
-      if (l != i && d.dot(comps_[l].P.ldlt().solve(d)) > p_.merge_distance) continue;
+      // d'P^-1 d >= |d|^2 / trace(P): far components are skipped before the solve
+      if (l != i && (d.squaredNorm() > p_.merge_distance * comps_[l].P.trace() || d.dot(comps_[l].P.ldlt().solve(d)) > p_.merge_distance)) continue;
       used_[l] = 2;
       w += comps_[l].w;
       m += comps_[l].w * comps_[l].m;

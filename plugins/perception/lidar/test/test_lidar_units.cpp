@@ -269,3 +269,33 @@ TEST_CASE("costmap: a wall clears the space before it and leaves the space behin
   CHECK(map.lethal_cells() == 0);
   CHECK(map.at_world(15, 0.1) == G::kUnknown);
 }
+
+TEST_CASE("costmap: inflation follows costmap_2d's cost by distance (to +-1)") {
+  using G = onestack::msgs::OccupancyGrid;
+  // One obstacle return straight ahead at 10 m, sensor at the origin: the ray clears the
+  // cells before it, the hit is lethal, and the cleared cells take the inflation cost.
+  std::vector<Point> pts{{10.1f, 0.1f, 0.f, 1.f, 0, 0}};
+  SensorLayout l;
+  l.rows = 1, l.cols = 360, l.az_step = std::numbers::pi / 180, l.az_min = -std::numbers::pi + l.az_step / 2, l.wraps = true;
+  RangeImage img;
+  img.build(l, pts);
+  const std::vector<std::uint8_t> ground(1, 0);
+  CostmapParams cp;
+  cp.resolution = 0.2, cp.size = 40, cp.inscribed_radius = 0.5, cp.circumscribed_radius = 1.5, cp.inflation_radius = 2.0;
+  RollingCostmap map(cp);
+  SensorRays rays;
+  rays.points = pts, rays.image = &img, rays.ground = ground, rays.height = 1.0;
+  map.update(0, 0, std::span<const SensorRays>(&rays, 1));
+  REQUIRE(map.at_world(10.1, 0.1) == G::kLethal);
+  const double k = std::log(252.0 / 128.0) / (cp.circumscribed_radius - cp.inscribed_radius);
+  for (int cells = 1; cells <= 12; ++cells) {
+    const double d = cells * cp.resolution;  // centre to centre
+    const int expect = d <= cp.inscribed_radius ? 253 : d >= cp.inflation_radius ? 0 : static_cast<int>(std::lround(252 * std::exp(-k * (d - cp.inscribed_radius))));
+    INFO("distance " << d << " m");
+    CHECK(std::abs(static_cast<int>(map.at_world(10.1 - d, 0.1)) - expect) <= 1);
+  }
+  // the decay is chosen so that the cost is 128 at the circumscribed radius (1.5 m, between
+  // the cell centres at 1.4 and 1.6 m)
+  CHECK(static_cast<int>(map.at_world(10.1 - 1.4, 0.1)) > 128);
+  CHECK(static_cast<int>(map.at_world(10.1 - 1.6, 0.1)) < 128);
+}

@@ -57,11 +57,9 @@ class RollingCostmap {
   double ox_ = 0, oy_ = 0;
   std::vector<std::uint8_t> cells_;
   std::vector<std::uint32_t> lethal_;
-  struct KernelCell {
-    int dx, dy;
-    std::uint8_t cost;
-  };
-  std::vector<KernelCell> kernel_;
+  std::vector<std::uint8_t> cost_of_d2_;  // inflation cost by squared distance in cells
+  std::vector<double> dist_, line_, env_z_;
+  std::vector<int> env_v_;
   std::vector<float> col_obstacle_, col_ground_, col_range_, col_end_, col_ground_end_;
 };
 

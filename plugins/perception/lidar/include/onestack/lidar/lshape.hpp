@@ -13,6 +13,7 @@ struct Vec2 {
 
 struct BoxParams {
   double angle_step_deg = 1.0;  // search step over [0, 90) deg
+  double coarse_step_deg = 5.0; // first pass every this many degrees, then angle_step around the best
   double d0 = 0.01;             // m, closeness floor (Zhang 2017)
   double min_extent = 0.1;      // m, an I-shape's width is clamped to this
   int max_points = 200;         // larger clusters are subsampled evenly for the search
