@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
       img.build(layout, pts);
       ground.segment(pts, g, &img);
       const auto t1 = Clock::now();
-      clusters.cluster(pts, img, layout, g, lab);
+      clusters.cluster(pts, img, layout, g, lab, ground.heights());
       const auto t2 = Clock::now();
       pipe.process(0, 0, 0, 0.1, std::span<const std::span<const Point>>(&one, 1));
       if (r == 0) continue;  // warm-up

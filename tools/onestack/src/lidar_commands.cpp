@@ -53,7 +53,7 @@ struct Segmenter {
     const auto t1 = C::now();
     f.gs = ground.segment(pts, f.ground, &image);
     const auto t2 = C::now();
-    f.cs = clusters.cluster(pts, image, layout, f.ground, f.cluster);
+    f.cs = clusters.cluster(pts, image, layout, f.ground, f.cluster, ground.heights());
     const auto t3 = C::now();
     f.image_ms = ms(t0, t1), f.ground_ms = ms(t1, t2), f.cluster_ms = ms(t2, t3);
   }

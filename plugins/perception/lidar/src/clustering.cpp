@@ -6,7 +6,7 @@
 namespace onestack::lidar {
 
 Clusterer::Clusterer(ClusterParams p) : p_(p) {
-  if (!(p_.d_min > 0) || !(p_.k >= 0) || p_.skip < 0 || p_.min_points < 1 || p_.max_points < p_.min_points)
+  if (!(p_.d_min > 0) || !(p_.k >= 0) || !(p_.k_vertical >= 0) || p_.skip < 0 || p_.min_points < 1 || p_.max_points < p_.min_points)
     throw std::invalid_argument("clustering: need d_min > 0, k >= 0, skip >= 0, 1 <= min_points <= max_points");
 }
 
@@ -24,7 +24,8 @@ void Clusterer::unite(std::uint32_t a, std::uint32_t b) {
 }
 
 ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& img, const SensorLayout& layout,
-                                std::span<const std::uint8_t> ground, std::vector<std::uint32_t>& label) {
+                                std::span<const std::uint8_t> ground, std::vector<std::uint32_t>& label,
+                                std::span<const float> heights) {
   const int rows = img.rows(), cols = img.cols();
   const std::size_t n_px = static_cast<std::size_t>(rows) * cols;
   parent_.resize(n_px);
@@ -40,15 +41,17 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
     const std::int32_t q = img.at(r, c);
     return q != RangeImage::kEmpty && !ground[static_cast<std::size_t>(q)] ? q : RangeImage::kEmpty;
   };
+  const float low = static_cast<float>(p_.low_height);
   // 1: connected; 0: not; -1: b is an occluder well in front of a (a map connection may
   // look past it).
   // alpha: the angle between the beams of a and b outside occluders; hidden: the angle an
   // occluder covers between them, which widens the gate by the surface's own spacing only.
-  const auto close = [&](std::int32_t a, std::int32_t b, double alpha, double hidden) {
+  const auto close = [&](std::int32_t a, std::int32_t b, double alpha, double hidden, double k, bool across) {
     const Point& p = pts[static_cast<std::size_t>(a)];
     const Point& q = pts[static_cast<std::size_t>(b)];
+    if (across && !heights.empty() && heights[static_cast<std::size_t>(a)] < low && heights[static_cast<std::size_t>(b)] < low) return 0;
     const double ra = img.range(static_cast<std::size_t>(a)), rb = img.range(static_cast<std::size_t>(b));
-    const double thr = p_.d_min + std::min(ra, rb) * (p_.k * alpha + hidden);
+    const double thr = p_.d_min + std::min(ra, rb) * (k * alpha + hidden);
     const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
     if (dx * dx + dy * dy + dz * dz < thr * thr) return 1;
     return rb < ra - thr ? -1 : 0;
@@ -70,7 +73,7 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
           ++gaps;
           continue;
         }
-        const int k = close(a, b, (1 + gaps) * layout.az_step, occluders * layout.az_step);
+        const int k = close(a, b, (1 + gaps) * layout.az_step, occluders * layout.az_step, p_.k, false);
         if (k < 0) {
           ++occluders;
           continue;
@@ -87,7 +90,7 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
           ++gaps;
           continue;
         }
-        const int k = close(a, b, alpha + row_gap_[r + s - 1], hidden);
+        const int k = close(a, b, alpha + row_gap_[r + s - 1], hidden, p_.k_vertical, true);
         if (k < 0) {
           hidden += row_gap_[r + s - 1];
           ++occluders;

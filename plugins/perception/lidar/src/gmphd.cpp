@@ -46,6 +46,7 @@ Track* GmPhdTracker::track_of(std::uint64_t label) {
 }
 
 void GmPhdTracker::step(double dt, std::span<const Detection> z) {
+  for (auto& t : tracks_) t.reacquired = false;
   // 1. Predict.
   Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
   F(0, 2) = F(1, 3) = dt;
@@ -92,6 +93,31 @@ void GmPhdTracker::step(double dt, std::span<const Detection> z) {
     // Birth where the mixture does not explain the detection: at the detection, at rest,
     // with a wide velocity prior.
     if (best_w_[k] < p_.birth_threshold) {
+      // A confirmed track the mixture lost (its box jumped: a merge, a split, a new view)
+      // near where it should be now: re-acquire it with its label and velocity rather than
+      // start a new one at rest.
+      Track* re = nullptr;
+      double best_d = p_.reacquire_distance;
+      for (auto& t : tracks_) {
+        if (!t.confirmed || t.reacquired) continue;
+        const double ahead = dt * (t.misses + 1);
+        const double d = std::hypot(z[k].x - (t.x[0] + t.x[2] * ahead), z[k].y - (t.x[1] + t.x[3] * ahead));
+        if (d < best_d) best_d = d, re = &t;
+      }
+      if (re && re->label != 0) {
+        bool explains_other = false;  // the track already explains another detection of this cycle
+        for (std::size_t q = 0; q < k; ++q) explains_other |= best_label_[q] == re->label;
+        if (!explains_other) {
+          Eigen::Vector4d m(z[k].x, z[k].y, re->x[2], re->x[3]);
+          Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+          P(0, 0) = P(1, 1) = r;
+          P(2, 2) = P(3, 3) = p_.reacquire_sigma_velocity * p_.reacquire_sigma_velocity;
+          next_.push_back({p_.reacquire_weight, m, P, re->label});
+          best_label_[k] = re->label;
+          re->reacquired = true;
+          continue;
+        }
+      }
       Eigen::Vector4d m(z[k].x, z[k].y, 0, 0);
       Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
       P(0, 0) = P(1, 1) = r;

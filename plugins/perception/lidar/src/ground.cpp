@@ -154,6 +154,7 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
   GroundStats st;
   const std::size_t n = pts.size();
   ground.assign(n, 0);
+  height_.assign(n, 1e3f);  // out of every segment (too near or far): unknown, taken as high
   zbuf_.reserve(n);  // a segment holds at most every point
   bin_of_.resize(n);
   bin_start_.assign(static_cast<std::size_t>(bins_) + 2, 0);
@@ -193,7 +194,11 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
     for (auto i : idx) {
       const float h = pl.nx * pts[i].x + pl.ny * pts[i].y + pl.nz * pts[i].z + pl.d;
       ground[i] = h < p_.th_dist && h > -p_.mirror_margin;
+      height_[i] = h;
     }
+  };
+  const auto measure = [&](std::span<const std::uint32_t> idx, const Plane& pl) {
+    for (auto i : idx) height_[i] = pl.nx * pts[i].x + pl.ny * pts[i].y + pl.nz * pts[i].z + pl.d;
   };
   for (int ring = 0; ring < static_cast<int>(ring_bounds_.size()); ++ring) {
     for (int s = 0; s < ring_sectors_[ring]; ++s) {
@@ -216,6 +221,7 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
         classify(idx, fit);
       } else if (f == Fit::kRejected) {
         ++st.segments_rejected;  // an object's segment: non-ground; the ground beyond keeps the reference
+        measure(idx, ref);
       } else {
         classify(idx, ref);
       }

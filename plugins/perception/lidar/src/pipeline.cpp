@@ -73,7 +73,7 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
     const auto& m = sensors_[k];
     auto& s = per_[k];
-    const auto st = s.clusterer.cluster(s.pts, s.image, m.layout, s.ground, s.label);
+    const auto st = s.clusterer.cluster(s.pts, s.image, m.layout, s.ground, s.label, s.segmenter.heights());
     s.first_cluster = clusters_.size();
     s.clusters = st.clusters;
     for (std::size_t c = 0; c < st.clusters; ++c) clusters_.push_back(Cluster{k});

@@ -29,7 +29,7 @@ Segmented segment(const char* id) {
   img.build(layout, s.pts);
   ground.segment(s.pts, s.ground, &img);
   Clusterer clusters;
-  clusters.cluster(s.pts, img, layout, s.ground, s.cluster);
+  clusters.cluster(s.pts, img, layout, s.ground, s.cluster, ground.heights());
   return s;
 }
 bool have_data() {

@@ -31,6 +31,8 @@ struct TrackerParams {
   double birth_weight = 0.1;
   double birth_sigma_velocity = 4.0;  // m/s
   double birth_threshold = 0.5;    // a detection explained by less weight than this gives birth
+  double reacquire_distance = 3.0; // m: ... unless a confirmed track predicted this near takes it back
+  double reacquire_weight = 0.6, reacquire_sigma_velocity = 1.5;
   double gate = 16.0;              // squared Mahalanobis distance beyond which a component ignores a detection
   double prune_threshold = 1e-5;   // T
   double merge_distance = 4.0;     // U
@@ -53,6 +55,7 @@ struct Track {
   int hits = 0, misses = 0, age = 0;
   bool confirmed = false;
   bool born = false;  // born in this cycle
+  bool reacquired = false;  // taken back by a detection in this cycle
   bool heading_known = false;  // moved, or clearly long: the heading axis is not a guess
   double speed() const { return std::hypot(x[2], x[3]); }
 };

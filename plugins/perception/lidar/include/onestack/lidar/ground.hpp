@@ -51,7 +51,9 @@ class GroundSegmenter {
  public:
   explicit GroundSegmenter(GroundParams p = {});
   const GroundParams& params() const { return p_; }
-  void reserve(std::size_t points) { bin_of_.reserve(points), order_.reserve(points), zbuf_.reserve(points); }
+  void reserve(std::size_t points) { bin_of_.reserve(points), order_.reserve(points), zbuf_.reserve(points), height_.reserve(points); }
+  // After segment(): each point's height above its segment's ground plane (m).
+  std::span<const float> heights() const { return height_; }
   // ground[i] = 1 where points[i] is ground. Points are in a gravity-aligned sensor frame
   // (z up, origin at the sensor). Buffers are kept: no allocation once warm.
   // With `image` (built from the same points), feet of vertical structures are non-ground.
@@ -70,7 +72,7 @@ class GroundSegmenter {
   std::vector<int> ring_zone_, ring_first_bin_, ring_sectors_;
   int bins_ = 0;
   std::vector<std::uint32_t> bin_of_, bin_start_, order_;
-  std::vector<float> zbuf_;
+  std::vector<float> zbuf_, height_;
   std::vector<std::uint32_t> seeds_;
   std::vector<Plane> planes_;
 };
