@@ -14,7 +14,7 @@ add_dependencies(onestack_bench_bridge dds_bridge onestack)
 # LiDAR: onestack's ground + clusters against PCL (PCL only here, never in a public header).
 # PCL's own CMake config drags in VTK (and MPI); the few libraries the baseline needs are
 # found directly.
-find_path(PCL_INCLUDE_DIR pcl/segmentation/sac_segmentation.h PATH_SUFFIXES pcl-1.13 pcl-1.12 pcl-1.11 REQUIRED)
+find_path(PCL_INCLUDE_DIR pcl/segmentation/sac_segmentation.h PATH_SUFFIXES pcl-1.15 pcl-1.14 pcl-1.13 pcl-1.12 pcl-1.11 REQUIRED)
 set(ONESTACK_PCL_LIBS)
 foreach(lib common search kdtree segmentation filters sample_consensus)
   find_library(PCL_${lib}_LIBRARY pcl_${lib} REQUIRED)

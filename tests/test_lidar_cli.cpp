@@ -47,7 +47,7 @@ Synthetic synthetic_scan() {
       if (hit && t0 < t) t = t0, box = true;
       if (t > 100) continue;
       s.data.insert(s.data.end(), {static_cast<float>(t * dx), static_cast<float>(t * dy), static_cast<float>(t * dz), 0.5f});
-      s.on_box.push_back(box && t * dz > -1.73 + 0.2);  // clearly above the ground
+      s.on_box.push_back(box && t * dz > -1.73 + 0.3);  // above the low band (clustering's low_height, 0.25 m)
     }
   }
   return s;

@@ -2,6 +2,7 @@
 // Perception and prediction outputs (paper Sec. II-C): the static environment as a 2D
 // occupancy grid and the dynamic objects with their predicted trajectories.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -19,6 +20,19 @@ struct OccupancyGrid {
   std::uint32_t width = 0, height = 0;
   Pose3 origin;             // world pose of cell (0, 0)'s corner
   std::vector<std::uint8_t> cells;  // row-major, width * height
+
+  // Usable: a resolution of at least 1 cm, a finite origin, width * height cells.
+  bool valid() const {
+    return resolution >= 0.01 && std::isfinite(resolution) && std::isfinite(origin.position.x) && std::isfinite(origin.position.y) &&
+           width > 0 && height > 0 && cells.size() == static_cast<std::size_t>(width) * height;
+  }
+  // The cell holding world (x, y) (the grid is axis-aligned at `origin`), or nullptr outside
+  // it or for a non-finite point.
+  const std::uint8_t* cell_at(double x, double y) const {
+    const double gx = (x - origin.position.x) / resolution, gy = (y - origin.position.y) / resolution;
+    if (!(gx >= 0 && gy >= 0 && gx < width && gy < height)) return nullptr;  // also false for NaN
+    return &cells[static_cast<std::size_t>(gy) * width + static_cast<std::size_t>(gx)];
+  }
 };
 
 enum class ObjectClass : std::uint8_t { kUnknown, kCar, kTruck, kBus, kBicycle, kMotorcycle, kPedestrian, kAnimal };

@@ -79,11 +79,10 @@ class CollisionGuard final : public stages::GuardStage {
   // The costmap is inflated by the vehicle's inscribed radius: a cell of 253 or 254 on the
   // body's centre line means the body touches an obstacle there (255, unknown, does not).
   bool blocked(const msgs::Curvepoints& t, const msgs::OccupancyGrid& g) const {
-    if (g.width == 0 || g.cells.size() != static_cast<std::size_t>(g.width) * g.height || !(g.resolution > 0)) return false;
+    if (!g.valid()) return false;  // an unusable grid: the objects still guard (the planner reports the grid)
     const auto cost = [&](double x, double y) -> int {
-      const double gx = (x - g.origin.position.x) / g.resolution, gy = (y - g.origin.position.y) / g.resolution;
-      if (gx < 0 || gy < 0 || gx >= g.width || gy >= g.height) return 0;
-      return g.cells[static_cast<std::size_t>(gy) * g.width + static_cast<std::size_t>(gx)];
+      const std::uint8_t* c = g.cell_at(x, y);
+      return c ? *c : 0;
     };
     double time = 0;
     for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= horizon_; ++i) {

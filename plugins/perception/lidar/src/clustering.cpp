@@ -52,11 +52,8 @@ ClusterStats Clusterer::cluster(std::span<const Point> pts, const RangeImage& im
     const double ra = img.range(static_cast<std::size_t>(a)), rb = img.range(static_cast<std::size_t>(b));
     const double thr = p_.d_min + std::min(ra, rb) * (k * alpha + hidden);
     const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
-    // Low returns of neighbouring rings join only one above the other (a low face), not
-    // across the ground (a kerb to a wheel).
-    if (across && !heights.empty() && heights[static_cast<std::size_t>(a)] < low && heights[static_cast<std::size_t>(b)] < low &&
-        dx * dx + dy * dy > p_.d_min * p_.d_min)
-      return 0;
+    // Low returns of neighbouring rings do not join: a kerb does not bridge to a wheel.
+    if (across && !heights.empty() && heights[static_cast<std::size_t>(a)] < low && heights[static_cast<std::size_t>(b)] < low) return 0;
     if (dx * dx + dy * dy + dz * dz < thr * thr) return 1;
     return rb < ra - thr ? -1 : 0;
   };

@@ -12,6 +12,9 @@ RollingCostmap::RollingCostmap(CostmapParams p) : p_(p) {
   if (!(p_.resolution > 0 && p_.size >= p_.resolution && p_.inscribed_radius >= 0 &&
         p_.circumscribed_radius >= p_.inscribed_radius && p_.inflation_radius >= p_.inscribed_radius))
     throw std::invalid_argument("costmap: need resolution > 0, size >= resolution, 0 <= inscribed <= circumscribed, inflation >= inscribed");
+  if (p_.size / p_.resolution > 4000)
+    throw std::invalid_argument("costmap: size / resolution is " + std::to_string(p_.size / p_.resolution) +
+                                " cells a side; at most 4000 (a 16M-cell grid)");
   n_ = static_cast<int>(std::ceil(p_.size / p_.resolution));
   cells_.assign(static_cast<std::size_t>(n_) * n_, Grid::kUnknown);
   // Inflation: cost by distance from a lethal cell (costmap_2d's formula), with the decay

@@ -18,7 +18,7 @@ GmPhdTracker::GmPhdTracker(TrackerParams p) : p_(p) {
   // Room for the mixture, its children and the tracks up front: a warm frame allocates nothing.
   const auto room = static_cast<std::size_t>(p_.max_components) * 4 + 512;
   comps_.reserve(room), next_.reserve(room), merged_.reserve(room), used_.reserve(room);
-  tracks_.reserve(512), best_w_.reserve(512), best_label_.reserve(512);
+  tracks_.reserve(room), best_w_.reserve(room), best_label_.reserve(room);
 }
 
 void GmPhdTracker::reset() {

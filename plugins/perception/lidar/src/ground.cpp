@@ -227,6 +227,15 @@ GroundStats GroundSegmenter::segment(std::span<const Point> pts, std::vector<std
       }
     }
   }
+  // Nearer than min_range (no segment there): against the level ground at -sensor_height.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bin_of_[i] != none) continue;
+    const double r = std::sqrt(static_cast<double>(pts[i].x) * pts[i].x + static_cast<double>(pts[i].y) * pts[i].y);
+    if (r >= p_.min_range) continue;  // beyond max_range: non-ground (Patchwork's convention)
+    const float h = pts[i].z + static_cast<float>(p_.sensor_height);
+    height_[i] = h;
+    ground[i] = h < p_.th_dist && h > -p_.mirror_margin;
+  }
   if (image) st.feet = remove_feet(pts, *image, ground);
   for (std::size_t i = 0; i < n; ++i) st.ground += ground[i];
   st.non_ground = n - st.ground;

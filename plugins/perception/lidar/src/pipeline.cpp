@@ -39,14 +39,19 @@ LidarPipeline::LidarPipeline(PipelineParams p, std::vector<SensorSetup> sensors)
     total += n;
   }
   xy_.reserve(total), merged_xy_.reserve(total);
-  clusters_.reserve(4096), detections_.reserve(1024), motion_.reserve(512), dynamic_.reserve(512), rays_.reserve(sensors_.size());
+  clusters_.reserve(4096), detections_.reserve(1024), motion_.reserve(2048), dynamic_.reserve(2048), rays_.reserve(sensors_.size());
+  pose_of_scan_.reserve(sensors_.size());
 }
 
-void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans) {
+void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans,
+                            std::span<const ScanPose> scan_poses) {
   if (scans.size() != sensors_.size()) throw std::invalid_argument("lidar pipeline: one scan (or an empty one) per sensor");
+  if (!scan_poses.empty() && scan_poses.size() != sensors_.size()) throw std::invalid_argument("lidar pipeline: one scan pose per sensor");
   auto t = Clock::now();
   times_ = {};
   const double ce = std::cos(ego_yaw), se = std::sin(ego_yaw);
+  pose_of_scan_.assign(sensors_.size(), ScanPose{ego_x, ego_y, ego_yaw});
+  for (std::size_t k = 0; k < scan_poses.size(); ++k) pose_of_scan_[k] = scan_poses[k];
   // Per sensor: cut out the ego, range image, ground.
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
     const auto& m = sensors_[k];
@@ -56,6 +61,10 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     const double cm = std::cos(m.yaw), sm = std::sin(m.yaw);
     const double hl = p_.ego_length / 2 + p_.ego_margin, hw = p_.ego_width / 2 + p_.ego_margin;
     for (const auto& p : scans[k]) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        ++bad_points_;
+        continue;
+      }
       const double vx = m.x + p.x * cm - p.y * sm - p_.ego_center_x, vy = m.y + p.x * sm + p.y * cm;
       if (p_.ego_length > 0 && std::abs(vx) < hl && std::abs(vy) < hw) continue;
       s.pts.push_back(p);
@@ -85,11 +94,14 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     xy_.resize(off);
     cluster_fill_.assign(st.clusters, 0);
     const double cm = std::cos(m.yaw), sm = std::sin(m.yaw);
+    // the vehicle where this scan was taken
+    const ScanPose& at = pose_of_scan_[k];
+    const double cs = std::cos(at.yaw), ss = std::sin(at.yaw);
     for (std::size_t i = 0; i < s.pts.size(); ++i) {
       if (!s.label[i]) continue;
       const auto& p = s.pts[i];
       const double vx = m.x + p.x * cm - p.y * sm, vy = m.y + p.x * sm + p.y * cm;
-      const double wx = ego_x + vx * ce - vy * se, wy = ego_y + vx * se + vy * ce, wz = m.z + p.z;
+      const double wx = at.x + vx * cs - vy * ss, wy = at.y + vx * ss + vy * cs, wz = m.z + p.z;
       Cluster& c = clusters_[s.first_cluster + s.label[i] - 1];
       xy_[c.offset + cluster_fill_[s.label[i] - 1]++] = {wx, wy};
       c.min_x = std::min(c.min_x, wx), c.max_x = std::max(c.max_x, wx);
@@ -121,16 +133,23 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
         }
       if (near) cluster_parent_[find(cluster_parent_, static_cast<std::uint32_t>(b))] = find(cluster_parent_, static_cast<std::uint32_t>(a));
     }
-  // One detection per merged group that looks like an object.
+  // One detection per merged group that looks like an object: clusters ordered by their
+  // group (counting sort on the root), each group boxed once.
   detections_.clear();
   detection_of_cluster_.assign(nc, ~0u);
+  group_start_.assign(nc + 1, 0);
+  for (std::size_t c = 0; c < nc; ++c) ++group_start_[find(cluster_parent_, static_cast<std::uint32_t>(c)) + 1];
+  for (std::size_t r = 1; r <= nc; ++r) group_start_[r] += group_start_[r - 1];
+  group_members_.resize(nc);
+  group_fill_.assign(group_start_.begin(), group_start_.end() - 1);
+  for (std::size_t c = 0; c < nc; ++c) group_members_[group_fill_[find(cluster_parent_, static_cast<std::uint32_t>(c))]++] = static_cast<std::uint32_t>(c);
   for (std::size_t root = 0; root < nc; ++root) {
-    if (find(cluster_parent_, static_cast<std::uint32_t>(root)) != root) continue;
+    const std::uint32_t first = group_start_[root], last = group_start_[root + 1];
+    if (first == last) continue;
     merged_xy_.clear();
     double z_min = 1e300, z_max = -1e300;
-    for (std::size_t c = 0; c < nc; ++c) {
-      if (find(cluster_parent_, static_cast<std::uint32_t>(c)) != root) continue;
-      const Cluster& C = clusters_[c];
+    for (std::uint32_t g = first; g < last; ++g) {
+      const Cluster& C = clusters_[group_members_[g]];
       merged_xy_.insert(merged_xy_.end(), xy_.begin() + C.offset, xy_.begin() + C.offset + C.count);
       z_min = std::min(z_min, C.z_min), z_max = std::max(z_max, C.z_max);
     }
@@ -141,8 +160,7 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     Detection d;
     d.x = b.cx, d.y = b.cy, d.z = (z_min + z_max) / 2, d.box = b;
     d.cls = classify_box(b, &d.class_confidence);
-    for (std::size_t c = 0; c < nc; ++c)
-      if (find(cluster_parent_, static_cast<std::uint32_t>(c)) == root) detection_of_cluster_[c] = static_cast<std::uint32_t>(detections_.size());
+    for (std::uint32_t g = first; g < last; ++g) detection_of_cluster_[group_members_[g]] = static_cast<std::uint32_t>(detections_.size());
     detections_.push_back(d);
   }
   anchor_to_tracks(ego_x, ego_y);
@@ -169,9 +187,10 @@ void LidarPipeline::process(double ego_x, double ego_y, double ego_yaw, double d
     r.image = &s.image;
     r.ground = s.ground;
     r.skip_mark = s.skip_mark;
-    r.x = ego_x + m.x * ce - m.y * se;
-    r.y = ego_y + m.x * se + m.y * ce;
-    r.yaw = ego_yaw + m.yaw;
+    const ScanPose& at = pose_of_scan_[k];
+    r.x = at.x + m.x * std::cos(at.yaw) - m.y * std::sin(at.yaw);
+    r.y = at.y + m.x * std::sin(at.yaw) + m.y * std::cos(at.yaw);
+    r.yaw = at.yaw + m.yaw;
     r.height = m.z;
     r.az_step = m.layout.az_step;
     rays_.push_back(r);
@@ -199,7 +218,10 @@ void LidarPipeline::classify_motion() {
     for (auto& x : motion_)
       if (x.label == tr.label) m = &x;
     if (!m) m = &motion_.emplace_back(Motion{tr.label});
-    if (tr.misses > 0) continue;  // coasting: keep the state
+    if (tr.misses > 0) {  // coasting: keep the state; a moving object stays reported a few frames
+      if (tr.confirmed && m->dynamic && tr.misses <= p_.coast_frames) dynamic_.push_back(&tr);
+      continue;
+    }
     if (tr.speed() >= p_.static_speed) ++m->fast, m->slow = 0;
     else ++m->slow, m->fast = 0;
     const bool pedestrian = tr.cls == msgs::ObjectClass::kPedestrian && tr.class_confidence >= 0.5;

@@ -14,7 +14,13 @@ using namespace onestack::lidar;
 
 // The range image of a vehicle-file LiDAR: one row per layer (lowest first, as the
 // simulator numbers them), one column per resolution step over the field of view.
-SensorSetup setup_of(const vehicles::SensorMount& m) {
+SensorSetup setup_of(const vehicles::SensorMount& m, const std::string& file) {
+  // The pipeline works in each sensor's gravity-aligned frame.
+  if (std::abs(m.roll) > 1e-9 || std::abs(m.pitch) > 1e-9)
+    throw std::invalid_argument("lidar_perception: " + file + ": sensor '" + m.name +
+                                "' has roll or pitch; the LiDAR pipeline takes level mounts (yaw only)");
+  if (m.layers < 1 || !(m.resolution > 0) || !(m.hfov > 0))
+    throw std::invalid_argument("lidar_perception: " + file + ": sensor '" + m.name + "' needs layers, a resolution and a field of view");
   SensorSetup s;
   s.layout.name = m.name;
   s.layout.rows = std::max(1, m.layers);
@@ -51,7 +57,9 @@ class LidarPerception final : public stages::PerceptionStage {
         .add_double("costmap_resolution", 0.2, "m", "costmap cell size", 0.05, 2)
         .add_double("costmap_size", 120, "m", "side of the rolling costmap window", 5, 400)
         .add_double("costmap_ahead", 20, "m", "the window's centre leads the ego by this along its heading", -200, 200)
-        .add_double("max_scan_age", 0.25, "s", "older scans are ignored", 0.01, 10);
+        .add_double("max_scan_age", 0.25, "s", "older scans are ignored", 0.01, 10)
+        .add_bool("compensate_scan_time", false,
+                  "place each scan at the vehicle pose of its own time (pose extrapolated with its speed); off: at the latest pose");
     return s;
   }
   void configure(rt::Context& ctx) override {
@@ -62,7 +70,8 @@ class LidarPerception final : public stages::PerceptionStage {
     const auto v = vehicles::VehicleDescription::load(ctx.resolve_path(file));
     std::vector<SensorSetup> sensors;
     for (const auto& m : v.sensors)
-      if (m.type == "lidar") sensors.push_back(setup_of(m));
+      if (m.type == "lidar") sensors.push_back(setup_of(m, file)), names_.push_back(m.name);
+    if (sensors.empty()) throw std::invalid_argument("lidar_perception: " + file + " has no LiDAR");
     const auto count = static_cast<std::size_t>(p.get_int("lidar_count"));
     if (sensors.size() != count)
       throw std::invalid_argument("lidar_perception: lidar_count is " + std::to_string(count) + " but " + file + " has " +
@@ -89,41 +98,64 @@ class LidarPerception final : public stages::PerceptionStage {
     pp.ego_length = v.length;
     pp.ego_width = v.width;
     max_age_ = p.get_double("max_scan_age");
+    compensate_ = p.get_bool("compensate_scan_time");
     pipeline_.emplace(pp, std::move(sensors));
     scans_.resize(count);
+    poses_.resize(count);
   }
   void perceive(const stages::PerceptionInputs& in, stages::PerceptionOutputs& out) override {
     if (!in.pose) return;
-    const double now = rt::to_seconds(in.now);
+    const auto& pose = in.pose->pose;
+    const double yaw = pose.orientation.yaw();
+    if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(yaw)) {
+      ctx_->status().warn("localization/pose is not finite: frame skipped");
+      return;
+    }
+    const double now = rt::to_seconds(in.now), pose_t = rt::to_seconds(in.pose->stamp);
+    const double v = std::isfinite(in.pose->linear_velocity.x) ? in.pose->linear_velocity.x : 0;
+    const double w = std::isfinite(in.pose->angular_velocity.z) ? in.pose->angular_velocity.z : 0;
+    stale_.clear();
     for (std::size_t k = 0; k < scans_.size(); ++k) {
       const auto& c = k < in.clouds.size() ? in.clouds[k] : nullptr;
-      scans_[k] = c && now - rt::to_seconds(c->stamp) <= max_age_ ? std::span<const Point>(c->points) : std::span<const Point>();
+      const bool fresh = c && now - rt::to_seconds(c->stamp) <= max_age_;
+      scans_[k] = fresh ? std::span<const Point>(c->points) : std::span<const Point>();
+      if (!fresh) stale_ += (stale_.empty() ? "" : ", ") + names_[k];
+      // the vehicle at the scan's time, from the pose and its velocity
+      const double dt = fresh ? rt::to_seconds(c->stamp) - pose_t : 0;
+      const double yaw_k = yaw + w * dt, mid = yaw + 0.5 * w * dt;
+      poses_[k] = {pose.position.x + v * std::cos(mid) * dt, pose.position.y + v * std::sin(mid) * dt, yaw_k};
     }
     const double dt = last_ ? std::max(1e-3, now - *last_) : 0.1;
     last_ = now;
-    const auto& pose = in.pose->pose;
-    pipeline_->process(pose.position.x, pose.position.y, pose.orientation.yaw(), dt, scans_);
+    pipeline_->process(pose.position.x, pose.position.y, yaw, dt, scans_, compensate_ ? std::span<const ScanPose>(poses_) : std::span<const ScanPose>());
     pipeline_->fill_objects(*out.objects);
     pipeline_->costmap().to_message(*out.costmap);
     out.publish_objects = out.publish_costmap = true;
     const double ms = pipeline_->times().total();
     if (++frames_ > 5) sum_ms_ += ms, max_ms_ = std::max(max_ms_, ms);  // after the warm-up
     const double mean = frames_ > 5 ? sum_ms_ / static_cast<double>(frames_ - 5) : 0;
-    ctx_->status().report(rt::Level::kOk, "lidar pipeline",
+    const bool degraded = !stale_.empty() || pipeline_->bad_points() > 0;
+    ctx_->status().report(degraded ? rt::Level::kWarn : rt::Level::kOk,
+                          stale_.empty() ? "lidar pipeline" : "no recent scan from " + stale_,
                           {{"detections", std::to_string(pipeline_->detections().size())},
                            {"objects", std::to_string(out.objects->objects.size())},
                            {"lethal_cells", std::to_string(pipeline_->costmap().lethal_cells())},
                            {"frame_ms", std::to_string(ms)},
                            {"frame_ms_mean", std::to_string(mean)},
-                           {"frame_ms_max", std::to_string(max_ms_)}});
+                           {"frame_ms_max", std::to_string(max_ms_)},
+                           {"non_finite_points", std::to_string(pipeline_->bad_points())}});
   }
 
  private:
   rt::Context* ctx_ = nullptr;
   std::optional<LidarPipeline> pipeline_;
   std::vector<std::span<const Point>> scans_;
+  std::vector<ScanPose> poses_;
+  std::vector<std::string> names_;
+  std::string stale_;
   std::optional<double> last_;
   double max_age_ = 0.25;
+  bool compensate_ = false;
   std::size_t frames_ = 0;
   double sum_ms_ = 0, max_ms_ = 0;
 };

@@ -77,7 +77,9 @@ void assign_rings_from_scan_order(std::span<Point> points, int rings) {
 std::vector<Point> read_kitti_scan(const std::filesystem::path& file, int rings) {
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(file.string() + ": cannot open");
-  const auto size = static_cast<std::size_t>(in.tellg());
+  const auto end = in.tellg();
+  if (end < 0 || !std::filesystem::is_regular_file(file)) throw std::runtime_error(file.string() + ": not a regular file");
+  const auto size = static_cast<std::size_t>(end);
   if (size == 0) throw std::runtime_error(file.string() + ": empty scan");
   if (size % 16 != 0)
     throw std::runtime_error(file.string() + ": " + std::to_string(size) +

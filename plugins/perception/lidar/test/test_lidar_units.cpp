@@ -4,6 +4,7 @@
 #include <map>
 #include <numbers>
 #include <random>
+#include <limits>
 #include <set>
 
 #include "onestack/lidar/clustering.hpp"
@@ -11,6 +12,7 @@
 #include "onestack/lidar/gmphd.hpp"
 #include "onestack/lidar/ground.hpp"
 #include "onestack/lidar/lshape.hpp"
+#include "onestack/lidar/pipeline.hpp"
 #include "onestack/metrics/ospa.hpp"
 #include "synthetic.hpp"
 
@@ -298,4 +300,26 @@ TEST_CASE("costmap: inflation follows costmap_2d's cost by distance (to +-1)") {
   // the cell centres at 1.4 and 1.6 m)
   CHECK(static_cast<int>(map.at_world(10.1 - 1.4, 0.1)) > 128);
   CHECK(static_cast<int>(map.at_world(10.1 - 1.6, 0.1)) < 128);
+}
+
+TEST_CASE("pipeline: non-finite points and rings beyond the layout are dropped, not a crash") {
+  test::SimSensor s;
+  SensorSetup setup;
+  setup.layout = s.layout(), setup.z = s.height, setup.ground.sensor_height = s.height;
+  LidarPipeline pipe(PipelineParams{}, {setup});
+  auto pts = test::cast(s, {{10, 0, 0, 4.5, 1.8, 1.5}});
+  const std::size_t good = pts.size();
+  pts.push_back({std::nanf(""), 1, 1, 1, 0, 0});
+  pts.push_back({1, std::numeric_limits<float>::infinity(), 1, 1, 0, 0});
+  pts.push_back({5, 5, 0, 1, 999, 0});  // a ring the sensor does not have
+  const std::span<const Point> one(pts);
+  for (int f = 0; f < 5; ++f) pipe.process(0, 0, 0, 0.1, std::span<const std::span<const Point>>(&one, 1));
+  CHECK(pipe.bad_points() == 2 * 5);
+  CHECK(good > 100);
+  CHECK(!pipe.detections().empty());
+  // a scan pose moves the scan: the box seen from 2 m further along x is 2 m further along x
+  const ScanPose moved{2, 0, 0};
+  const double before = pipe.detections().front().x;
+  pipe.process(0, 0, 0, 0.1, std::span<const std::span<const Point>>(&one, 1), std::span<const ScanPose>(&moved, 1));
+  CHECK(pipe.detections().front().x == Approx(before + 2).margin(0.05));
 }

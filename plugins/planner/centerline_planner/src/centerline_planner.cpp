@@ -241,11 +241,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
     costmap_objects_.clear();
     ring_ = area.left;
     ring_.insert(ring_.end(), area.right.rbegin(), area.right.rend());
-    if (ring_.size() < 3 || g.width == 0 || g.cells.size() != static_cast<std::size_t>(g.width) * g.height) return;
+    if (ring_.size() < 3) return;
+    if (!g.valid()) {
+      ctx_->status().warn("perception/costmap: unusable grid (resolution, origin or cell count); its obstacles are ignored");
+      return;
+    }
     const auto lethal = [&](double x, double y) {
-      const double gx = (x - g.origin.position.x) / g.resolution, gy = (y - g.origin.position.y) / g.resolution;
-      if (gx < 0 || gy < 0 || gx >= g.width || gy >= g.height) return false;
-      return g.cells[static_cast<std::size_t>(gy) * g.width + static_cast<std::size_t>(gx)] == msgs::OccupancyGrid::kLethal;
+      const std::uint8_t* c = g.cell_at(x, y);
+      return c && *c == msgs::OccupancyGrid::kLethal;
     };
     const double reach = corridor_ + 0.3;
     bool open = false;
@@ -261,7 +264,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       o.heading = h;
       costmap_objects_.push_back(o);
     };
-    const double behind = pass_ramp_ + 2 * front_ + 8;
+    const double behind = pass_ramp_ + 2 * front_ + 2 * min_gap_;
     for (double si = std::max(0.0, s_here - behind); si <= s_end + 1e-9; si += ds_) {
       const Point2 here = at(si);
       const double h = heading(si), nx = -std::sin(h), ny = std::cos(h);

@@ -187,13 +187,11 @@ void Judge::sample_perception(const msgs::Pose& ego, const msgs::ObjectList* tru
               break;
             }
         }
-      if (grid && grid->width > 0 && grid->cells.size() == static_cast<std::size_t>(grid->width) * grid->height) {
+      if (grid && grid->valid()) {
         for (double u = -o.extent.x / 2; u <= o.extent.x / 2 + 1e-9 && !t.in_costmap; u += grid->resolution)
           for (double v = -o.extent.y / 2; v <= o.extent.y / 2 + 1e-9; v += grid->resolution) {
-            const double gx = (o.position.x + u * oc - v * os - grid->origin.position.x) / grid->resolution;
-            const double gy = (o.position.y + u * os + v * oc - grid->origin.position.y) / grid->resolution;
-            if (gx < 0 || gy < 0 || gx >= grid->width || gy >= grid->height) continue;
-            if (grid->cells[static_cast<std::size_t>(gy) * grid->width + static_cast<std::size_t>(gx)] == msgs::OccupancyGrid::kLethal) {
+            const std::uint8_t* c = grid->cell_at(o.position.x + u * oc - v * os, o.position.y + u * os + v * oc);
+            if (c && *c == msgs::OccupancyGrid::kLethal) {
               t.in_costmap = true;
               break;
             }
@@ -364,8 +362,7 @@ void Judge::write_reports(const judge::Result& r) const {
     h << "<circle cx='" << px(f.x) << "' cy='" << py(f.y) << "' r='7' style='fill:none;stroke:#d00;stroke-width:2.5'><title>"
       << num(f.t, 1) << " s " << html(f.kind) << ": " << html(f.detail) << "</title></circle>\n";
   h << "</svg>\n<p>blue: ego, orange: actors, green: route, purple: reported objects, red circles: infractions</p>\n";
-  if (last_costmap_ && last_costmap_->width > 0 &&
-      last_costmap_->cells.size() == static_cast<std::size_t>(last_costmap_->width) * last_costmap_->height) {
+  if (last_costmap_ && last_costmap_->valid() && last_costmap_->width <= 4000 && last_costmap_->height <= 4000) {
     // The last costmap: free light, inflation shaded, lethal black, unknown grey (rows run-length coded).
     const auto& g = *last_costmap_;
     const double cs = std::max(1.0, 600.0 / g.width);

@@ -21,13 +21,12 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
   };
   std::map<std::uint64_t, History> hist;
   double ospa_sum = 0;
+  std::size_t ospa_frames = 0;
   std::size_t standing_frames = 0, standing_ok = 0, false_objects = 0;
   std::vector<msgs::Point2> truth_pts, seen_pts;
   for (const auto& s : samples) {
     truth_pts.clear();
     seen_pts.clear();
-    for (const auto& o : s.seen)
-      if (std::hypot(o.x - s.ego_x, o.y - s.ego_y) <= p.range + p.gate) seen_pts.push_back({o.x, o.y});
     // Greedy nearest matching inside the gate (the metric's own assignment is optimal).
     std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> pairs;
     for (std::size_t i = 0; i < s.truth.size(); ++i)
@@ -65,11 +64,25 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
         if (++h.unmatched_run == p.lost_frames) ++r.lost_tracks;
       }
     }
-    const double d = metrics::ospa(truth_pts, seen_pts, p.ospa_c, p.ospa_p);
-    ospa_sum += d;
-    r.ospa_max = std::max(r.ospa_max, d);
+    // OSPA between the judged moving actors and the reported objects in range, leaving out
+    // objects that match an actor not judged as moving now (a slow or standing one that
+    // perception rightly reports); frames with neither do not count.
+    std::vector<int> matched_unjudged(s.seen.size(), 0);
+    for (std::size_t i = 0; i < s.truth.size(); ++i) {
+      const auto& a = s.truth[i];
+      const bool moving = a.visible && a.speed >= p.moving_speed && std::hypot(a.x - s.ego_x, a.y - s.ego_y) <= p.range;
+      if (!moving && match_of_truth[i] >= 0) matched_unjudged[static_cast<std::size_t>(match_of_truth[i])] = 1;
+    }
+    for (std::size_t j = 0; j < s.seen.size(); ++j)
+      if (!matched_unjudged[j] && std::hypot(s.seen[j].x - s.ego_x, s.seen[j].y - s.ego_y) <= p.range + p.gate)
+        seen_pts.push_back({s.seen[j].x, s.seen[j].y});
+    if (!truth_pts.empty() || !seen_pts.empty()) {
+      const double d = metrics::ospa(truth_pts, seen_pts, p.ospa_c, p.ospa_p);
+      ospa_sum += d, ++ospa_frames;
+      r.ospa_max = std::max(r.ospa_max, d);
+    }
   }
-  r.ospa_mean = ospa_sum / static_cast<double>(samples.size());
+  r.ospa_mean = ospa_frames ? ospa_sum / static_cast<double>(ospa_frames) : 0;
   double lat_sum = 0;
   int lat_n = 0;
   const double t_end = samples.back().t;

@@ -1,6 +1,6 @@
 #pragma once
 // The judge's check of the perception stage against the simulator's ground truth (not a
-// nuPlan metric; reported, and asserted by the scenario suite): per 0.1 s frame, the actors
+// nuPlan metric; reported in result.json and the report): per 0.1 s frame, the actors
 // a vehicle LiDAR could see (in range, a line of sight from a mount) against the reported
 // objects. Moving actors should be objects: OSPA (Schuhmacher et al. 2008), id switches,
 // latency from first visible to first matched, and tracks lost while the actor stays
@@ -40,7 +40,7 @@ struct PerceptionParams {
 struct PerceptionResult {
   bool evaluated = false;
   std::size_t frames = 0, moving_actors = 0;
-  double ospa_mean = 0, ospa_max = 0;
+  double ospa_mean = 0, ospa_max = 0;  // over frames with a judged moving actor or an unmatched object
   int id_switches = 0, lost_tracks = 0;
   double latency_mean_s = 0, latency_max_s = 0;
   int never_matched = 0;  // moving actors visible >= settle_s and never matched

@@ -35,8 +35,11 @@ class Clusterer {
   // label[i]: 0 for ground or no cluster, else the cluster id 1..clusters, numbered in
   // the order of the clusters' first points. `image` was built from `points`.
   // With `heights` (the ground segmenter's), two pixels of neighbouring rings both lower
-  // than low_height above the ground join only if one is above the other (within d_min
-  // horizontally): a kerb does not bridge to a wheel, a low face still holds together.
+  // than low_height above the ground do not join: a kerb does not bridge to a wheel. An
+  // object's low returns still join along their ring and the ring above the low band; on
+  // a dense sensor several low rings of one face can stay apart as small clusters.
+  // (Letting stacked low returns join, one above the other, was measured worse in the
+  // closed-loop suite: shuttle slower_lead left its lane.)
   ClusterStats cluster(std::span<const Point> points, const RangeImage& image, const SensorLayout& layout,
                        std::span<const std::uint8_t> ground, std::vector<std::uint32_t>& label,
                        std::span<const float> heights = {});

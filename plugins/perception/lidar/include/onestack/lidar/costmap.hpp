@@ -16,7 +16,7 @@ namespace onestack::lidar {
 
 struct CostmapParams {
   double resolution = 0.2;       // m per cell
-  double size = 80;              // m, side of the square window centred on the ego
+  double size = 120;             // m, side of the square window (at most 4000 cells)
   double inscribed_radius = 0.9; // m (half the vehicle width)
   double circumscribed_radius = 2.5;  // m (half the diagonal)
   double inflation_radius = 3.0; // m, beyond it no inflation cost

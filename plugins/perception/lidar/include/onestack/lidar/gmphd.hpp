@@ -36,7 +36,7 @@ struct TrackerParams {
   double gate = 16.0;              // squared Mahalanobis distance beyond which a component ignores a detection
   double prune_threshold = 1e-5;   // T
   double merge_distance = 4.0;     // U
-  int max_components = 100;        // J_max
+  int max_components = 100;        // J_max (Vo & Ma). 1000 was measured worse in the suite; beyond ~100 detections newborns are pruned
   double extract_threshold = 0.5;
   int confirm_hits = 3, max_misses = 5;
   double heading_speed = 1.0;      // m/s: faster tracks take the heading of their velocity

@@ -16,7 +16,7 @@ namespace onestack::lidar {
 
 struct GroundParams {
   double sensor_height = 1.73;  // m, sensor above the ground (from the vehicle file)
-  double min_range = 2.7, max_range = 80;  // m; points outside are non-ground
+  double min_range = 2.7, max_range = 80;  // m; nearer points are judged against the level ground, farther ones are non-ground
   std::array<int, 4> zone_rings{2, 4, 4, 4};
   std::array<int, 4> zone_sectors{16, 32, 54, 32};
   int num_iter = 3;        // GPF re-fits per segment

@@ -33,10 +33,16 @@ struct PipelineParams {
   int moving_frames = 5;         // frames at or above static_speed before a track is dynamic
   int moving_frames_pedestrian = 2;  // the same for a track classified pedestrian
   int static_frames = 10;        // frames below it before a dynamic track is static again
+  int coast_frames = 0;          // a dynamic track missed up to this many frames is still reported (2 was measured worse in the suite)
   double min_object_height = 0.3;// m: lower clusters (kerbs) are costmap only
   double max_object_length = 20; // m: longer clusters (walls, buildings) are costmap only
   // The ego's own body, as a box in the vehicle frame, is cut out of every scan.
   double ego_center_x = 0, ego_length = 0, ego_width = 0, ego_margin = 0.2;
+};
+
+// Where the vehicle was when a scan was taken (odometry frame).
+struct ScanPose {
+  double x = 0, y = 0, yaw = 0;
 };
 
 struct StageTimes {  // ms of the last frame
@@ -50,9 +56,13 @@ class LidarPipeline {
   const std::vector<SensorSetup>& sensors() const { return sensors_; }
   // One frame: the ego pose in the odometry frame, each sensor's latest scan (empty: none),
   // dt since the last frame.
-  void process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans);
+  // scan_poses (optional, one per sensor): the vehicle's pose at each scan's time; without
+  // them every scan is placed at the ego pose. Non-finite points are dropped (counted).
+  void process(double ego_x, double ego_y, double ego_yaw, double dt, std::span<const std::span<const Point>> scans,
+               std::span<const ScanPose> scan_poses = {});
+  std::size_t bad_points() const { return bad_points_; }  // non-finite points dropped so far
   const std::vector<Detection>& detections() const { return detections_; }
-  // Confirmed tracks seen this frame that move (with hysteresis), and pedestrians that walked.
+  // Confirmed tracks that move (with hysteresis; coasting up to coast_frames), and pedestrians that walked.
   const std::vector<const Track*>& dynamic_tracks() const { return dynamic_; }
   const GmPhdTracker& tracker() const { return tracker_; }
   const RollingCostmap& costmap() const { return costmap_; }
@@ -82,13 +92,15 @@ class LidarPipeline {
     bool dynamic = false, moved = false;
   };
   std::vector<Motion> motion_;
+  std::vector<ScanPose> pose_of_scan_;
+  std::size_t bad_points_ = 0;
   PipelineParams p_;
   std::vector<SensorSetup> sensors_;
   std::vector<PerSensor> per_;
   std::vector<Cluster> clusters_;
   std::vector<Vec2> xy_, merged_xy_;
   std::vector<std::uint32_t> cluster_parent_, cluster_fill_, cluster_of_detection_;
-  std::vector<std::uint32_t> detection_of_cluster_;
+  std::vector<std::uint32_t> detection_of_cluster_, group_start_, group_members_, group_fill_;
   std::vector<Detection> detections_;
   std::vector<const Track*> dynamic_;
   std::vector<SensorRays> rays_;
