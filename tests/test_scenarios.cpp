@@ -40,6 +40,10 @@ TEST_CASE("the whole suite runs for the car and the shuttle, no worse than the r
     CHECK(std::filesystem::exists(run["report"].get<std::string>()));
     // A run passes exactly when the judge lists no failed check.
     CHECK(run["passed"] == run["result"]["failed_checks"].empty());
+    // The LiDAR stack causes no collision; the judge checked perception and drew it.
+    CHECK(run["result"]["measures"]["at_fault_collisions"] == 0);
+    CHECK(run["result"]["perception"].is_object());
+    CHECK(read(run["report"].get<std::string>()).find("Costmap at the end") != std::string::npos);
     passed += run["passed"].get<bool>();
     sum += run["result"]["score"].get<double>();
     vehicles.insert(run["vehicle"]);
