@@ -1,35 +1,14 @@
 // Once warm, a frame of the LiDAR pipeline does not touch the heap: the global operator
 // new is replaced to count every allocation.
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include <catch2/catch.hpp>
+
+#include "../../../../tests/support/counting_new.hpp"
 
 #include "onestack/lidar/pipeline.hpp"
 #include "synthetic.hpp"
 
-namespace {
-std::atomic<std::uint64_t> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using onestack::test::g_allocations;
 
 using namespace onestack::lidar;
 
