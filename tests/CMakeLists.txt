@@ -26,7 +26,9 @@ target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
   sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
   collision_guard pure_pursuit lidar_perception)
-catch_discover_tests(onestack_integration_tests)
+# The whole scenario suite runs inside one of these (about 6.5 min on 2 cores with the
+# LiDAR stack): above the presets' 300 s default.
+catch_discover_tests(onestack_integration_tests PROPERTIES TIMEOUT 1500)
 
 # The DDS edge across processes (the stack and the tools on loopback).
 add_executable(onestack_dds_edge_tests support/catch_main.cpp test_dds_edge.cpp)
