@@ -174,18 +174,12 @@ void Judge::sample_perception(const msgs::Pose& ego, const msgs::ObjectList* tru
     for (const auto& o : truth->objects) {
       judge::TruthSample t;
       t.id = o.id, t.x = o.position.x, t.y = o.position.y, t.speed = std::abs(o.velocity);
-      const double oc = std::cos(o.heading), os = std::sin(o.heading), hl = 0.9 * o.extent.x / 2, hw = 0.9 * o.extent.y / 2;
-      const double pts[5][2] = {{0, 0}, {hl, hw}, {hl, -hw}, {-hl, hw}, {-hl, -hw}};
+      const double oc = std::cos(o.heading), os = std::sin(o.heading);
       if (std::hypot(t.x - s.ego_x, t.y - s.ego_y) <= perception_params_.range)
         for (const auto& m : vehicle_.sensors) {
           if (m.type != "lidar" || t.visible) continue;
           const double mx = s.ego_x + m.x * c - m.y * sn, my = s.ego_y + m.x * sn + m.y * c;
-          const double tz = std::clamp(m.z, 0.1, 0.9 * o.extent.z);
-          for (const auto& q : pts)
-            if (line_of_sight(blockers, mx, my, m.z, o.position.x + q[0] * oc - q[1] * os, o.position.y + q[0] * os + q[1] * oc, tz, o.id)) {
-              t.visible = true;
-              break;
-            }
+          t.visible = box_visible(blockers, mx, my, m.z, o, std::clamp(m.z, 0.1, 0.9 * o.extent.z));
         }
       if (grid && grid->valid()) {
         for (double u = -o.extent.x / 2; u <= o.extent.x / 2 + 1e-9 && !t.in_costmap; u += grid->resolution)

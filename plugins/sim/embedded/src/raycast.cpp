@@ -100,4 +100,12 @@ bool line_of_sight(const std::vector<const Obstacle*>& obstacles, double ox, dou
   return true;
 }
 
+bool box_visible(const std::vector<const Obstacle*>& obstacles, double ox, double oy, double oz, const msgs::Object& o, double tz) {
+  const double c = std::cos(o.heading), s = std::sin(o.heading), hl = 0.9 * o.extent.x / 2, hw = 0.9 * o.extent.y / 2;
+  const double pts[5][2] = {{0, 0}, {hl, hw}, {hl, -hw}, {-hl, hw}, {-hl, -hw}};
+  for (const auto& p : pts)
+    if (line_of_sight(obstacles, ox, oy, oz, o.position.x + p[0] * c - p[1] * s, o.position.y + p[0] * s + p[1] * c, tz, o.id)) return true;
+  return false;
+}
+
 }  // namespace onestack::sim

@@ -31,4 +31,8 @@ double hit(const Obstacle& ob, double ox, double oy, double oz, double dx, doubl
 bool line_of_sight(const std::vector<const Obstacle*>& obstacles, double ox, double oy, double oz, double tx, double ty, double tz,
                    std::uint64_t skip_id);
 
+// Does a sensor at (ox, oy, oz) see the object: its box centre or one of its corners
+// (pulled 10 % inwards) at height tz, past every obstacle but the object itself?
+bool box_visible(const std::vector<const Obstacle*>& obstacles, double ox, double oy, double oz, const msgs::Object& o, double tz);
+
 }  // namespace onestack::sim

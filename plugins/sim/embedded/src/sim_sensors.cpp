@@ -236,19 +236,8 @@ void GroundTruthPerception::step() {
   for (const auto& o : truth->objects) {
     if (std::hypot(o.position.x - sx, o.position.y - sy) > range_) continue;
     bool seen = !occlusion_;
-    if (!seen) {
-      // Visible if the sensor sees the box's centre or one of its corners (pulled 10 %
-      // inwards) at 60 % of its height.
-      const double c = std::cos(o.heading), s = std::sin(o.heading), hl = 0.9 * o.extent.x / 2, hw = 0.9 * o.extent.y / 2;
-      const double pts[5][2] = {{0, 0}, {hl, hw}, {hl, -hw}, {-hl, hw}, {-hl, -hw}};
-      for (const auto& p : pts) {
-        const double tx = o.position.x + p[0] * c - p[1] * s, ty = o.position.y + p[0] * s + p[1] * c;
-        if (line_of_sight(blockers, sx, sy, sensor_height_, tx, ty, 0.6 * o.extent.z, o.id)) {
-          seen = true;
-          break;
-        }
-      }
-    }
+    // Visible if the roof sensor sees the box's centre or a corner at 60 % of its height.
+    if (!seen) seen = box_visible(blockers, sx, sy, sensor_height_, o, 0.6 * o.extent.z);
     if (seen) out->objects.push_back(o);
     else ++hidden;
   }
