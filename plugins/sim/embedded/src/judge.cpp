@@ -221,7 +221,17 @@ void Judge::write_reports(const judge::Result& r) const {
                       ", \"lost_tracks\": " + std::to_string(pr.lost_tracks) + ", \"never_matched\": " + std::to_string(pr.never_matched) +
                       ", \"latency_mean_s\": " + num(pr.latency_mean_s, 2) + ", \"latency_max_s\": " + num(pr.latency_max_s, 2) +
                       ", \"standing_covered\": " + num(pr.standing_covered, 3) +
-                      ", \"false_objects_per_frame\": " + num(pr.false_objects_per_frame, 2) + "}";
+                      ", \"false_objects_per_frame\": " + num(pr.false_objects_per_frame, 2) + ", \"events\": [";
+  if (pr.evaluated) {
+    for (std::size_t i = 0; i < pr.events.size(); ++i) {
+      const auto& e = pr.events[i];
+      perception_json += std::string(i ? ", " : "") + "{\"t\": " + num(e.t, 2) + ", \"kind\": " + json_string(e.kind) +
+                         ", \"actor\": " + std::to_string(e.actor) + ", \"x\": " + num(e.x, 2) + ", \"y\": " + num(e.y, 2) +
+                         ", \"nearest_m\": " + num(e.nearest_m, 2) + ", \"from_track\": " + std::to_string(e.from_track) +
+                         ", \"to_track\": " + std::to_string(e.to_track) + "}";
+    }
+    perception_json += "]}";
+  }
   std::ofstream j(fs::path(report_dir_) / "result.json");
   j << "{\n  \"scenario\": " << json_string(scenario_.name) << ",\n  \"vehicle\": " << json_string(vehicle_.name)
     << ",\n  \"passed\": " << (r.passed ? "true" : "false") << ",\n  \"score\": " << num(r.score, 4)

@@ -57,11 +57,22 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
       const int j = match_of_truth[i];
       if (j >= 0) {
         const std::uint64_t track = s.seen[static_cast<std::size_t>(j)].id;
-        if (h.matched_once && track != h.last_track) ++r.id_switches;
+        if (h.matched_once && track != h.last_track) {
+          ++r.id_switches;
+          r.events.push_back({s.t, "id_switch", a.id, a.x, a.y, 0, h.last_track, track});
+        }
         if (!h.matched_once) h.first_matched = s.t;
         h.matched_once = true, h.last_track = track, h.unmatched_run = 0;
       } else if (h.matched_once && s.t - h.first_visible >= p.settle_s) {
-        if (++h.unmatched_run == p.lost_frames) ++r.lost_tracks;
+        if (++h.unmatched_run == p.lost_frames) {
+          ++r.lost_tracks;
+          double nearest = -1;
+          for (const auto& o : s.seen) {
+            const double d = std::hypot(o.x - a.x, o.y - a.y);
+            if (nearest < 0 || d < nearest) nearest = d;
+          }
+          r.events.push_back({s.t, "lost", a.id, a.x, a.y, nearest, h.last_track, 0});
+        }
       }
     }
     // OSPA between the judged moving actors and the reported objects in range, leaving out

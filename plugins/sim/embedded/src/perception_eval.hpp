@@ -6,6 +6,7 @@
 // latency from first visible to first matched, and tracks lost while the actor stays
 // visible. Standing actors should be in the costmap (a lethal cell in their box) or objects.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace onestack::sim::judge {
@@ -37,6 +38,17 @@ struct PerceptionParams {
   double settle_s = 1.0;     // s after the first sighting before losses count (birth and confirmation)
 };
 
+// One judged event, for finding out why a track went: where the actor was and how far the
+// nearest reported object was at that frame.
+struct PerceptionEvent {
+  double t = 0;
+  std::string kind;        // "lost" or "id_switch"
+  std::uint64_t actor = 0;
+  double x = 0, y = 0;     // the actor's position
+  double nearest_m = -1;   // distance to the nearest reported object, -1 if none
+  std::uint64_t from_track = 0, to_track = 0;  // id_switch: the tracks before and after
+};
+
 struct PerceptionResult {
   bool evaluated = false;
   std::size_t frames = 0, moving_actors = 0;
@@ -46,6 +58,7 @@ struct PerceptionResult {
   int never_matched = 0;  // moving actors visible >= settle_s and never matched
   double standing_covered = 1;  // share of standing-visible frames covered (costmap or object)
   double false_objects_per_frame = 0;  // reported objects matching no actor
+  std::vector<PerceptionEvent> events;  // lost tracks and id switches in time order
 };
 
 PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& samples, const PerceptionParams& p);

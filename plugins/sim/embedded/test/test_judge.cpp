@@ -370,6 +370,19 @@ TEST_CASE("perception check: OSPA, id switches, lost tracks and latency against 
   CHECK(r.standing_covered == Approx(21.0 / 41).margin(1e-9));
   CHECK(r.ospa_max == Approx(p.ospa_c));  // a frame with the actor and nothing reported
   CHECK(r.ospa_mean > 0);
+  // The events say when and where: lost on the third unmatched frame (2.2 s) with nothing
+  // reported, then the switch from track 7 to 9 when it is seen again (2.5 s).
+  REQUIRE(r.events.size() == 2);
+  CHECK(r.events[0].kind == "lost");
+  CHECK(r.events[0].t == Approx(2.2));
+  CHECK(r.events[0].actor == 1);
+  CHECK(r.events[0].x == Approx(21.0));
+  CHECK(r.events[0].nearest_m == -1);
+  CHECK(r.events[0].from_track == 7);
+  CHECK(r.events[1].kind == "id_switch");
+  CHECK(r.events[1].t == Approx(2.5));
+  CHECK(r.events[1].from_track == 7);
+  CHECK(r.events[1].to_track == 9);
   // Reported exactly, every frame, one track: all zero.
   for (auto& f : s) f.seen = {{7, f.truth[0].x, 0}};
   const auto ok = evaluate_perception(s, p);
@@ -377,4 +390,5 @@ TEST_CASE("perception check: OSPA, id switches, lost tracks and latency against 
   CHECK(ok.lost_tracks == 0);
   CHECK(ok.latency_mean_s == 0);
   CHECK(ok.ospa_mean == Approx(0));
+  CHECK(ok.events.empty());
 }
