@@ -37,7 +37,33 @@ TEST_CASE("map route on mapping_example.osm matches Lanelet2") {
   CHECK(j["lanelets"].size() == 18);
   CHECK(j["lane_changes"] == 1);
   CHECK(j["lanelets"][0]["lane_change_to_next"] == "right");
-  CHECK(j["length_m"].get<double>() == Approx(153.949).margin(0.02));
+  CHECK(j["length_m"].get<double>() == Approx(153.949).margin(0.001));
+  CHECK(j["cost_kind"] == "distance");
+  // The split after a tapered lane: Lanelet2's distance and the centerline length part ways.
+  const std::string split = "map route \"" + example() + "\" 104180959442016125 5219605276379452838 --origin 49.0,8.4 --json";
+  auto by_distance = test::run_onestack(split);
+  auto by_centerline = test::run_onestack(split + " --cost centerline");
+  REQUIRE(by_distance.exit_code == 0);
+  REQUIRE(by_centerline.exit_code == 0);
+  CHECK(json::parse(by_distance.out)["lanelets"][1]["lanelet"] == 5500878114409909220ull);
+  CHECK(json::parse(by_centerline.out)["lanelets"][1]["lanelet"] == 5872433480342781773ull);
+  // travel time: seconds, a lane change 5 s unless told
+  auto by_time = test::run_onestack(split + " --cost travel_time");
+  REQUIRE(by_time.exit_code == 0);
+  const json t = json::parse(by_time.out);
+  CHECK(t["cost_kind"] == "travel_time");
+  auto by_time_10 = test::run_onestack(split + " --cost travel_time --lane-change-cost 10");
+  REQUIRE(by_time_10.exit_code == 0);
+  const json t10 = json::parse(by_time_10.out);
+  REQUIRE(t["lane_changes"] == 1);
+  REQUIRE(t10["lanelets"] == t["lanelets"]);
+  CHECK(t10["cost"].get<double>() - t["cost"].get<double>() == Approx(5.0));  // the default penalty is 5 s
+  auto by_time_old_name = test::run_onestack(split + " --cost time");
+  REQUIRE(by_time_old_name.exit_code == 0);  // the former name still works
+  CHECK(json::parse(by_time_old_name.out)["cost"] == t["cost"]);
+  auto bad = test::run_onestack(split + " --cost fastest");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("--cost must be distance, travel_time or centerline, not 'fastest'") != std::string::npos);
   auto none = test::run_onestack("map route \"" + example() + "\" 4984315 2925017 --no-lane-changes");
   CHECK(none.exit_code == 1);
   CHECK(none.out == "no route from 4984315 to 2925017 without lane changes\n");

@@ -1,6 +1,9 @@
 // The map library: loader, traffic rules, routing graph, driving area, queries.
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <random>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 
@@ -91,9 +94,8 @@ TEST_CASE("mapping_example.osm: what Lanelet2 itself reports") {
   CHECK(route->steps.size() == 18);
   CHECK(route->lane_changes() == 1);
   CHECK(route->steps[0].change_to_next == LaneChange::kToRight);  // directly after 4984315
-  // Lanelet2: 153.949 m. Our centerline pairs bound points the same way but without
-  // Lanelet2's intersection checks; the sum differs by 0.014 m.
-  CHECK(route->length == Approx(153.949).margin(0.02));
+  // Lanelet2: 153.949 m (the centerlines built as Lanelet2 builds them)
+  CHECK(route->length == Approx(153.949).margin(0.001));
   CHECK_FALSE(g.shortest_path(*v, *to, {}, false));
 }
 
@@ -363,4 +365,238 @@ TEST_CASE("route centerline crosses over at a lane change instead of jumping bac
     CHECK(back.steps[i].vertex == route->steps[i].vertex);
     CHECK(back.steps[i].change_to_next == route->steps[i].change_to_next);
   }
+}
+
+namespace {
+// Lanelet2's approximatedLength2d written out again for the checks below.
+double sampled_length(const std::vector<msgs::Point2>& l) {
+  const std::size_t n = l.size(), step = n / 10 > 1 ? n / 10 : 1;
+  double len = 0;
+  std::size_t a = 0;
+  for (std::size_t b = step; b < n; b += step) len += std::hypot(l[b].x - l[a].x, l[b].y - l[a].y), a = b;
+  if (a + 1 < n) len += std::hypot(l[n - 1].x - l[a].x, l[n - 1].y - l[a].y);
+  return len;
+}
+std::shared_ptr<LaneletMap> example_map() {
+  LoadOptions o;
+  o.origin = msgs::GeoPoint{49.0, 8.4, 0};
+  return load_osm_file(kExample, o);
+}
+std::vector<Id> ids_of(const LaneletMap& m, const RoutePath& p) {
+  std::vector<Id> out;
+  for (const auto& s : p.steps) out.push_back(m.lanelets[s.vertex.lanelet].id);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("approximated_length samples every max(1, n / 10)-th point as Lanelet2 does") {
+  CHECK(approximated_length({}) == 0);
+  CHECK(approximated_length({{1, 1}}) == 0);
+  CHECK(approximated_length({{0, 0}, {3, 4}}) == Approx(5));
+  // 25 points on a unit zig-zag: step 2 skips every other point
+  std::vector<msgs::Point2> zig;
+  for (int k = 0; k < 25; ++k) zig.push_back({double(k), k % 2 ? 1.0 : 0.0});
+  CHECK(approximated_length(zig) == Approx(24.0));  // points 0, 2, ..., 24 all on y = 0
+  CHECK(polyline_length(zig) == Approx(24 * std::sqrt(2.0)));
+  zig.pop_back();  // 24 points: 0, 2, ..., 22, then on to 23
+  CHECK(approximated_length(zig) == Approx(22.0 + std::sqrt(2.0)));
+  CHECK(approximated_length(zig) == Approx(sampled_length(zig)));
+}
+
+TEST_CASE("mapping_example.osm: centerlines and routing costs as Lanelet2's") {
+  if (!std::filesystem::exists(kExample)) {
+    WARN("skipped: " << kExample << " is absent (../shared/data not present)");
+    return;
+  }
+  auto m = example_map();
+  const Lanelet* l45096 = m->lanelet(45096);
+  REQUIRE(l45096);
+  CHECK(l45096->length == Approx(14.252).margin(0.001));  // Lanelet2: 14.252 m (the old walk: 15.269 m)
+  // No centerline segment crosses a bound of its lanelet.
+  for (const auto& l : m->lanelets) {
+    if (l.centerline_ls != kNoIndex) continue;
+    const auto left = m->polyline(l.left), right = m->polyline(l.right);
+    for (std::size_t k = 1; k < l.centerline.size(); ++k)
+      for (const auto* b : {&left, &right})
+        for (std::size_t q = 1; q < b->size(); ++q) {
+          const auto& a1 = l.centerline[k - 1];
+          const auto& a2 = l.centerline[k];
+          const auto& b1 = (*b)[q - 1];
+          const auto& b2 = (*b)[q];
+          const auto side = [](const msgs::Point2& o, const msgs::Point2& p, const msgs::Point2& r) {
+            return (p.x - o.x) * (r.y - o.y) - (p.y - o.y) * (r.x - o.x);
+          };
+          const double d1 = side(b1, b2, a1), d2 = side(b1, b2, a2), d3 = side(a1, a2, b1), d4 = side(a1, a2, b2);
+          const bool crossing = ((d1 > 1e-9 && d2 < -1e-9) || (d1 < -1e-9 && d2 > 1e-9)) && ((d3 > 1e-9 && d4 < -1e-9) || (d3 < -1e-9 && d4 > 1e-9));
+          if (crossing) FAIL_CHECK("lanelet " << l.id << ": centerline segment " << k << " crosses a bound");
+        }
+  }
+
+  TrafficRules rules("de", Participant::kVehicle);
+  RoutingGraph g(*m, rules);  // Lanelet2's distance cost by default
+  RoutingGraph by_centerline(*m, rules, {RoutingCost::Kind::kCenterline, 10});
+  RoutingGraph by_time(*m, rules, {RoutingCost::Kind::kTravelTime, 5});
+  // The split after 104180959442016125 (a tapered lane): Lanelet2's left-bound length takes
+  // the successor first and changes right after it; the centerline length changes first.
+  const auto from = g.vertex(104180959442016125), to = g.vertex(5219605276379452838);
+  REQUIRE(from);
+  REQUIRE(to);
+  const auto p = g.shortest_path(*from, *to);
+  REQUIRE(p);
+  CHECK(ids_of(*m, *p) == std::vector<Id>{104180959442016125, 5500878114409909220, 5219605276379452838});
+  CHECK(p->steps[1].change_to_next == LaneChange::kToRight);
+  const auto q = by_centerline.shortest_path(*from, *to);
+  REQUIRE(q);
+  CHECK(ids_of(*m, *q) == std::vector<Id>{104180959442016125, 5872433480342781773, 5219605276379452838});
+  CHECK(q->steps[0].change_to_next == LaneChange::kToRight);
+
+  // A lanelet's cost is its left bound sampled; driven against its direction, its right
+  // bound reversed (Lanelet2's inverted lanelet).
+  int inverted = 0;
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    const Lanelet& l = m->lanelets[g.at(v).lanelet];
+    auto bound = m->polyline(g.at(v).inverted ? l.right : l.left);
+    if (g.at(v).inverted) std::reverse(bound.begin(), bound.end()), ++inverted;
+    CHECK(g.cost_of(v) == Approx(sampled_length(bound)).epsilon(1e-12));
+  }
+  CHECK(inverted > 0);
+
+  // Every route's cost is the sum of its edges' costs: a successor half of each lanelet's
+  // cost (its left bound, sampled), a lane change the fixed penalty.
+  const auto lanelet_cost = [&](const RoutingGraph& gr, std::size_t v, RoutingCost::Kind kind) {
+    const Lanelet& l = m->lanelets[gr.at(v).lanelet];
+    if (kind == RoutingCost::Kind::kCenterline) return l.length;
+    const double len = sampled_length(m->polyline(gr.left_bound(v)));
+    return kind == RoutingCost::Kind::kDistance ? len : len / rules.speed_limit(*m, l);
+  };
+  std::size_t routes = 0, differ = 0;
+  for (auto [gr, kind, change] : {std::tuple{&g, RoutingCost::Kind::kDistance, 10.0},
+                                  std::tuple{&by_time, RoutingCost::Kind::kTravelTime, 5.0},
+                                  std::tuple{&by_centerline, RoutingCost::Kind::kCenterline, 10.0}})
+    for (std::size_t a = 0; a < gr->size(); ++a)
+      for (std::size_t b = 0; b < gr->size(); ++b) {
+        if (a == b) continue;
+        const auto r = gr->shortest_path(a, b);
+        if (!r) continue;
+        ++routes;
+        double sum = 0;
+        for (std::size_t k = 0; k + 1 < r->steps.size(); ++k) {
+          const auto v = *gr->vertex(m->lanelets[r->steps[k].vertex.lanelet].id, r->steps[k].vertex.inverted);
+          const auto w = *gr->vertex(m->lanelets[r->steps[k + 1].vertex.lanelet].id, r->steps[k + 1].vertex.inverted);
+          sum += r->steps[k].change_to_next == LaneChange::kNone ? (lanelet_cost(*gr, v, kind) + lanelet_cost(*gr, w, kind)) / 2 : change;
+        }
+        if (std::abs(r->cost - sum) > 1e-6 * std::max(1.0, sum)) {
+          FAIL_CHECK("route " << gr->id(a) << " -> " << gr->id(b) << ": cost " << r->cost << ", edges " << sum);
+          break;
+        }
+        if (kind == RoutingCost::Kind::kDistance) {
+          const auto c = by_centerline.shortest_path(a, b);
+          differ += !c || ids_of(*m, *c) != ids_of(*m, *r);
+        }
+      }
+  CHECK(routes > 3 * 16000);  // every pair with a route, for each cost
+  CHECK(differ > 0);          // the two lengths do pick different paths
+}
+
+namespace {
+// A plain port of the centerline rule for the check below: every candidate in order of
+// distance, every segment tested, no boxes.
+using P2 = msgs::Point2;
+double cr(const P2& o, const P2& a, const P2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+bool on(const P2& p, const P2& q, const P2& r) {
+  return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+}
+bool meet(const P2& a, const P2& b, const P2& c, const P2& d) {
+  const double d1 = cr(c, d, a), d2 = cr(c, d, b), d3 = cr(a, b, c), d4 = cr(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) || (d4 == 0 && on(a, b, d));
+}
+bool eq(const P2& a, const P2& b) { return a.x == b.x && a.y == b.y; }
+bool eq(const std::vector<P2>& a, const std::vector<P2>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const P2& p, const P2& q) { return eq(p, q); });
+}
+P2 half(const P2& a, const P2& b) { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
+std::vector<P2> reference_centerline(const std::vector<P2>& L, const std::vector<P2>& R) {
+  std::vector<P2> c;
+  if (L.empty() || R.empty()) return c;
+  const auto hits_bound = [&](const std::vector<P2>& b, const P2& s0, const P2& s1) {
+    for (std::size_t k = 1; k < b.size(); ++k)
+      if (meet(b[k - 1], b[k], s0, s1) && !eq(b[k - 1], s0)) return true;
+    return false;
+  };
+  const auto crosses_own = [&](const std::vector<P2>& b, const P2& s0, const P2& s1) {  // except at s1
+    for (std::size_t k = 1; k < b.size(); ++k)
+      if (meet(b[k - 1], b[k], s0, s1) && !eq(b[k - 1], s1) && !eq(b[k], s1)) return true;
+    return false;
+  };
+  const auto leaves = [&](const P2& l0, const P2& l1, const P2& s0, const P2& s1) { return meet(s0, s1, l0, l1) && cr(l0, l1, s1) > 0; };
+  const auto find = [&](const std::vector<P2>& side, const std::vector<P2>& own, const std::vector<P2>& oth, std::size_t from,
+                        const P2& other, const P2& last) -> std::optional<std::pair<std::size_t, double>> {
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t k = from; k < side.size(); ++k)
+      order.push_back({(side[k].x - other.x) * (side[k].x - other.x) + (side[k].y - other.y) * (side[k].y - other.y), k});
+    std::sort(order.begin(), order.end());
+    for (const auto& [d2, k] : order) {
+      const P2 m = half(other, side[k]);
+      if (hits_bound(L, last, m) || hits_bound(R, last, m) || leaves(R.front(), L.front(), last, m) || leaves(L.back(), R.back(), last, m))
+        continue;
+      if (crosses_own(own, other, side[k]) || crosses_own(oth, side[k], other)) continue;
+      return std::pair{k, std::sqrt(d2) / 2};
+    }
+    return std::nullopt;
+  };
+  c.push_back(half(L[0], R[0]));
+  std::size_t i = 0, j = 0;
+  if (eq(L[0], R[0])) {
+    if (L.size() < 2) return c;
+    i = 1;
+  }
+  while (true) {
+    const auto l = find(L, L, R, i + 1, R[j], c.back());
+    const auto r = find(R, R, L, j + 1, L[i], c.back());
+    if (l && (!r || l->second <= r->second)) i = l->first;
+    else if (r) j = r->first;
+    else break;
+    c.push_back(half(L[i], R[j]));
+  }
+  if (!(i + 1 == L.size() && j + 1 == R.size())) c.push_back(half(L.back(), R.back()));
+  return c;
+}
+}  // namespace
+
+TEST_CASE("centerline: the same points as a plain port of the rule, on random bounds of 1 to 40 points") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, skipped_points = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const std::size_t nl = 1 + trial % 40, nr = 1 + (trial * 7 + 3) % 40;
+    const double len = 5 + 30 * u(rng), width = 2 + 3 * u(rng), wiggle = trial % 3 == 0 ? 1.5 : 0.2;
+    const auto bound = [&](std::size_t n, double y) {
+      std::vector<P2> b;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double x = n == 1 ? len / 2 : len * (static_cast<double>(k) + 0.4 * (u(rng) - 0.5)) / static_cast<double>(n - 1);
+        b.push_back({x, y + wiggle * (u(rng) - 0.5)});
+      }
+      return b;
+    };
+    const auto L = bound(nl, width), R = bound(nr, 0);
+    const auto got = compute_centerline(L, R), want = reference_centerline(L, R);
+    INFO("trial " << trial << ": " << nl << " / " << nr << " points");
+    REQUIRE(got.size() == want.size());
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      CHECK(got[k].x == want[k].x);
+      CHECK(got[k].y == want[k].y);
+    }
+    skipped_points += got.size() < nl + nr - 1;
+    ++compared;
+  }
+  CHECK(compared == 3000);
+  CHECK(skipped_points > 100);  // the rule skips points, unlike a walk over every one
+  // A closed start: the left side starts at its second point; its third is no usable next
+  // point (the connection to (0, 0) runs along the left bound), so the right side moves.
+  const auto closed = compute_centerline({{0, 0}, {0, 3}, {10, 3}}, {{0, 0}, {10, 0}});
+  CHECK(eq(closed, {{0, 0}, {5, 1.5}, {10, 1.5}}));
+  // A tie goes to the left: equal distances from both sides' next points.
+  const auto tie = compute_centerline({{0, 2}, {4, 2}}, {{0, 0}, {4, 0}});
+  CHECK(eq(tie, {{0, 1}, {2, 1}, {4, 1}}));
 }

@@ -393,8 +393,7 @@ class Loader {
       issue(Severity::kWarning, el, r, "unknown location '" + l.location + "'");
     if (auto ow = l.attributes.get("one_way"); ow && !l.attributes.get_bool("one_way"))
       issue(Severity::kWarning, el, r, "one_way must be yes or no, is '" + std::string(*ow) + "'");
-    // Lanelet2 orients bounds by their geometry: a bound whose end is nearer the other
-    // bound's start is used inverted.
+    // Bounds are oriented by their geometry (orient_bounds, Lanelet2's geometry::align).
     orient_bounds(l);
     const auto left = map_->polyline(l.left), right = map_->polyline(l.right);
     l.centerline = l.centerline_ls != kNoIndex ? map_->polyline({l.centerline_ls, false}) : compute_centerline(left, right);

@@ -67,8 +67,15 @@ RoutingGraph::RoutingGraph(const LaneletMap& map, const TrafficRules& rules, Rou
     by_left.emplace(key(l), v);
     by_right.emplace(key(r), v);
     const Lanelet& ll = map.lanelets[vertices_[v].lanelet];
-    if (cost_.kind == RoutingCost::Kind::kDistance) nodes_[v].cost = ll.length;
-    else nodes_[v].cost = ll.length / std::max(0.1, rules.speed_limit(map, ll));
+    switch (cost_.kind) {
+      case RoutingCost::Kind::kCenterline: nodes_[v].cost = ll.length; break;
+      case RoutingCost::Kind::kDistance: nodes_[v].cost = approximated_length(map.polyline(l)); break;
+      case RoutingCost::Kind::kTravelTime: {
+        const double limit = rules.speed_limit(map, ll);
+        nodes_[v].cost = limit > 0 ? approximated_length(map.polyline(l)) / limit : 0;
+        break;
+      }
+    }
   }
   for (std::size_t v = 0; v < vertices_.size(); ++v) {
     const LineRef l = left_bound(v), r = right_bound(v);

@@ -24,7 +24,7 @@ namespace {
 
 const char* kMapUsage =
     "usage: onestack map info MAP [--origin LAT,LON] [--json]\n"
-    "       onestack map route MAP FROM TO [VIA...] [--lane-change-cost M] [--cost distance|time]\n"
+    "       onestack map route MAP FROM TO [VIA...] [--cost distance|travel_time|centerline] [--lane-change-cost C]\n"
     "                          [--no-lane-changes] [--rules de|gb|jp] [--participant vehicle|bicycle|pedestrian] [--json]\n"
     "       onestack map render MAP [--route FROM,[VIA,...,]TO] -o OUT.svg\n";
 
@@ -134,11 +134,13 @@ std::optional<m::RoutePath> plan(const m::RoutingGraph& g, const std::vector<m::
 }
 
 m::RoutingCost cost_of(const MapOptions& o) {
-  m::RoutingCost c;
-  if (o.cost == "time") c.kind = m::RoutingCost::Kind::kTravelTime;
-  else if (o.cost != "distance") throw std::invalid_argument("--cost must be distance or time");
-  if (!(o.lane_change_cost >= 0)) throw std::invalid_argument("--lane-change-cost must be >= 0");
-  c.lane_change_penalty = o.lane_change_cost;
+  using K = m::RoutingCost::Kind;
+  K kind = K::kDistance;
+  if (o.cost == "travel_time" || o.cost == "time") kind = K::kTravelTime;  // "time": the former name
+  else if (o.cost == "centerline") kind = K::kCenterline;
+  else if (o.cost != "distance") throw std::invalid_argument("--cost must be distance, travel_time or centerline, not '" + o.cost + "'");
+  m::RoutingCost c = m::RoutingCost::of(kind);  // Lanelet2's default lane-change penalty
+  if (o.lane_change_cost >= 0) c.lane_change_penalty = o.lane_change_cost;
   return c;
 }
 

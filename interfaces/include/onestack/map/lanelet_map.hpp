@@ -160,10 +160,18 @@ class LaneletMap {
   std::unordered_map<Id, Index> point_ids_, linestring_ids_, lanelet_ids_, area_ids_, regulatory_ids_;
 };
 
-// Lanelet2's centerline: walks both bounds, each step advancing on the side whose next
-// point is closer to the current point on the other side; points are the midpoints.
+// Lanelet2's centerline construction (lanelet2_core's calculateCenterline, rewritten):
+// from the midpoint of the two start points, each step moves on one bound to the point
+// (at or after the next one) nearest the other bound's current point whose connection is
+// usable: the step from the last centre point to the new one meets neither bound nor
+// leaves through the entry or exit line, and the connection between the bounds crosses
+// neither bound elsewhere. The side with the nearer such point moves (left on a tie), and
+// may skip points; the midpoint of the two end points closes the line.
 std::vector<msgs::Point2> compute_centerline(const std::vector<msgs::Point2>& left,
                                              const std::vector<msgs::Point2>& right);
 double polyline_length(const std::vector<msgs::Point2>& line);
+// Lanelet2's approximatedLength2d of a line: the distances between every step-th point,
+// step = max(1, n / 10), plus the rest to the last point.
+double approximated_length(const std::vector<msgs::Point2>& line);
 
 }  // namespace onestack::map

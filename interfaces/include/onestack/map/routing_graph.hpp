@@ -3,9 +3,16 @@
 // A vertex is a passable lanelet in one direction (two-way lanelets give two vertices).
 // Edges: successor (bounds continue point for point), left / right neighbour sharing a
 // bound with a permitted lane change, adjacent neighbours without one, and conflicts
-// (overlapping lanelets that are not neighbours or successors). Costs: distance (half the
-// centerline length of each of the two lanelets, as Lanelet2) or travel time at the speed
-// limit, plus a fixed lane-change penalty.
+// (overlapping lanelets that are not neighbours or successors). A successor edge costs half
+// the cost of each of its two lanelets, a lane change a fixed penalty (Lanelet2's routing
+// costs); a lanelet's cost is, by kind:
+// - kDistance (Lanelet2's RoutingCostDistance): its length as Lanelet2's
+//   approximatedLength2d takes it, the 2-D length of the left bound in the driving
+//   direction sampled every max(1, n / 10) points (an inverted lanelet's left bound is its
+//   right bound reversed);
+// - kTravelTime (RoutingCostTravelTime): that length over the speed limit (a limit of 0,
+//   which Lanelet2 takes as the largest double, costs nothing; so does a negative one);
+// - kCenterline: the centerline's length (this project's cost before it followed Lanelet2).
 #include <optional>
 #include <vector>
 
@@ -15,9 +22,11 @@
 namespace onestack::map {
 
 struct RoutingCost {
-  enum class Kind { kDistance, kTravelTime };
+  enum class Kind { kDistance, kTravelTime, kCenterline };
   Kind kind = Kind::kDistance;
-  double lane_change_penalty = 10.0;  // m (distance) or s (travel time)
+  double lane_change_penalty = 10.0;  // m (distance, centerline) or s (travel time)
+  // A kind with Lanelet2's default lane-change penalty: 10 m, or 5 s for travel time.
+  static RoutingCost of(Kind k) { return {k, k == Kind::kTravelTime ? 5.0 : 10.0}; }
 };
 
 struct Vertex {
