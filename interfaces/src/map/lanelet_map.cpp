@@ -92,9 +92,7 @@ void LaneletMap::rebuild_indexes() {
 namespace {
 double dist(const msgs::Point2& a, const msgs::Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 msgs::Point2 mid(const msgs::Point2& a, const msgs::Point2& b) { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
-}  // namespace
 
-namespace {
 using P = msgs::Point2;
 struct Seg {
   P a, b;

@@ -120,6 +120,7 @@ class LidarPerception final : public stages::PerceptionStage {
       const bool fresh = c && now - rt::to_seconds(c->stamp) <= max_age_;
       scans_[k] = fresh ? std::span<const Point>(c->points) : std::span<const Point>();
       if (!fresh) stale_ += (stale_.empty() ? "" : ", ") + names_[k];
+      if (!compensate_) continue;
       // the vehicle at the scan's time, from the pose and its velocity
       const double dt = fresh ? rt::to_seconds(c->stamp) - pose_t : 0;
       const double yaw_k = yaw + w * dt, mid = yaw + 0.5 * w * dt;

@@ -214,7 +214,7 @@ void Judge::write_reports(const judge::Result& r) const {
     if (std::isfinite(e)) lat_sum += e, lat_max = std::max(lat_max, e), ++lat_n;
   const judge::PerceptionResult pr = judge::evaluate_perception(perception_, perception_params_);
   std::string perception_json = "null";
-  if (pr.evaluated)
+  if (pr.evaluated) {
     perception_json = "{\"frames\": " + std::to_string(pr.frames) + ", \"moving_actors\": " + std::to_string(pr.moving_actors) +
                       ", \"ospa_mean_m\": " + num(pr.ospa_mean, 3) + ", \"ospa_max_m\": " + num(pr.ospa_max, 3) +
                       ", \"ospa_c_m\": " + num(perception_params_.ospa_c, 1) + ", \"id_switches\": " + std::to_string(pr.id_switches) +
@@ -222,7 +222,6 @@ void Judge::write_reports(const judge::Result& r) const {
                       ", \"latency_mean_s\": " + num(pr.latency_mean_s, 2) + ", \"latency_max_s\": " + num(pr.latency_max_s, 2) +
                       ", \"standing_covered\": " + num(pr.standing_covered, 3) +
                       ", \"false_objects_per_frame\": " + num(pr.false_objects_per_frame, 2) + ", \"events\": [";
-  if (pr.evaluated) {
     for (std::size_t i = 0; i < pr.events.size(); ++i) {
       const auto& e = pr.events[i];
       perception_json += std::string(i ? ", " : "") + "{\"t\": " + num(e.t, 2) + ", \"kind\": " + json_string(e.kind) +

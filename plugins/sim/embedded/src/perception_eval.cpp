@@ -24,6 +24,7 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
   std::size_t ospa_frames = 0;
   std::size_t standing_frames = 0, standing_ok = 0, false_objects = 0;
   std::vector<msgs::Point2> truth_pts, seen_pts;
+  std::vector<int> matched_unjudged;
   for (const auto& s : samples) {
     truth_pts.clear();
     seen_pts.clear();
@@ -40,6 +41,8 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
       if (match_of_truth[ij.first] < 0 && !used[ij.second]) match_of_truth[ij.first] = static_cast<int>(ij.second), used[ij.second] = 1;
     for (std::size_t j = 0; j < s.seen.size(); ++j)
       if (!used[j] && std::hypot(s.seen[j].x - s.ego_x, s.seen[j].y - s.ego_y) <= p.range) ++false_objects;
+    // objects matching an actor not judged as moving now (left out of OSPA below)
+    matched_unjudged.assign(s.seen.size(), 0);
     for (std::size_t i = 0; i < s.truth.size(); ++i) {
       const auto& a = s.truth[i];
       const bool judged = a.visible && std::hypot(a.x - s.ego_x, a.y - s.ego_y) <= p.range;
@@ -49,6 +52,7 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
       }
       if (!judged || a.speed < p.moving_speed) {
         hist[a.id].unmatched_run = 0;  // not judged now: a gap is no loss
+        if (match_of_truth[i] >= 0) matched_unjudged[static_cast<std::size_t>(match_of_truth[i])] = 1;
         continue;
       }
       truth_pts.push_back({a.x, a.y});
@@ -78,12 +82,6 @@ PerceptionResult evaluate_perception(const std::vector<PerceptionSample>& sample
     // OSPA between the judged moving actors and the reported objects in range, leaving out
     // objects that match an actor not judged as moving now (a slow or standing one that
     // perception rightly reports); frames with neither do not count.
-    std::vector<int> matched_unjudged(s.seen.size(), 0);
-    for (std::size_t i = 0; i < s.truth.size(); ++i) {
-      const auto& a = s.truth[i];
-      const bool moving = a.visible && a.speed >= p.moving_speed && std::hypot(a.x - s.ego_x, a.y - s.ego_y) <= p.range;
-      if (!moving && match_of_truth[i] >= 0) matched_unjudged[static_cast<std::size_t>(match_of_truth[i])] = 1;
-    }
     for (std::size_t j = 0; j < s.seen.size(); ++j)
       if (!matched_unjudged[j] && std::hypot(s.seen[j].x - s.ego_x, s.seen[j].y - s.ego_y) <= p.range + p.gate)
         seen_pts.push_back({s.seen[j].x, s.seen[j].y});
