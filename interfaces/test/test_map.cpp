@@ -1,4 +1,5 @@
 // The map library: loader, traffic rules, routing graph, driving area, queries.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -14,6 +15,7 @@
 
 using namespace onestack;
 using namespace onestack::map;
+using P2 = msgs::Point2;
 
 namespace {
 const std::filesystem::path kSource = ONESTACK_SOURCE_DIR;
@@ -114,6 +116,72 @@ TEST_CASE("the test towns load cleanly in both handednesses") {
     for (const auto& l : m->lanelets) crosswalk = crosswalk || l.subtype == "crosswalk";
     CHECK(crosswalk);
   }
+}
+
+// A right U-turn whose inner (right) bound is drawn with three points: where that bound is
+// drawn in the driving direction, the middle-point test of Lanelet2's alignment takes the
+// left bound's middle for a point right of it (the nearest point of the right bound is its
+// corner), inverts the right bound and leaves the bounds running against each other.
+std::string u_turn(bool left_reversed, bool right_reversed) {
+  std::vector<std::pair<double, double>> left{{0.0, 1.6}, {1.9, 1.4}, {4.3, 0.8},  {7.1, -0.5},
+                                               {8.7, -1.7}, {13.2, -9.3}, {13.4, -10.7}, {0.7, -25.3}},
+      right{{0.0, -1.6}, {1.1, -1.6}, {0.6, -22.2}};
+  std::string s;
+  int id = 1;
+  auto way = [&](int way_id, std::vector<std::pair<double, double>> pts, bool reversed) {
+    if (reversed) std::reverse(pts.begin(), pts.end());
+    std::string w = "<way id='" + std::to_string(way_id) + "'>";
+    for (const auto& [x, y] : pts) {
+      s += "<node id='" + std::to_string(id) + "' lat='0' lon='0'><tag k='local_x' v='" + std::to_string(x) +
+           "'/><tag k='local_y' v='" + std::to_string(y) + "'/></node>\n";
+      w += "<nd ref='" + std::to_string(id++) + "'/>";
+    }
+    return w + "<tag k='type' v='line_thin'/><tag k='subtype' v='solid'/></way>\n";
+  };
+  const std::string ways = way(10, left, left_reversed) + way(11, right, right_reversed);
+  return osm(s + ways + "<relation id='30'><member type='way' ref='10' role='left'/><member type='way' ref='11' role='right'/>"
+                        "<tag k='type' v='lanelet'/><tag k='subtype' v='road'/></relation>\n");
+}
+
+TEST_CASE("bounds still running against each other after Lanelet2's alignment are turned, with a warning") {
+  for (bool lr : {false, true})
+    for (bool rr : {false, true}) {
+      INFO("left way reversed " << lr << ", right way reversed " << rr);
+      auto m = load_osm_string(u_turn(lr, rr), "u.osm");
+      REQUIRE(m->lanelets.size() == 1);
+      if (!rr) {  // the alignment fails exactly where the right way is drawn in the driving direction
+        REQUIRE(m->issues.size() == 1);
+        CHECK(m->issues[0].severity == MapIssue::Severity::kWarning);
+        CHECK(m->issues[0].element == "lanelet 30");
+        CHECK(m->issues[0].line > 0);
+        CHECK_THAT(m->issues[0].message, Catch::Contains("against each other") && Catch::Contains("right bound is reversed"));
+      } else {
+        for (const auto& i : m->issues) FAIL_CHECK(i.str("u.osm"));
+      }
+      const Lanelet& l = m->lanelets[0];
+      // both bounds start at the U-turn's entry, the eight-point bound on the left
+      const auto left = m->polyline(l.left), right = m->polyline(l.right);
+      CHECK(left.size() == 8);
+      CHECK(left.front().y == Approx(1.6));
+      CHECK(right.front().y == Approx(-1.6));
+      CHECK(right.back().y == Approx(-22.2));
+      // the centreline runs from entry to exit without crossing itself
+      const auto& c = l.centerline;
+      CHECK(std::hypot(c.front().x, c.front().y) < 1e-9);
+      CHECK(std::hypot(c.back().x - 0.65, c.back().y + 23.75) < 1e-9);
+      const auto cr = [](P2 o, P2 p, P2 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); };
+      for (std::size_t a = 1; a < c.size(); ++a)
+        for (std::size_t b = a + 2; b < c.size(); ++b) {
+          const bool crossing = cr(c[a - 1], c[a], c[b - 1]) * cr(c[a - 1], c[a], c[b]) < 0 &&
+                                cr(c[b - 1], c[b], c[a - 1]) * cr(c[b - 1], c[b], c[a]) < 0;
+          CHECK_FALSE(crossing);
+        }
+      CHECK(l.length > 25);
+      CHECK(l.length < 45);
+    }
+  // a lane whose bounds pair up after the alignment gets no warning (the shipped maps and the
+  // Lanelet2 example load without warnings: tests above)
+  for (const auto& i : load_osm_string(two_lanes("line_thin", "dashed"), "m.osm")->issues) FAIL_CHECK(i.str("m.osm"));
 }
 
 TEST_CASE("loader: broken input gives issues naming the element and the line, never a crash") {
@@ -501,7 +569,6 @@ TEST_CASE("mapping_example.osm: centerlines and routing costs as Lanelet2's") {
 namespace {
 // A plain port of the centerline rule for the check below: every candidate in order of
 // distance, every segment tested, no boxes.
-using P2 = msgs::Point2;
 double cr(const P2& o, const P2& a, const P2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 bool on(const P2& p, const P2& q, const P2& r) {
   return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
@@ -596,7 +663,10 @@ TEST_CASE("centerline: the same points as a plain port of the rule, on random bo
   // point (the connection to (0, 0) runs along the left bound), so the right side moves.
   const auto closed = compute_centerline({{0, 0}, {0, 3}, {10, 3}}, {{0, 0}, {10, 0}});
   CHECK(eq(closed, {{0, 0}, {5, 1.5}, {10, 1.5}}));
-  // A tie goes to the left: equal distances from both sides' next points.
-  const auto tie = compute_centerline({{0, 2}, {4, 2}}, {{0, 0}, {4, 0}});
-  CHECK(eq(tie, {{0, 1}, {2, 1}, {4, 1}}));
+  // A tie goes to the left: (4, 2) is as far from (1, 0) as (3, 0) from (0, 2), and the two
+  // steps end at different centre points (2.5, 1) and (1.5, 1).
+  const std::vector<P2> tie_left{{0, 2}, {4, 2}}, tie_right{{1, 0}, {3, 0}};
+  const auto tie = compute_centerline(tie_left, tie_right);
+  CHECK(eq(tie, {{0.5, 1}, {2.5, 1}, {3.5, 1}}));
+  CHECK(eq(reference_centerline(tie_left, tie_right), tie));
 }

@@ -89,6 +89,24 @@ void LaneletMap::rebuild_indexes() {
   build(regulatory_ids_, regulatory);
 }
 
+void LaneletMap::adopt_indexes(IdMap pts, IdMap lss, IdMap lls, IdMap regs) {
+  auto take = [](IdMap& own, IdMap& given, const auto& v) {
+    if (given.size() == v.size()) {
+      own = std::move(given);
+      return;
+    }
+    own.clear();
+    own.reserve(v.size());
+    for (Index i = 0; i < v.size(); ++i) own.emplace(v[i].id, i);
+  };
+  take(point_ids_, pts, points);
+  take(linestring_ids_, lss, linestrings);
+  take(lanelet_ids_, lls, lanelets);
+  take(regulatory_ids_, regs, regulatory);
+  IdMap none;
+  take(area_ids_, none, areas);
+}
+
 namespace {
 double dist(const msgs::Point2& a, const msgs::Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 msgs::Point2 mid(const msgs::Point2& a, const msgs::Point2& b) { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
@@ -103,16 +121,21 @@ bool same(const P& a, const P& b) { return a.x == b.x && a.y == b.y; }
 bool within(const P& p, const P& q, const P& r) {
   return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
 }
-// Closed segments share a point (touching ends and collinear overlaps count).
-bool intersects(const Seg& s, const Seg& t) {
-  if (std::max(s.a.x, s.b.x) < std::min(t.a.x, t.b.x) || std::max(t.a.x, t.b.x) < std::min(s.a.x, s.b.x) ||
-      std::max(s.a.y, s.b.y) < std::min(t.a.y, t.b.y) || std::max(t.a.y, t.b.y) < std::min(s.a.y, s.b.y))
-    return false;  // boxes apart
+struct Box {
+  double x0, y0, x1, y1;
+  bool apart(const Box& o) const { return x1 < o.x0 || o.x1 < x0 || y1 < o.y0 || o.y1 < y0; }
+};
+Box box_of(const Seg& s) {
+  return {std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y)};
+}
+// Closed segments whose boxes overlap share a point (touching ends and collinear overlaps count).
+bool meet(const Seg& s, const Seg& t) {
   const double d1 = cross(t.a, t.b, s.a), d2 = cross(t.a, t.b, s.b), d3 = cross(s.a, s.b, t.a), d4 = cross(s.a, s.b, t.b);
   if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
   return (d1 == 0 && within(t.a, t.b, s.a)) || (d2 == 0 && within(t.a, t.b, s.b)) || (d3 == 0 && within(s.a, s.b, t.a)) ||
          (d4 == 0 && within(s.a, s.b, t.b));
 }
+bool intersects(const Seg& s, const Seg& t) { return !box_of(s).apart(box_of(t)) && meet(s, t); }
 bool left_of(const P& a, const P& b, const P& p) { return cross(a, b, p) > 0; }
 
 // The geometric tests of Lanelet2's centerline construction (its BoundChecker), on the
@@ -120,10 +143,7 @@ bool left_of(const P& a, const P& b, const P& p) { return cross(a, b, p) > 0; }
 // bound at once (a map load builds hundreds of these: the boxes live in scratch buffers).
 class Bounds {
  public:
-  static constexpr std::size_t kChunk = 8;
-  struct Box {
-    double x0, y0, x1, y1;
-  };
+  static constexpr std::size_t kChunk = 4;
   Bounds(const std::vector<P>& left, const std::vector<P>& right, std::vector<Box>& left_boxes, std::vector<Box>& right_boxes)
       : left_{left, left_boxes}, right_{right, right_boxes}, entry_{right.front(), left.front()}, exit_{left.back(), right.back()} {
     boxes(left, left_boxes), boxes(right, right_boxes);
@@ -132,11 +152,13 @@ class Bounds {
   // leave through the entry or the exit line.
   bool blocks(const Seg& c) const {
     const auto start_elsewhere = [&](const P& a, const P&) { return !same(a, c.a); };
-    return any(left_, c, start_elsewhere) || any(right_, c, start_elsewhere) || crosses(entry_, c) || crosses(exit_, c);
+    return any(left_, c, start_elsewhere, kNone) || any(right_, c, start_elsewhere, kNone) || crosses(entry_, c) ||
+           crosses(exit_, c);
   }
-  // A connection between the bounds ending at `c.b` may not cross that side's bound elsewhere.
-  bool crossed(const Seg& c, bool left) const {
-    return any(left ? left_ : right_, c, [&](const P& a, const P& b) { return !same(a, c.b) && !same(b, c.b); });
+  // A connection between the bounds ending at `c.b`, point `at` of that side's bound, may not
+  // cross that bound elsewhere (the two segments at `at` touch it by construction: skipped).
+  bool crossed(const Seg& c, bool left, std::size_t at) const {
+    return any(left ? left_ : right_, c, [&](const P& a, const P& b) { return !same(a, c.b) && !same(b, c.b); }, at);
   }
   struct Line {
     const std::vector<P>& pts;
@@ -154,16 +176,25 @@ class Bounds {
       out.push_back(b);
     }
   }
-  // Some segment of the line meets c and passes `counts`.
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-2);
+  // Some segment of the line, other than the two at point `skip`, meets c and passes `counts`.
   template <typename F>
-  static bool any(const Line& line, const Seg& c, F&& counts) {
-    const double x0 = std::min(c.a.x, c.b.x), x1 = std::max(c.a.x, c.b.x), y0 = std::min(c.a.y, c.b.y), y1 = std::max(c.a.y, c.b.y);
+  static bool any(const Line& line, const Seg& c, F&& counts, std::size_t skip) {
+    const Box cb = box_of(c);
     for (std::size_t q = 0; q < line.boxes.size(); ++q) {
-      const Box& b = line.boxes[q];
-      if (b.x1 < x0 || x1 < b.x0 || b.y1 < y0 || y1 < b.y0) continue;
+      if (line.boxes[q].apart(cb)) continue;
       const std::size_t first = q * kChunk, last = std::min(first + kChunk, line.pts.size() - 1);
-      for (std::size_t k = first + 1; k <= last; ++k)
-        if (intersects({line.pts[k - 1], line.pts[k]}, c) && counts(line.pts[k - 1], line.pts[k])) return true;
+      // a segment with both ends strictly on one side of c's line cannot meet c (the side is
+      // the same product meet() computes first)
+      double side = cross(c.a, c.b, line.pts[first]);
+      for (std::size_t k = first + 1; k <= last; ++k) {
+        const double prev = side;
+        side = cross(c.a, c.b, line.pts[k]);
+        if ((prev > 0 && side > 0) || (prev < 0 && side < 0)) continue;
+        if (k == skip || k == skip + 1) continue;  // segment k runs from point k - 1 to point k
+        const Seg s{line.pts[k - 1], line.pts[k]};
+        if (!box_of(s).apart(cb) && meet(s, c) && counts(s.a, s.b)) return true;
+      }
     }
     return false;
   }
@@ -172,44 +203,64 @@ class Bounds {
   Seg entry_, exit_;
 };
 
-// The nearest point of `side` at index `from` or later to `other` (half the distance
-// between them) whose connection to `other` is a valid next centerline step from `last`.
-std::optional<std::pair<std::size_t, double>> next_point(const std::vector<P>& side, std::size_t from, const P& other,
-                                                         const Bounds& bounds, const P& last, bool is_left,
-                                                         std::vector<std::pair<double, std::size_t>>& order) {
-  const auto usable = [&](std::size_t k) {
-    const P& c = side[k];
-    return !bounds.blocks({last, mid(other, c)}) && !bounds.crossed({other, c}, is_left) && !bounds.crossed({c, other}, !is_left);
-  };
-  if (from >= side.size()) return std::nullopt;
-  // Distances as boost.geometry takes them (the root of the squared sum), ordered by their
-  // squares. Mostly the nearest point is usable: find it in one pass, sort only if not.
-  const auto sq = [&](std::size_t k) {
-    const double dx = side[k].x - other.x, dy = side[k].y - other.y;
-    return dx * dx + dy * dy;
-  };
-  // chunks whose box is no nearer than the best so far hold no better point (ties go to
-  // the lower index, and chunks come in index order)
-  std::pair<double, std::size_t> best{INFINITY, side.size()};
-  const auto& boxes = bounds.line(is_left).boxes;
-  // chunk q holds points q * kChunk .. (q + 1) * kChunk: the first holding `from` may be
-  // the one it ends (a bound's last point starts no chunk)
-  for (std::size_t q = from == 0 ? 0 : (from - 1) / Bounds::kChunk; q < boxes.size(); ++q) {
-    const auto& b = boxes[q];
-    const double dx = std::max({b.x0 - other.x, 0.0, other.x - b.x1}), dy = std::max({b.y0 - other.y, 0.0, other.y - b.y1});
-    if (dx * dx + dy * dy >= best.first) continue;
-    const std::size_t end = std::min((q + 1) * Bounds::kChunk, side.size() - 1);
-    for (std::size_t k = std::max(from, q * Bounds::kChunk); k <= end; ++k) best = std::min(best, std::pair{sq(k), k});
+// The points of `side` at index `from` or later in order of their distance to `other`
+// (half the distance between them is the step's length), nearest first, ties to the lower
+// index. Mostly the nearest is taken: it is found in one pass over the chunk boxes, and the
+// rest is sorted only when it is rejected.
+class Candidates {
+ public:
+  Candidates(const std::vector<P>& side, const std::vector<Box>& boxes, std::size_t from, const P& other,
+             std::vector<std::pair<double, std::size_t>>& order)
+      : side_(side), from_(from), other_(other), order_(order) {
+    best_ = {INFINITY, side.size()};
+    if (from >= side.size()) return;
+    // chunks whose box is no nearer than the best so far hold no better point (ties go to
+    // the lower index, and chunks come in index order); chunk q holds points q * kChunk ..
+    // (q + 1) * kChunk: the first holding `from` may be the one it ends
+    for (std::size_t q = from == 0 ? 0 : (from - 1) / Bounds::kChunk; q < boxes.size(); ++q) {
+      const auto& b = boxes[q];
+      const double dx = std::max({b.x0 - other.x, 0.0, other.x - b.x1}), dy = std::max({b.y0 - other.y, 0.0, other.y - b.y1});
+      if (dx * dx + dy * dy >= best_.first) continue;
+      const std::size_t end = std::min((q + 1) * Bounds::kChunk, side.size() - 1);
+      for (std::size_t k = std::max(from, q * Bounds::kChunk); k <= end; ++k) best_ = std::min(best_, std::pair{sq(k), k});
+    }
   }
-  if (best.second >= side.size()) return std::nullopt;
-  if (usable(best.second)) return std::pair{best.second, std::sqrt(best.first) / 2};
-  order.clear();
-  for (std::size_t k = from; k < side.size(); ++k) order.push_back({sq(k), k});
-  std::sort(order.begin(), order.end());
-  for (const auto& [d2, k] : order)
-    if (k != best.second && usable(k)) return std::pair{k, std::sqrt(d2) / 2};
-  return std::nullopt;
-}
+  // the current candidate: its index and half its distance (as boost.geometry takes
+  // distances, the root of the squared sum); nullopt when none is left
+  std::optional<std::pair<std::size_t, double>> peek() const {
+    if (!sorted_) {
+      if (best_.second >= side_.size()) return std::nullopt;
+      return std::pair{best_.second, std::sqrt(best_.first) / 2};
+    }
+    if (pos_ >= order_.size()) return std::nullopt;
+    return std::pair{order_[pos_].second, std::sqrt(order_[pos_].first) / 2};
+  }
+  // the current candidate is not usable: move on to the next nearest
+  void reject() {
+    if (sorted_) {
+      ++pos_;
+      return;
+    }
+    sorted_ = true;
+    order_.clear();
+    for (std::size_t k = from_; k < side_.size(); ++k)
+      if (k != best_.second) order_.push_back({sq(k), k});
+    std::sort(order_.begin(), order_.end());
+  }
+
+ private:
+  double sq(std::size_t k) const {
+    const double dx = side_[k].x - other_.x, dy = side_[k].y - other_.y;
+    return dx * dx + dy * dy;
+  }
+  const std::vector<P>& side_;
+  std::size_t from_;
+  P other_;
+  std::vector<std::pair<double, std::size_t>>& order_;
+  std::pair<double, std::size_t> best_;
+  bool sorted_ = false;
+  std::size_t pos_ = 0;
+};
 }  // namespace
 
 std::vector<msgs::Point2> compute_centerline(const std::vector<msgs::Point2>& left,
@@ -217,7 +268,7 @@ std::vector<msgs::Point2> compute_centerline(const std::vector<msgs::Point2>& le
   std::vector<msgs::Point2> c;
   if (left.empty() || right.empty()) return c;
   c.reserve(left.size() + right.size());
-  thread_local std::vector<Bounds::Box> left_boxes, right_boxes;  // scratch, kept between calls
+  thread_local std::vector<Box> left_boxes, right_boxes;  // scratch, kept between calls
   const Bounds bounds(left, right, left_boxes, right_boxes);
   c.push_back(mid(left[0], right[0]));
   std::size_t i = 0, j = 0;
@@ -225,19 +276,33 @@ std::vector<msgs::Point2> compute_centerline(const std::vector<msgs::Point2>& le
     if (left.size() < 2) return c;
     i = 1;
   }
-  thread_local std::vector<std::pair<double, std::size_t>> order;  // scratch for the rare sorted search
-  // Each step moves on the side whose next usable point is nearer the other side's current
-  // point (left on a tie); every step advances, so this ends.
+  thread_local std::vector<std::pair<double, std::size_t>> left_order, right_order;  // scratch for the rare sorted search
+  // Each step moves on the side whose nearest usable point (at or after its next one) is
+  // nearer the other side's current point, left on a tie. The candidates of both sides are
+  // taken in one merged order of distance (left first on a tie), so the first usable one is
+  // that side's: only it needs the usability tests. Every step advances, so this ends.
   while (true) {
-    const auto l = next_point(left, i + 1, right[j], bounds, c.back(), true, order);
-    const auto r = next_point(right, j + 1, left[i], bounds, c.back(), false, order);
-    if (l && (!r || l->second <= r->second)) {
-      i = l->first;
-    } else if (r) {
-      j = r->first;
-    } else {
-      break;
+    Candidates lc(left, bounds.line(true).boxes, i + 1, right[j], left_order);
+    Candidates rc(right, bounds.line(false).boxes, j + 1, left[i], right_order);
+    bool moved = false;
+    while (true) {
+      const auto l = lc.peek(), r = rc.peek();
+      if (!l && !r) break;
+      const bool is_left = l && (!r || l->second <= r->second);
+      const std::size_t k = is_left ? l->first : r->first;
+      const P& p = is_left ? left[k] : right[k];
+      const P& other = is_left ? right[j] : left[i];
+      const std::size_t other_index = is_left ? j : i;
+      // the step from the last centre point, and the connection between the bounds
+      if (!bounds.blocks({c.back(), mid(other, p)}) && !bounds.crossed({other, p}, is_left, k) &&
+          !bounds.crossed({p, other}, !is_left, other_index)) {
+        (is_left ? i : j) = k;
+        moved = true;
+        break;
+      }
+      (is_left ? lc : rc).reject();
     }
+    if (!moved) break;
     c.push_back(mid(left[i], right[j]));
   }
   // the centre of the two end points closes it in any case

@@ -46,23 +46,36 @@ bool parse_double(const char* s, double& out) {
 
 class Loader {
  public:
-  Loader(const std::string& text, const std::string& name, const LoadOptions& opts)
-      : text_(text), name_(name), opts_(opts), map_(std::make_shared<LaneletMap>()) {
-    for (std::size_t i = 0; i < text_.size(); ++i)
-      if (text_[i] == '\n') newlines_.push_back(i);
+  // `text` is parsed in place (pugixml's in-situ mode): the loader owns it.
+  Loader(std::string text, const std::string& name, const LoadOptions& opts)
+      : text_(std::move(text)), name_(name), opts_(opts), map_(std::make_shared<LaneletMap>()) {
+    const char* const begin = text_.data();
+    const char* const end = begin + text_.size();
+    for (const char* p = begin; (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))); ++p)
+      newlines_.push_back(static_cast<std::size_t>(p - begin));
   }
 
   std::shared_ptr<LaneletMap> run() {
     pugi::xml_document doc;
-    const pugi::xml_parse_result res = doc.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
+    const pugi::xml_parse_result res = doc.load_buffer_inplace(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
     if (!res) throw MapError(name_ + ":" + std::to_string(line_of(res.offset)) + ": XML error: " + res.description());
     const pugi::xml_node osm = doc.child("osm");
     if (!osm) throw MapError(name_ + ":1: not an OSM file (no <osm> element)");
     map_->source = name_;
-    read_nodes(osm);
+    // one pass sorts the elements by kind (document order kept within each kind)
+    std::vector<pugi::xml_node> nodes, ways, relations;
+    for (pugi::xml_node n = osm.first_child(); n; n = n.next_sibling()) {
+      const char* tag = n.name();
+      if (std::strcmp(tag, "node") == 0) nodes.push_back(n);
+      else if (std::strcmp(tag, "way") == 0) ways.push_back(n);
+      else if (std::strcmp(tag, "relation") == 0) relations.push_back(n);
+    }
+    point_ids_.reserve(nodes.size());
+    way_ids_.reserve(ways.size());
+    read_nodes(nodes);
     project();
-    read_ways(osm);
-    read_relations(osm);
+    read_ways(ways);
+    read_relations(relations);
     finish();
     return map_;
   }
@@ -91,17 +104,25 @@ class Loader {
     double lat = NAN, lon = NAN, ele = 0, lx = NAN, ly = NAN;
   };
 
-  void read_nodes(const pugi::xml_node& osm) {
-    for (const auto& n : osm.children("node")) {
-      if (deleted(n)) continue;
+  void read_nodes(const std::vector<pugi::xml_node>& nodes) {
+    for (const auto& n : nodes) {
+      // the attributes in one pass (a node has five or so; looking each up by name walks them all)
+      const char *id_s = "", *lat_s = "", *lon_s = "", *action = "";
+      for (pugi::xml_attribute a = n.first_attribute(); a; a = a.next_attribute()) {
+        const char* an = a.name();
+        if (std::strcmp(an, "id") == 0) id_s = a.value();
+        else if (std::strcmp(an, "lat") == 0) lat_s = a.value();
+        else if (std::strcmp(an, "lon") == 0) lon_s = a.value();
+        else if (std::strcmp(an, "action") == 0) action = a.value();
+      }
+      if (std::strcmp(action, "delete") == 0) continue;
       Id id = 0;
-      if (!parse_id(n.attribute("id").value(), id)) {
-        issue(Severity::kError, "node", n, std::string("invalid id '") + n.attribute("id").value() + "'");
+      if (!parse_id(id_s, id)) {
+        issue(Severity::kError, "node", n, std::string("invalid id '") + id_s + "'");
         continue;
       }
       RawNode r;
-      const bool has_geo = parse_double(n.attribute("lat").value(), r.lat) && parse_double(n.attribute("lon").value(), r.lon) &&
-                           std::abs(r.lat) <= 90 && std::abs(r.lon) <= 180;
+      const bool has_geo = parse_double(lat_s, r.lat) && parse_double(lon_s, r.lon) && std::abs(r.lat) <= 90 && std::abs(r.lon) <= 180;
       for (const auto& t : n.children("tag")) {
         const std::string_view k = t.attribute("k").value();
         double v = 0;
@@ -182,8 +203,8 @@ class Loader {
     }
   }
 
-  void read_ways(const pugi::xml_node& osm) {
-    for (const auto& w : osm.children("way")) {
+  void read_ways(const std::vector<pugi::xml_node>& ways) {
+    for (const auto& w : ways) {
       if (deleted(w)) continue;
       Id id = 0;
       if (!parse_id(w.attribute("id").value(), id)) {
@@ -194,7 +215,13 @@ class Loader {
       LineString ls;
       ls.id = id;
       ls.line = line_of(w);
-      for (const auto& nd : w.children("nd")) {
+      // one walk over the way's children: node references, then the tags
+      bool has_tags = false;
+      for (pugi::xml_node nd = w.first_child(); nd; nd = nd.next_sibling()) {
+        if (std::strcmp(nd.name(), "nd") != 0) {
+          has_tags = has_tags || std::strcmp(nd.name(), "tag") == 0;
+          continue;
+        }
         Id ref = 0;
         if (!parse_id(nd.attribute("ref").value(), ref)) {
           issue(Severity::kError, el, nd, "invalid node reference");
@@ -212,7 +239,7 @@ class Loader {
         issue(Severity::kError, el, w, "has fewer than 2 valid points (dropped)");
         continue;
       }
-      ls.attributes = tags(w);
+      if (has_tags) ls.attributes = tags(w);
       ls.type = std::string(ls.attributes.get_or("type", ""));
       ls.subtype = std::string(ls.attributes.get_or("subtype", ""));
       if (!ls.type.empty() && !kLineTypes.count(ls.type))
@@ -227,7 +254,7 @@ class Loader {
   }
 
   struct Member {
-    std::string type, role;
+    std::string_view type, role;  // into the parsed document
     Id ref = 0;
     pugi::xml_node node;
   };
@@ -250,7 +277,7 @@ class Loader {
 
   Index way(const Member& m, const std::string& el) {
     if (m.type != "way") {
-      issue(Severity::kError, el, m.node, "role '" + m.role + "' must be a way, is a " + m.type);
+      issue(Severity::kError, el, m.node, "role '" + std::string(m.role) + "' must be a way, is a " + std::string(m.type));
       return kNoIndex;
     }
     auto it = way_ids_.find(m.ref);
@@ -261,10 +288,10 @@ class Loader {
     return it->second;
   }
 
-  void read_relations(const pugi::xml_node& osm) {
+  void read_relations(const std::vector<pugi::xml_node>& relations) {
     // Two passes: regulatory elements first (lanelets refer to them), lanelets and areas next.
     std::vector<pugi::xml_node> lanelets, areas, regelems;
-    for (const auto& r : osm.children("relation")) {
+    for (const auto& r : relations) {
       if (deleted(r)) continue;
       Id id = 0;
       if (!parse_id(r.attribute("id").value(), id)) {
@@ -314,7 +341,7 @@ class Loader {
       } else if (m.role == "right_of_way" || m.role == "yield") {
         roles.push_back({static_cast<Index>(map_->regulatory.size()), m.role == "yield", m.ref, m.node});
       } else if (m.role != "light_bulbs" && m.role != "cancels") {
-        issue(Severity::kWarning, el, m.node, "unknown member role '" + m.role + "'");
+        issue(Severity::kWarning, el, m.node, "unknown member role '" + std::string(m.role) + "'");
       }
     }
     if (e.kind == RegulatoryKind::kSpeedLimit) e.speed_limit_mps = speed_from_sign(e);
@@ -376,7 +403,7 @@ class Loader {
         if (it == regulatory_ids_.end()) issue(Severity::kError, el, m.node, "references missing regulatory element " + std::to_string(m.ref));
         else l.regulatory.push_back(it->second);
       } else {
-        issue(Severity::kWarning, el, m.node, "unknown member role '" + m.role + "'");
+        issue(Severity::kWarning, el, m.node, "unknown member role '" + std::string(m.role) + "'");
       }
     }
     if (!ok || !has_left || !has_right) {
@@ -393,8 +420,8 @@ class Loader {
       issue(Severity::kWarning, el, r, "unknown location '" + l.location + "'");
     if (auto ow = l.attributes.get("one_way"); ow && !l.attributes.get_bool("one_way"))
       issue(Severity::kWarning, el, r, "one_way must be yes or no, is '" + std::string(*ow) + "'");
-    // Bounds are oriented by their geometry (orient_bounds, Lanelet2's geometry::align).
-    orient_bounds(l);
+    // Bounds are oriented by their geometry (orient_bounds: Lanelet2's geometry::align, then the ends).
+    orient_bounds(l, r);
     const auto left = map_->polyline(l.left), right = map_->polyline(l.right);
     l.centerline = l.centerline_ls != kNoIndex ? map_->polyline({l.centerline_ls, false}) : compute_centerline(left, right);
     l.length = polyline_length(l.centerline);
@@ -408,15 +435,43 @@ class Loader {
 
   // Bounds may be stored in either direction; as Lanelet2's loader does, invert the left
   // bound unless the right bound's middle lies to its right, then the right bound unless
-  // the left bound's middle lies to its left.
-  void orient_bounds(Lanelet& l) {
-    auto middle = [&](const LineRef& r) {
-      const auto pl = map_->polyline(r);
+  // the left bound's middle lies to its left. That middle-point test can be fooled where a
+  // coarsely drawn bound cuts a tight bend (a U-turn drawn with three points on the inside):
+  // the bounds then still run against each other, and Lanelet2 keeps them so, with a
+  // centreline that cuts across the lanelet. Here the ends decide then: of the two ways to
+  // pair them, the one whose ring (left bound, then the right bound backwards) turns
+  // clockwise keeps the left bound on the left; a warning names the lanelet.
+  void orient_bounds(Lanelet& l, const pugi::xml_node& r) {
+    auto middle = [&](const LineRef& b) {
+      const auto pl = map_->polyline(b);
       if (pl.size() > 2) return pl[pl.size() / 2];
       return msgs::Point2{(pl.front().x + pl.back().x) / 2, (pl.front().y + pl.back().y) / 2};
     };
     if (!(map::project(map_->polyline(l.left), middle(l.right)).d < 0)) l.left = l.left.invert();
     if (!(map::project(map_->polyline(l.right), middle(l.left)).d > 0)) l.right = l.right.invert();
+    const Point &lf = map_->points[map_->front(l.left)], &lb = map_->points[map_->back(l.left)];
+    const Point &rf = map_->points[map_->front(l.right)], &rb = map_->points[map_->back(l.right)];
+    const auto d = [](const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); };
+    if (!(d(lf, rb) + d(lb, rf) < d(lf, rf) + d(lb, rb))) return;  // the ends pair up
+    const LineRef keep_left[2] = {l.left, l.right.invert()}, keep_right[2] = {l.left.invert(), l.right};
+    const bool flip_right = ring_area(keep_left[0], keep_left[1]) < 0 || !(ring_area(keep_right[0], keep_right[1]) < 0);
+    l.left = flip_right ? keep_left[0] : keep_right[0];
+    l.right = flip_right ? keep_left[1] : keep_right[1];
+    issue(Severity::kWarning, "lanelet " + std::to_string(l.id), r,
+          std::string("bounds run against each other after Lanelet2's alignment (Lanelet2 keeps them so, and its "
+                      "centreline cuts across the lanelet); the ") +
+              (flip_right ? "right" : "left") + " bound is reversed to keep the left bound on the left");
+  }
+
+  // Signed area of the ring left bound, then right bound backwards (negative: clockwise).
+  double ring_area(const LineRef& left, const LineRef& right) const {
+    const auto ring = map_->polygon(left, right);
+    double a = 0;
+    for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
+      const auto &p = ring[k], &q = ring[(k + 1) % n];
+      a += p.x * q.y - q.x * p.y;
+    }
+    return a / 2;
   }
 
   void read_area(const pugi::xml_node& r) {
@@ -436,7 +491,7 @@ class Loader {
         if (it != regulatory_ids_.end()) a.regulatory.push_back(it->second);
         else issue(Severity::kError, el, m.node, "references missing regulatory element " + std::to_string(m.ref));
       } else {
-        issue(Severity::kWarning, el, m.node, "unknown member role '" + m.role + "'");
+        issue(Severity::kWarning, el, m.node, "unknown member role '" + std::string(m.role) + "'");
       }
     }
     a.attributes = tags(r);
@@ -494,9 +549,11 @@ class Loader {
     }
   }
 
-  void finish() { map_->rebuild_indexes(); }
+  void finish() {
+    map_->adopt_indexes(std::move(point_ids_), std::move(way_ids_), std::move(lanelet_ids_), std::move(regulatory_ids_));
+  }
 
-  const std::string& text_;
+  std::string text_;
   std::string name_;
   LoadOptions opts_;
   std::shared_ptr<LaneletMap> map_;
@@ -509,16 +566,28 @@ class Loader {
 }  // namespace
 
 std::shared_ptr<LaneletMap> load_osm_string(const std::string& text, const std::string& name, const LoadOptions& options) {
-  return Loader(text, name, options).run();
+  return Loader(text, name, options).run();  // one copy, parsed in place
 }
 
 std::shared_ptr<LaneletMap> load_osm_file(const std::filesystem::path& file, const LoadOptions& options) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MapError(file.string() + ": cannot open map file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  return Loader(text, file.string(), options).run();
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {  // read at once; a stream that cannot tell its size is read piecewise
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    in.clear();
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = std::move(ss).str();
+  }
+  if (in.bad()) throw MapError(file.string() + ": cannot read map file");
+  return Loader(std::move(text), file.string(), options).run();
 }
 
 }  // namespace onestack::map

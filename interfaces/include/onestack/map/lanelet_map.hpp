@@ -151,6 +151,10 @@ class LaneletMap {
 
   // Called by loaders once all elements are in place.
   void rebuild_indexes();
+  // The same for a loader that kept the id maps it built while reading (each maps every
+  // element's id to its index; a map of the wrong size is rebuilt); areas are indexed here.
+  using IdMap = std::unordered_map<Id, Index>;
+  void adopt_indexes(IdMap points, IdMap linestrings, IdMap lanelets, IdMap regulatory);
 
  private:
   static Index find(const std::unordered_map<Id, Index>& m, Id id) {
