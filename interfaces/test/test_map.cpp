@@ -181,7 +181,8 @@ TEST_CASE("bounds still running against each other after Lanelet2's alignment ar
     }
   // a lane whose bounds pair up after the alignment gets no warning (the shipped maps and the
   // Lanelet2 example load without warnings: tests above)
-  for (const auto& i : load_osm_string(two_lanes("line_thin", "dashed"), "m.osm")->issues) FAIL_CHECK(i.str("m.osm"));
+  const auto straight = load_osm_string(two_lanes("line_thin", "dashed"), "m.osm");
+  for (const auto& i : straight->issues) FAIL_CHECK(i.str("m.osm"));
 }
 
 TEST_CASE("loader: broken input gives issues naming the element and the line, never a crash") {
