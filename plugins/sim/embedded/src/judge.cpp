@@ -59,6 +59,7 @@ rt::ParamSchema Judge::schema() {
       .add_double("pass_min_speed_compliance", 0.95, "", "speed-limit compliance a passing run reaches", 0, 1)
       .add_double("perception_range", 40, "m", "perception check: actors farther from the ego are not judged", 1, 500)
       .add_double("perception_gate", 3.0, "m", "perception check: a reported object this near an actor matches it", 0.1, 20)
+      .add_double("tracking_speed_cap", 13.89, "m/s", "tracking errors: the capped figures take frames up to this speed (50 km/h)", 0, 100)
       .add_int("perception_lost_frames", 3, "", "perception check: frames unmatched in a row while visible that make a lost track", 1, 100);
   return s;
 }
@@ -77,6 +78,8 @@ void Judge::configure(rt::Context& ctx) {
   objects_in_ = ctx.reader<msgs::ObjectList>(kSimObjects, rt::ReaderOptions::latest().as_optional());
   map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
   traj_in_ = ctx.reader<msgs::Curvepoints>(topics::kGuardedTrajectory, rt::ReaderOptions::latest().as_optional());
+  estimate_in_ = ctx.reader<msgs::Pose>(topics::kPose, rt::ReaderOptions::latest().as_optional());
+  tracking_speed_cap_ = ctx.params().get_double("tracking_speed_cap");
   perceived_in_ = ctx.reader<msgs::ObjectList>(topics::kObjects, rt::ReaderOptions::latest().as_optional());
   costmap_in_ = ctx.reader<msgs::OccupancyGrid>(topics::kCostmap, rt::ReaderOptions::latest().as_optional());
   perception_params_.range = ctx.params().get_double("perception_range");
@@ -91,6 +94,8 @@ void Judge::configure(rt::Context& ctx) {
 void Judge::start() {
   frames_.clear();
   lat_error_.clear();
+  ctrl_error_.clear();
+  frame_speed_.clear();
   perception_.clear();
   last_costmap_.reset();
   next_sample_ = rt::Time{0};
@@ -140,14 +145,18 @@ void Judge::step() {
       t.length = o.extent.x, t.width = o.extent.y;
       f.tracks.push_back(t);
     }
-  double lat = NAN;
+  double lat = NAN, ctrl = NAN;
   if (auto t = traj_in_->latest(); t && t->num_valid >= 2) {
     std::vector<Point2> line;
     for (const auto& p : *t) line.push_back({p.x, p.y});
     lat = std::abs(map::project(line, {f.x, f.y}).d);
+    // the controller sees the estimate, not the truth: its own error excludes localization's
+    if (auto e = estimate_in_->latest()) ctrl = std::abs(map::project(line, {e->pose.position.x, e->pose.position.y}).d);
   }
+  frame_speed_.push_back(f.v);
   frames_.push_back(std::move(f));
   lat_error_.push_back(lat);
+  ctrl_error_.push_back(ctrl);
 }
 
 // One perception sample per frame while a perception stage publishes: which actors a LiDAR
@@ -208,10 +217,8 @@ void Judge::stop() {
 void Judge::write_reports(const judge::Result& r) const {
   namespace fs = std::filesystem;
   fs::create_directories(report_dir_);
-  double lat_sum = 0, lat_max = 0;
-  std::size_t lat_n = 0;
-  for (double e : lat_error_)
-    if (std::isfinite(e)) lat_sum += e, lat_max = std::max(lat_max, e), ++lat_n;
+  const judge::TrackingStats truth = judge::tracking_stats(lat_error_, frame_speed_, tracking_speed_cap_);
+  const judge::TrackingStats ctrl = judge::tracking_stats(ctrl_error_, frame_speed_, tracking_speed_cap_);
   const judge::PerceptionResult pr = judge::evaluate_perception(perception_, perception_params_);
   std::string perception_json = "null";
   if (pr.evaluated) {
@@ -253,7 +260,9 @@ void Judge::write_reports(const judge::Result& r) const {
     << ", \"jerk_max\": " << num(r.jerk_max, 4) << ", \"yaw_rate_max\": " << num(r.yaw_rate_max, 4)
     << ", \"yaw_accel_max\": " << num(r.yaw_accel_max, 4) << ", \"red_light_violations\": " << r.red_light_violations
     << ", \"collisions\": " << r.collisions << ", \"at_fault_collisions\": " << r.at_fault_collisions
-    << ", \"tracking_error_mean_m\": " << num(lat_n ? lat_sum / lat_n : 0, 3) << ", \"tracking_error_max_m\": " << num(lat_max, 3)
+    << ", \"tracking_error_mean_m\": " << num(truth.mean, 3) << ", \"tracking_error_max_m\": " << num(truth.max, 3)
+    << ", \"tracking_error_rms_m\": " << num(truth.rms, 3) << ", \"control_error_rms_m\": " << num(ctrl.capped_rms, 3)
+    << ", \"control_error_max_m\": " << num(ctrl.capped_max, 3) << ", \"control_error_speed_cap_mps\": " << num(tracking_speed_cap_, 2)
     << "},\n  \"commonroad\": " << (r.goal_region_given ? std::string("{\"goal_reached\": ") + (r.goal_reached ? "true" : "false") +
                                                             ", \"reached_at_s\": " + num(r.goal_reached_t, 2) + "}"
                                                       : std::string("null"))
@@ -318,7 +327,9 @@ void Judge::write_reports(const judge::Result& r) const {
   row("yaw rate / yaw acceleration", num(r.yaw_rate_max, 3) + " rad/s / " + num(r.yaw_accel_max, 3) + " rad/s&sup2;");
   if (r.goal_region_given)
     row("CommonRoad goal region", r.goal_reached ? "reached at " + num(r.goal_reached_t, 1) + " s" : "NOT reached");
-  row("tracking error mean / max", num(lat_n ? lat_sum / lat_n : 0, 3) + " / " + num(lat_max, 3) + " m");
+  row("tracking error mean / RMS / max (true pose)", num(truth.mean, 3) + " / " + num(truth.rms, 3) + " / " + num(truth.max, 3) + " m");
+  row("controller's error RMS / max (own pose, up to " + num(tracking_speed_cap_ * 3.6, 0) + " km/h)",
+      num(ctrl.capped_rms, 3) + " / " + num(ctrl.capped_max, 3) + " m");
   if (pr.evaluated) {
     row("perception: OSPA mean / max (c = " + num(perception_params_.ospa_c, 0) + " m, moving actors)", num(pr.ospa_mean, 2) + " / " + num(pr.ospa_max, 2) + " m");
     row("perception: id switches / lost tracks / never matched", std::to_string(pr.id_switches) + " / " + std::to_string(pr.lost_tracks) +
@@ -416,6 +427,7 @@ void Judge::write_reports(const judge::Result& r) const {
   plot("longitudinal acceleration (Savitzky-Golay 8, 2)", "m/s²", [&](std::size_t i) { return at(r.lon_accel, i); });
   plot("longitudinal jerk (Savitzky-Golay 15, 2)", "m/s³", [&](std::size_t i) { return at(r.lon_jerk, i); });
   plot("lateral error to the guarded trajectory", "m", [&](std::size_t i) { return at(lat_error_, i); });
+  plot("controller's error (its own pose estimate to the guarded trajectory)", "m", [&](std::size_t i) { return at(ctrl_error_, i); });
   h << "<h2>Infractions</h2><table><tr><th>t [s]</th><th>kind</th><th>detail</th></tr>";
   for (const auto& f : r.infractions)
     h << "<tr><td>" << num(f.t, 1) << "</td><td>" << html(f.kind) << "</td><td>" << html(f.detail) << "</td></tr>";

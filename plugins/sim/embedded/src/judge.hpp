@@ -42,7 +42,11 @@ class Judge final : public rt::Component {
   std::shared_ptr<const map::LaneletMap> map_;
   std::unique_ptr<judge::JudgeMap> judge_map_;
   std::vector<judge::Frame> frames_;
-  std::vector<double> lat_error_;  // to the guarded trajectory, per frame (NaN: none)
+  std::vector<double> lat_error_;   // true pose to the guarded trajectory, per frame (NaN: none)
+  std::vector<double> ctrl_error_;  // the stack's own pose estimate to it: the controller's error
+  std::vector<double> frame_speed_;
+  rt::Reader<msgs::Pose>* estimate_in_ = nullptr;
+  double tracking_speed_cap_ = 13.89;
   // perception against the ground truth (when a perception stage publishes)
   rt::Reader<msgs::ObjectList>* perceived_in_ = nullptr;
   rt::Reader<msgs::OccupancyGrid>* costmap_in_ = nullptr;

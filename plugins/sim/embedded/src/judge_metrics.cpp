@@ -578,4 +578,19 @@ Result evaluate(const std::vector<Frame>& frames, const JudgeMap& jm, const scen
   return r;
 }
 
+
+TrackingStats tracking_stats(const std::vector<double>& error, const std::vector<double>& speed, double speed_cap) {
+  TrackingStats t;
+  double sum = 0, sq = 0, capped_sq = 0;
+  for (std::size_t i = 0; i < error.size(); ++i) {
+    const double e = std::abs(error[i]);
+    if (!std::isfinite(e)) continue;
+    ++t.frames, sum += e, sq += e * e, t.max = std::max(t.max, e);
+    if (i < speed.size() && speed[i] <= speed_cap) ++t.capped_frames, capped_sq += e * e, t.capped_max = std::max(t.capped_max, e);
+  }
+  if (t.frames) t.mean = sum / static_cast<double>(t.frames), t.rms = std::sqrt(sq / static_cast<double>(t.frames));
+  if (t.capped_frames) t.capped_rms = std::sqrt(capped_sq / static_cast<double>(t.capped_frames));
+  return t;
+}
+
 }  // namespace onestack::sim::judge

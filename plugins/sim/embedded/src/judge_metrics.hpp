@@ -110,6 +110,14 @@ bool boxes_overlap(const Box& a, const Box& b);  // touching counts
 // CommonRoad's goal test at one state: the body centre `centre`, speed v, heading yaw.
 bool in_goal(const scenario::GoalRegion& g, double t, Point2 centre, double v, double yaw);
 
+// Lateral errors to the guarded trajectory over the frames (NaN: no trajectory then):
+// mean, RMS and max of all finite ones, and RMS and max of those at speeds up to `speed_cap`.
+struct TrackingStats {
+  std::size_t frames = 0, capped_frames = 0;
+  double mean = 0, rms = 0, max = 0, capped_rms = 0, capped_max = 0;
+};
+TrackingStats tracking_stats(const std::vector<double>& error, const std::vector<double>& speed, double speed_cap);
+
 // The goal test done by the caller at every state (finer than the frames), if it was.
 struct GoalCheck {
   bool checked = false;

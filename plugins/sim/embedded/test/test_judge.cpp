@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../src/judge_metrics.hpp"
 #include "../src/perception_eval.hpp"
 #include "../src/savgol.hpp"
 #include "onestack/runtime/plugin.hpp"
@@ -327,6 +328,21 @@ TEST_CASE("judge: lateral collisions — at fault while changing lanes, not whil
   CHECK(other_moves["measures"]["collisions"] == 1);
   CHECK(other_moves["infractions"].dump().find("lateral collision with vehicle") != std::string::npos);
   CHECK(other_moves["multipliers"]["no_ego_at_fault_collisions"] == 1);
+}
+
+TEST_CASE("judge: tracking statistics — mean, RMS, max, and the figures up to the speed cap") {
+  // errors 0.1, -0.3 (absolute), none, 0.2 at speeds 5, 20, 5, 10; cap 13.89 m/s
+  const auto t = sim::judge::tracking_stats({0.1, -0.3, NAN, 0.2}, {5, 20, 5, 10}, 13.89);
+  CHECK(t.frames == 3);
+  CHECK(t.mean == Approx(0.2));
+  CHECK(t.rms == Approx(std::sqrt((0.01 + 0.09 + 0.04) / 3)));
+  CHECK(t.max == Approx(0.3));
+  CHECK(t.capped_frames == 2);  // 20 m/s is above the cap, the NaN frame has no trajectory
+  CHECK(t.capped_rms == Approx(std::sqrt((0.01 + 0.04) / 2)));
+  CHECK(t.capped_max == Approx(0.2));
+  const auto none = sim::judge::tracking_stats({NAN}, {1}, 13.89);
+  CHECK(none.frames == 0);
+  CHECK(none.rms == 0);
 }
 
 TEST_CASE("judge: bounds are strict, the progress gate is 0.2") {
