@@ -58,6 +58,11 @@ TEST_CASE("map route on mapping_example.osm matches Lanelet2") {
   REQUIRE(t["lane_changes"] == 1);
   REQUIRE(t10["lanelets"] == t["lanelets"]);
   CHECK(t10["cost"].get<double>() - t["cost"].get<double>() == Approx(5.0));  // the default penalty is 5 s
+  // the former name "time" is the same cost, reported by its name
+  auto by_old_name = test::run_onestack(split + " --cost time");
+  REQUIRE(by_old_name.exit_code == 0);
+  CHECK(json::parse(by_old_name.out)["cost_kind"] == "travel_time");
+  CHECK(json::parse(by_old_name.out)["cost"] == t["cost"]);
   auto by_time_old_name = test::run_onestack(split + " --cost time");
   REQUIRE(by_time_old_name.exit_code == 0);  // the former name still works
   CHECK(json::parse(by_time_old_name.out)["cost"] == t["cost"]);

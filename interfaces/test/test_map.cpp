@@ -118,14 +118,9 @@ TEST_CASE("the test towns load cleanly in both handednesses") {
   }
 }
 
-// A right U-turn whose inner (right) bound is drawn with three points: where that bound is
-// drawn in the driving direction, the middle-point test of Lanelet2's alignment takes the
-// left bound's middle for a point right of it (the nearest point of the right bound is its
-// corner), inverts the right bound and leaves the bounds running against each other.
-std::string u_turn(bool left_reversed, bool right_reversed) {
-  std::vector<std::pair<double, double>> left{{0.0, 1.6}, {1.9, 1.4}, {4.3, 0.8},  {7.1, -0.5},
-                                               {8.7, -1.7}, {13.2, -9.3}, {13.4, -10.7}, {0.7, -25.3}},
-      right{{0.0, -1.6}, {1.1, -1.6}, {0.6, -22.2}};
+// A lanelet from two ways of local points (id 30, left way 10, right way 11).
+std::string lanelet_of(std::vector<std::pair<double, double>> left, std::vector<std::pair<double, double>> right,
+                       bool left_reversed, bool right_reversed) {
   std::string s;
   int id = 1;
   auto way = [&](int way_id, std::vector<std::pair<double, double>> pts, bool reversed) {
@@ -143,21 +138,20 @@ std::string u_turn(bool left_reversed, bool right_reversed) {
                         "<tag k='type' v='lanelet'/><tag k='subtype' v='road'/></relation>\n");
 }
 
-TEST_CASE("bounds still running against each other after Lanelet2's alignment are turned, with a warning") {
+// A right U-turn (177 deg, 12 m radius) whose inner (right) bound has three points, the
+// middle one a corner: the left bound's middle is nearest to that corner, where only
+// Lanelet2's corner rule of its signed distance tells the side right.
+const std::vector<std::pair<double, double>> kUturnLeft{{0.0, 1.6}, {1.9, 1.4}, {4.3, 0.8},  {7.1, -0.5},
+                                                        {8.7, -1.7}, {13.2, -9.3}, {13.4, -10.7}, {0.7, -25.3}},
+    kUturnRight{{0.0, -1.6}, {1.1, -1.6}, {0.6, -22.2}};
+
+TEST_CASE("bounds are aligned as Lanelet2 aligns them, its corner rule included") {
   for (bool lr : {false, true})
     for (bool rr : {false, true}) {
       INFO("left way reversed " << lr << ", right way reversed " << rr);
-      auto m = load_osm_string(u_turn(lr, rr), "u.osm");
+      auto m = load_osm_string(lanelet_of(kUturnLeft, kUturnRight, lr, rr), "u.osm");
       REQUIRE(m->lanelets.size() == 1);
-      if (!rr) {  // the alignment fails exactly where the right way is drawn in the driving direction
-        REQUIRE(m->issues.size() == 1);
-        CHECK(m->issues[0].severity == MapIssue::Severity::kWarning);
-        CHECK(m->issues[0].element == "lanelet 30");
-        CHECK(m->issues[0].line > 0);
-        CHECK_THAT(m->issues[0].message, Catch::Contains("against each other") && Catch::Contains("right bound is reversed"));
-      } else {
-        for (const auto& i : m->issues) FAIL_CHECK(i.str("u.osm"));
-      }
+      for (const auto& i : m->issues) FAIL_CHECK(i.str("u.osm"));
       const Lanelet& l = m->lanelets[0];
       // both bounds start at the U-turn's entry, the eight-point bound on the left
       const auto left = m->polyline(l.left), right = m->polyline(l.right);
@@ -176,13 +170,27 @@ TEST_CASE("bounds still running against each other after Lanelet2's alignment ar
                                 cr(c[b - 1], c[b], c[a - 1]) * cr(c[b - 1], c[b], c[a]) < 0;
           CHECK_FALSE(crossing);
         }
-      CHECK(l.length > 25);
-      CHECK(l.length < 45);
+      CHECK(l.length == Approx(30.39).margin(0.05));
     }
-  // a lane whose bounds pair up after the alignment gets no warning (the shipped maps and the
-  // Lanelet2 example load without warnings: tests above)
+  // a lane whose bounds pair up gets no warning (the shipped maps and the Lanelet2 example
+  // load without warnings: tests above)
   const auto straight = load_osm_string(two_lanes("line_thin", "dashed"), "m.osm");
   for (const auto& i : straight->issues) FAIL_CHECK(i.str("m.osm"));
+}
+
+TEST_CASE("bounds that still run against each other after the alignment are named in a warning") {
+  // a 146 deg bend whose coarse inner bound crosses the outer one: Lanelet2's alignment
+  // leaves the bounds against each other, and so does this loader
+  const std::vector<std::pair<double, double>> left{{0.0, 17.8}, {0.4, 17.8}, {1.7, 17.7},  {10.7, 14.3},
+                                                    {15.5, -8.8}, {14.0, -11.0}, {11.4, -13.7}, {10.0, -14.8}},
+      right{{0.0, 14.2}, {6.0, 12.9}, {14.1, 1.7}, {8.0, -11.8}};
+  auto m = load_osm_string(lanelet_of(left, right, false, false), "x.osm");
+  REQUIRE(m->lanelets.size() == 1);
+  REQUIRE(m->issues.size() == 1);
+  CHECK(m->issues[0].severity == MapIssue::Severity::kWarning);
+  CHECK(m->issues[0].element == "lanelet 30");
+  CHECK(m->issues[0].line > 0);
+  CHECK_THAT(m->issues[0].message, Catch::Contains("against each other"));
 }
 
 TEST_CASE("loader: broken input gives issues naming the element and the line, never a crash") {
@@ -234,6 +242,8 @@ TEST_CASE("loader: broken input gives issues naming the element and the line, ne
     CHECK_THROWS_WITH(load_osm_string("<osm><node id='1'></osm>", "bad.osm"), Catch::StartsWith("bad.osm:1: XML error"));
     CHECK_THROWS_WITH(load_osm_string("<html/>", "x.osm"), "x.osm:1: not an OSM file (no <osm> element)");
     CHECK_THROWS_WITH(load_osm_file("/nonexistent/map.osm"), "/nonexistent/map.osm: cannot open map file");
+    const auto dir = std::filesystem::temp_directory_path();
+    CHECK_THROWS_WITH(load_osm_file(dir), dir.string() + ": is a directory, not a map file");
   }
 }
 

@@ -433,45 +433,59 @@ class Loader {
     map_->lanelets.push_back(std::move(l));
   }
 
-  // Bounds may be stored in either direction; as Lanelet2's loader does, invert the left
-  // bound unless the right bound's middle lies to its right, then the right bound unless
-  // the left bound's middle lies to its left. That middle-point test can be fooled where a
-  // coarsely drawn bound cuts a tight bend (a U-turn drawn with three points on the inside):
-  // the bounds then still run against each other, and Lanelet2 keeps them so, with a
-  // centreline that cuts across the lanelet. Here the ends decide then: of the two ways to
-  // pair them, the one whose ring (left bound, then the right bound backwards) turns
-  // clockwise keeps the left bound on the left; a warning names the lanelet.
+  // Bounds may be stored in either direction; as Lanelet2's loader does (geometry::align),
+  // invert the left bound unless the right bound's middle lies to its right, then the right
+  // bound unless the left bound's middle lies to its left. Where even then the bounds run
+  // against each other (their ends pair up crosswise: in practice, bounds that cross),
+  // Lanelet2 keeps them and builds a centreline across the lanelet; so does this loader,
+  // with a warning that names the lanelet.
   void orient_bounds(Lanelet& l, const pugi::xml_node& r) {
     auto middle = [&](const LineRef& b) {
       const auto pl = map_->polyline(b);
       if (pl.size() > 2) return pl[pl.size() / 2];
       return msgs::Point2{(pl.front().x + pl.back().x) / 2, (pl.front().y + pl.back().y) / 2};
     };
-    if (!(map::project(map_->polyline(l.left), middle(l.right)).d < 0)) l.left = l.left.invert();
-    if (!(map::project(map_->polyline(l.right), middle(l.left)).d > 0)) l.right = l.right.invert();
+    if (!(signed_distance(map_->polyline(l.left), middle(l.right)) < 0)) l.left = l.left.invert();
+    if (!(signed_distance(map_->polyline(l.right), middle(l.left)) > 0)) l.right = l.right.invert();
     const Point &lf = map_->points[map_->front(l.left)], &lb = map_->points[map_->back(l.left)];
     const Point &rf = map_->points[map_->front(l.right)], &rb = map_->points[map_->back(l.right)];
     const auto d = [](const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); };
-    if (!(d(lf, rb) + d(lb, rf) < d(lf, rf) + d(lb, rb))) return;  // the ends pair up
-    const LineRef keep_left[2] = {l.left, l.right.invert()}, keep_right[2] = {l.left.invert(), l.right};
-    const bool flip_right = ring_area(keep_left[0], keep_left[1]) < 0 || !(ring_area(keep_right[0], keep_right[1]) < 0);
-    l.left = flip_right ? keep_left[0] : keep_right[0];
-    l.right = flip_right ? keep_left[1] : keep_right[1];
-    issue(Severity::kWarning, "lanelet " + std::to_string(l.id), r,
-          std::string("bounds run against each other after Lanelet2's alignment (Lanelet2 keeps them so, and its "
-                      "centreline cuts across the lanelet); the ") +
-              (flip_right ? "right" : "left") + " bound is reversed to keep the left bound on the left");
+    if (d(lf, rb) + d(lb, rf) < d(lf, rf) + d(lb, rb))
+      issue(Severity::kWarning, "lanelet " + std::to_string(l.id), r,
+            "bounds run against each other after the alignment (do they cross?); as in Lanelet2, the centreline crosses the lanelet");
   }
 
-  // Signed area of the ring left bound, then right bound backwards (negative: clockwise).
-  double ring_area(const LineRef& left, const LineRef& right) const {
-    const auto ring = map_->polygon(left, right);
-    double a = 0;
-    for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
-      const auto &p = ring[k], &q = ring[(k + 1) % n];
-      a += p.x * q.y - q.x * p.y;
+  // Lanelet2's signed distance of a point to a line string (geometry::signedDistance): the
+  // distance to the nearest segment (the first of equals), positive when the point is left
+  // of that segment. Where the nearest point is a segment's end, the next segment may turn
+  // the side (a point beside a corner): if the point is on the other side of the next
+  // segment, and that segment turns away from the point's side, the side flips.
+  static double signed_distance(const std::vector<msgs::Point2>& ls, msgs::Point2 p) {
+    const auto left_of = [](const msgs::Point2& a, const msgs::Point2& b, const msgs::Point2& q) {
+      return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) > 0;
+    };
+    double best = INFINITY;
+    std::size_t seg = 0;
+    bool at_end = false;
+    for (std::size_t i = 0; i + 1 < ls.size(); ++i) {
+      const auto &a = ls[i], &b = ls[i + 1];
+      const double vx = b.x - a.x, vy = b.y - a.y, c1 = (p.x - a.x) * vx + (p.y - a.y) * vy, c2 = vx * vx + vy * vy;
+      msgs::Point2 q = a;
+      bool end = false;
+      if (c1 > 0) {
+        if (c2 <= c1) q = b, end = true;
+        else q = {a.x + vx * (c1 / c2), a.y + vy * (c1 / c2)};
+      }
+      const double dist = std::hypot(p.x - q.x, p.y - q.y);
+      if (dist < best) best = dist, seg = i, at_end = end;
     }
-    return a / 2;
+    if (ls.size() < 2) return 0;
+    bool left = left_of(ls[seg], ls[seg + 1], p);
+    if (at_end && seg + 2 < ls.size()) {
+      const auto &a = ls[seg], &b = ls[seg + 1], &next = ls[seg + 2];
+      if (left != left_of(b, next, p) && left == left_of(a, b, next)) left = !left;
+    }
+    return left ? best : -best;
   }
 
   void read_area(const pugi::xml_node& r) {
@@ -570,6 +584,8 @@ std::shared_ptr<LaneletMap> load_osm_string(const std::string& text, const std::
 }
 
 std::shared_ptr<LaneletMap> load_osm_file(const std::filesystem::path& file, const LoadOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw MapError(file.string() + ": is a directory, not a map file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MapError(file.string() + ": cannot open map file");
   std::string text;
@@ -582,8 +598,10 @@ std::shared_ptr<LaneletMap> load_osm_file(const std::filesystem::path& file, con
     text.resize(static_cast<std::size_t>(in.gcount()));
   } else {
     in.clear();
+    in.seekg(0, std::ios::beg);
     std::stringstream ss;
-    ss << in.rdbuf();
+    if (!(ss << in.rdbuf()) && in.peek() != std::char_traits<char>::eof())
+      throw MapError(file.string() + ": cannot read map file");
     text = std::move(ss).str();
   }
   if (in.bad()) throw MapError(file.string() + ": cannot read map file");

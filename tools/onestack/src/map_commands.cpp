@@ -144,6 +144,11 @@ m::RoutingCost cost_of(const MapOptions& o) {
   return c;
 }
 
+const char* cost_name(m::RoutingCost::Kind k) {
+  using K = m::RoutingCost::Kind;
+  return k == K::kTravelTime ? "travel_time" : k == K::kCenterline ? "centerline" : "distance";
+}
+
 int route(const MapOptions& o, std::ostream& out) {
   if (o.args.size() < 3) throw std::invalid_argument("map route needs MAP FROM TO [VIA...]");
   std::vector<m::Id> ids{parse_id(o.args[1])};
@@ -167,7 +172,7 @@ int route(const MapOptions& o, std::ostream& out) {
       steps.push_back({{"lanelet", map->lanelets[s.vertex.lanelet].id}, {"inverted", s.vertex.inverted},
                        {"length", map->lanelets[s.vertex.lanelet].length}, {"lane_change_to_next", change_name(s.change_to_next)}});
     out << json{{"route_found", true}, {"lanelets", steps}, {"length_m", r->length}, {"cost", r->cost},
-                {"cost_kind", o.cost}, {"lane_changes", r->lane_changes()}}
+                {"cost_kind", cost_name(cost_of(o).kind)}, {"lane_changes", r->lane_changes()}}
                .dump(2)
         << "\n";
     return 0;
