@@ -25,7 +25,7 @@ add_executable(onestack_integration_tests
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
   sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
-  collision_guard pure_pursuit lidar_perception)
+  collision_guard pure_pursuit trajectory_controller lidar_perception)
 # The whole scenario suite runs inside one of these (about 6.5 min on 2 cores with the
 # LiDAR stack): above the presets' 300 s default.
 catch_discover_tests(onestack_integration_tests PROPERTIES TIMEOUT 1500)
@@ -34,7 +34,7 @@ catch_discover_tests(onestack_integration_tests PROPERTIES TIMEOUT 1500)
 add_executable(onestack_dds_edge_tests support/catch_main.cpp test_dds_edge.cpp)
 target_link_libraries(onestack_dds_edge_tests PRIVATE onestack_test_support onestack::dds)
 add_dependencies(onestack_dds_edge_tests onestack dds_bridge sim_embedded lanelet2_loader ekf_gnss_odom
-  constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit)
+  constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit trajectory_controller)
 catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 900)
 
 # The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.

@@ -1,5 +1,7 @@
 // The scenario suite in closed loop: every shipped scenario passes for the car and the
 // shuttle, runs are reproducible, and bad scenario files name their place.
+#include <map>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -77,6 +79,47 @@ TEST_CASE("a scenario run is reproducible byte for byte") {
   CHECK(a == b);
   CHECK(read(kOut / "a" / "unprotected_turn" / "cocar" / "report.html") ==
         read(kOut / "b" / "unprotected_turn" / "cocar" / "report.html"));
+}
+
+TEST_CASE("the controller is a one-line swap: the trajectory controller in place of pure pursuit") {
+  const auto pipeline = test::source_dir() / "configs" / "closed_loop.yaml";
+  std::string text = read(pipeline);
+  const std::string line = "component: pure_pursuit";
+  const auto at = text.find(line);
+  REQUIRE(at != std::string::npos);  // the shipped pipeline's controller
+  text.replace(at, line.size(), "component: trajectory_controller");
+  // the copy sits elsewhere: its relative paths are made absolute
+  const auto absolute = [&](const std::string& from, const std::string& to) {
+    for (std::size_t k = text.find(from); k != std::string::npos; k = text.find(from, k + to.size())) text.replace(k, from.size(), to);
+  };
+  const std::string configs = (test::source_dir() / "configs").string() + "/";
+  absolute(": ../", ": " + configs + "../");
+  absolute(": maps/", ": " + configs + "maps/");
+  absolute(": scenarios/", ": " + configs + "scenarios/");
+  std::filesystem::create_directories(kOut);
+  const auto swapped = kOut / "closed_loop_trajectory_controller.yaml";
+  std::ofstream(swapped) << text;
+  const auto file = test::source_dir() / "configs" / "scenarios" / "lane_follow_curve.yaml";
+  std::map<std::string, json> results;
+  for (const auto& [name, p] : {std::pair{"default", pipeline}, std::pair{"swapped", swapped}}) {
+    for (const char* vehicle : {"cocar", "ez10_shuttle"}) {
+      auto r = test::run_onestack("scenario run \"" + file.string() + "\" --vehicle " + vehicle + " --out \"" + (kOut / name).string() +
+                                  "\" --pipeline \"" + p.string() + "\" --json");
+      INFO(name << " / " << vehicle << ": " << r.err);
+      REQUIRE((r.exit_code == 0 || r.exit_code == 1));  // scored
+      results[std::string(name) + "/" + vehicle] = json::parse(r.out)["runs"][0]["result"];
+    }
+  }
+  // both controllers drive the curve; the trajectory controller within its acceptance
+  // (lateral RMS <= 0.05 m, max <= 0.20 m) and comfortably; a different controller drove
+  for (const char* vehicle : {"cocar", "ez10_shuttle"}) {
+    INFO(vehicle);
+    const auto& t = results[std::string("swapped/") + vehicle];
+    CHECK(t["passed"] == true);
+    CHECK(t["measures"]["control_error_rms_m"].get<double>() <= 0.05);
+    CHECK(t["measures"]["control_error_max_m"].get<double>() <= 0.20);
+    CHECK(results[std::string("default/") + vehicle]["measures"]["control_error_rms_m"] != t["measures"]["control_error_rms_m"]);
+  }
 }
 
 TEST_CASE("the judge fails a run that breaks the rules") {

@@ -1,0 +1,8 @@
+onestack_add_plugin(trajectory_controller SOURCES src/trajectory_controller.cpp LIBRARIES onestack::vehicles)
+if(ONESTACK_BUILD_TESTS)
+  add_executable(test_trajectory_controller test/test_trajectory_controller.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+  target_include_directories(test_trajectory_controller PRIVATE src)
+  target_link_libraries(test_trajectory_controller PRIVATE onestack::vehicles Catch2::Catch2)
+  target_compile_definitions(test_trajectory_controller PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_trajectory_controller)
+endif()

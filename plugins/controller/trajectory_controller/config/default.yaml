@@ -1,0 +1,1 @@
+trajectory_controller: {vehicle: "", delay: -1, steer_lag: -1, bandwidth: 0.9, damping: 1.0, max_spatial_gain: 0.25, max_approach_angle: 0.2, min_speed: 1.0, search_window: 20, speed_gain: 0.8, max_accel: 2.0, max_decel: 5.0, max_jerk: 2.5, steer_rate_speed_limit: true, steer_rate_share: 0.75, steer_rate_preview: 2.0, curvature_rate_baseline: 2.0, comfort_decel: 1.5}
