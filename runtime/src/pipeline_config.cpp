@@ -93,15 +93,22 @@ T scalar_as(const YAML::Node& n, const std::string& file, const std::string& wha
   }
 }
 
+// Rates in Hz: finite, > 0 and at most kMaxRateHz (a period of 0.1 ms; an infinite rate
+// would be a period of 0 ns and hang the scheduler).
+constexpr double kMaxRateHz = 10000;
 double positive(const YAML::Node& n, const std::string& file, const std::string& what) {
   double v = scalar_as<double>(n, file, what);
   if (!(v > 0)) throw ConfigError(location_of(n, file), what + " must be > 0");
+  if (!(v <= kMaxRateHz)) throw ConfigError(location_of(n, file), what + " must be finite and at most 10000 (Hz)");
   return v;
 }
 
+// Durations in ms (spin in us): finite, >= 0 and at most a day.
+constexpr double kMaxMillis = 86400e3;
 Duration millis(const YAML::Node& n, const std::string& file, const std::string& what) {
   double v = scalar_as<double>(n, file, what);
-  if (v < 0) throw ConfigError(location_of(n, file), what + " must be >= 0");
+  if (!(v >= 0)) throw ConfigError(location_of(n, file), what + " must be >= 0");
+  if (!(v <= kMaxMillis)) throw ConfigError(location_of(n, file), what + " must be finite and at most 86400000 (one day)");
   return Duration(static_cast<std::int64_t>(v * 1e6));
 }
 
