@@ -106,7 +106,7 @@ class TrajectoryController final : public stages::ControllerStage {
     const auto& t = *in.trajectory;
     // Inputs the laws cannot use (too short a trajectory, non-finite values): brake at the
     // comfort deceleration with the wheels held, and keep no state from them.
-    if (!usable(in)) return refuse(in.now);
+    if (!usable(in)) return refuse();
     const double v = std::max(0.0, in.vehicle ? in.vehicle->speed : in.pose->linear_velocity.x);
     double kappa_now = last_kappa_;
     if (in.vehicle) kappa_now = vehicle_.curvature_for_steering(in.vehicle->front_steering, dual_ ? in.vehicle->rear_steering : 0.0);
@@ -210,7 +210,7 @@ class TrajectoryController final : public stages::ControllerStage {
     }
     return true;
   }
-  msgs::ControlCommand refuse(rt::Time now) {
+  msgs::ControlCommand refuse() {
     msgs::ControlCommand c;
     c.mode = msgs::ControlCommand::Mode::kAxleSteering;
     c.front_steering = last_front_;
@@ -220,7 +220,6 @@ class TrajectoryController final : public stages::ControllerStage {
     c.acceleration = -comfort_decel_;
     debug_ = {};
     debug_.refused = true;
-    (void)now;
     return c;
   }
 
