@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace onestack::runtime {
@@ -46,12 +47,36 @@ void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, 
   }
 }
 
+namespace {
+// yaml-cpp keeps both entries of a key given twice and finds the first: refuse the second,
+// at its place, in every map of the document.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& file) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar()) {
+        const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+        if (!fresh)
+          throw ConfigError(location_of(kv.first, file), "duplicate key '" + kv.first.Scalar() + "' (first at line " +
+                                                            std::to_string(it->second.line + 1) + ")");
+      }
+      refuse_duplicate_keys(kv.second, file);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) refuse_duplicate_keys(e, file);
+  }
+}
+}  // namespace
+
 YAML::Node load_yaml_string(const std::string& text, const std::string& file_name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError({file_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
   }
+  refuse_duplicate_keys(root, file_name);
+  return root;
 }
 
 YAML::Node load_yaml_file(const std::filesystem::path& file) {
