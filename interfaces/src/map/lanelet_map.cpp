@@ -1,5 +1,7 @@
 #include "onestack/map/lanelet_map.hpp"
 
+#include "plane.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -76,18 +78,7 @@ std::size_t LaneletMap::warnings() const {
 
 std::size_t LaneletMap::errors() const { return issues.size() - warnings(); }
 
-void LaneletMap::rebuild_indexes() {
-  auto build = [](auto& m, const auto& v) {
-    m.clear();
-    m.reserve(v.size());
-    for (Index i = 0; i < v.size(); ++i) m.emplace(v[i].id, i);
-  };
-  build(point_ids_, points);
-  build(linestring_ids_, linestrings);
-  build(lanelet_ids_, lanelets);
-  build(area_ids_, areas);
-  build(regulatory_ids_, regulatory);
-}
+void LaneletMap::rebuild_indexes() { adopt_indexes({}, {}, {}, {}); }  // none given: each built from its vector
 
 void LaneletMap::adopt_indexes(IdMap pts, IdMap lss, IdMap lls, IdMap regs) {
   auto take = [](IdMap& own, IdMap& given, const auto& v) {
@@ -115,7 +106,8 @@ using P = msgs::Point2;
 struct Seg {
   P a, b;
 };
-double cross(const P& o, const P& a, const P& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+using plane::cross;
+using plane::left_of;
 bool same(const P& a, const P& b) { return a.x == b.x && a.y == b.y; }
 // r on the segment p-q, given that it is collinear with it
 bool within(const P& p, const P& q, const P& r) {
@@ -136,7 +128,6 @@ bool meet(const Seg& s, const Seg& t) {
          (d4 == 0 && within(s.a, s.b, t.b));
 }
 bool intersects(const Seg& s, const Seg& t) { return !box_of(s).apart(box_of(t)) && meet(s, t); }
-bool left_of(const P& a, const P& b, const P& p) { return cross(a, b, p) > 0; }
 
 // The geometric tests of Lanelet2's centerline construction (its BoundChecker), on the
 // bounds' own points; the segments in boxes of kChunk, so a test skips far parts of a

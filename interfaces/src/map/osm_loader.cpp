@@ -1,7 +1,7 @@
 // Lanelet2 OSM XML -> LaneletMap.
 #include "onestack/map/osm_loader.hpp"
 
-#include "onestack/map/map_queries.hpp"
+#include "plane.hpp"
 
 #include <GeographicLib/UTMUPS.hpp>
 #include <pugixml.hpp>
@@ -421,8 +421,7 @@ class Loader {
     if (auto ow = l.attributes.get("one_way"); ow && !l.attributes.get_bool("one_way"))
       issue(Severity::kWarning, el, r, "one_way must be yes or no, is '" + std::string(*ow) + "'");
     // Bounds are oriented by their geometry (orient_bounds: Lanelet2's geometry::align, then the ends).
-    orient_bounds(l, r);
-    const auto left = map_->polyline(l.left), right = map_->polyline(l.right);
+    const auto [left, right] = orient_bounds(l, r);
     l.centerline = l.centerline_ls != kNoIndex ? map_->polyline({l.centerline_ls, false}) : compute_centerline(left, right);
     l.length = polyline_length(l.centerline);
     if (lanelet_ids_.count(l.id)) {
@@ -438,21 +437,25 @@ class Loader {
   // bound unless the left bound's middle lies to its left. Where even then the bounds run
   // against each other (their ends pair up crosswise: in practice, bounds that cross),
   // Lanelet2 keeps them and builds a centreline across the lanelet; so does this loader,
-  // with a warning that names the lanelet.
-  void orient_bounds(Lanelet& l, const pugi::xml_node& r) {
-    auto middle = [&](const LineRef& b) {
-      const auto pl = map_->polyline(b);
+  // with a warning that names the lanelet. Returns the two bounds' points in the
+  // direction of use (each built once, reversed with its bound).
+  std::pair<std::vector<msgs::Point2>, std::vector<msgs::Point2>> orient_bounds(Lanelet& l, const pugi::xml_node& r) {
+    auto left = map_->polyline(l.left), right = map_->polyline(l.right);
+    const auto middle = [](const std::vector<msgs::Point2>& pl) {
       if (pl.size() > 2) return pl[pl.size() / 2];
       return msgs::Point2{(pl.front().x + pl.back().x) / 2, (pl.front().y + pl.back().y) / 2};
     };
-    if (!(signed_distance(map_->polyline(l.left), middle(l.right)) < 0)) l.left = l.left.invert();
-    if (!(signed_distance(map_->polyline(l.right), middle(l.left)) > 0)) l.right = l.right.invert();
-    const Point &lf = map_->points[map_->front(l.left)], &lb = map_->points[map_->back(l.left)];
-    const Point &rf = map_->points[map_->front(l.right)], &rb = map_->points[map_->back(l.right)];
-    const auto d = [](const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); };
-    if (d(lf, rb) + d(lb, rf) < d(lf, rf) + d(lb, rb))
+    const auto invert = [](LineRef& ref, std::vector<msgs::Point2>& pl) {
+      ref = ref.invert();
+      std::reverse(pl.begin(), pl.end());
+    };
+    if (!(signed_distance(left, middle(right)) < 0)) invert(l.left, left);
+    if (!(signed_distance(right, middle(left)) > 0)) invert(l.right, right);
+    const auto d = [](const msgs::Point2& a, const msgs::Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); };
+    if (d(left.front(), right.back()) + d(left.back(), right.front()) < d(left.front(), right.front()) + d(left.back(), right.back()))
       issue(Severity::kWarning, "lanelet " + std::to_string(l.id), r,
             "bounds run against each other after the alignment (do they cross?); as in Lanelet2, the centreline crosses the lanelet");
+    return {std::move(left), std::move(right)};
   }
 
   // Lanelet2's signed distance of a point to a line string (geometry::signedDistance): the
@@ -461,9 +464,7 @@ class Loader {
   // the side (a point beside a corner): if the point is on the other side of the next
   // segment, and that segment turns away from the point's side, the side flips.
   static double signed_distance(const std::vector<msgs::Point2>& ls, msgs::Point2 p) {
-    const auto left_of = [](const msgs::Point2& a, const msgs::Point2& b, const msgs::Point2& q) {
-      return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) > 0;
-    };
+    using plane::left_of;
     double best = INFINITY;
     std::size_t seg = 0;
     bool at_end = false;

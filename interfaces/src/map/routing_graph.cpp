@@ -1,5 +1,7 @@
 #include "onestack/map/routing_graph.hpp"
 
+#include "plane.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,9 +21,7 @@ struct Box {
   bool overlaps(const Box& o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
 };
 
-double cross(const msgs::Point2& o, const msgs::Point2& a, const msgs::Point2& b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
+using plane::cross;
 // Proper crossing only: touching or shared endpoints do not count.
 bool crosses(const msgs::Point2& a, const msgs::Point2& b, const msgs::Point2& c, const msgs::Point2& d) {
   const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);

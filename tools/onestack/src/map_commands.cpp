@@ -156,7 +156,8 @@ int route(const MapOptions& o, std::ostream& out) {
   ids.push_back(parse_id(o.args[2]));
   auto map = load(o);
   m::TrafficRules rules(location(*map, o), m::participant_from_string(o.participant));
-  m::RoutingGraph g(*map, rules, cost_of(o));
+  const m::RoutingCost cost = cost_of(o);
+  m::RoutingGraph g(*map, rules, cost);
   auto r = plan(g, ids, !o.no_lane_changes);
   if (!r) {
     const std::string why = "no route from " + o.args[1] + " to " + o.args[2] +
@@ -172,7 +173,7 @@ int route(const MapOptions& o, std::ostream& out) {
       steps.push_back({{"lanelet", map->lanelets[s.vertex.lanelet].id}, {"inverted", s.vertex.inverted},
                        {"length", map->lanelets[s.vertex.lanelet].length}, {"lane_change_to_next", change_name(s.change_to_next)}});
     out << json{{"route_found", true}, {"lanelets", steps}, {"length_m", r->length}, {"cost", r->cost},
-                {"cost_kind", cost_name(cost_of(o).kind)}, {"lane_changes", r->lane_changes()}}
+                {"cost_kind", cost_name(cost.kind)}, {"lane_changes", r->lane_changes()}}
                .dump(2)
         << "\n";
     return 0;
