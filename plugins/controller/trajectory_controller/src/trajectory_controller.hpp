@@ -113,13 +113,14 @@ class TrajectoryController final : public stages::ControllerStage {
     const double accel = in.vehicle ? in.vehicle->acceleration : 0.0;
     // the cycle's time step for the rate and jerk limits: a nominal cycle when there is no
     // previous command, time went backwards or stood still, and at most 0.1 s after a stall
-    const bool has_last = last_.count() > 0 || has_projection_;
+    const bool has_last = has_projection_;  // a cycle ran since start()
     const double dt_raw = has_last ? rt::to_seconds(in.now - last_) : 0.0;
     const double dt = dt_raw > 0 ? std::min(dt_raw, 0.1) : 0.02;
     if (!has_last && in.vehicle) last_front_ = in.vehicle->front_steering, last_rear_ = in.vehicle->rear_steering, last_a_ = accel;
     // 1. The pose when this command takes effect.
-    Pose2 p{in.pose->pose.position.x, in.pose->pose.position.y, in.pose->pose.orientation.yaw()};
-    p = predict(p, v, accel, kappa_now, in.now);
+    const Prediction ahead_of_delay =
+        predict({in.pose->pose.position.x, in.pose->pose.position.y, in.pose->pose.orientation.yaw()}, v, accel, kappa_now, in.now);
+    const Pose2& p = ahead_of_delay.pose;
     // 2. Projection and errors.
     const Projection pr = project(t, p);
     const double s_end = static_cast<double>(t.num_valid - 1) * t.spacing;
@@ -155,7 +156,7 @@ class TrajectoryController final : public stages::ControllerStage {
     const double kappa_out = vehicle_.curvature_for_steering(front, rear);
     // 5. Speed: the trajectory's at the predicted point (at least a metre ahead, so a plan
     //    from standstill gets the vehicle moving), lowered for the steering rate.
-    const CurveSample ahead = sample(t, std::min(s_end, std::max(pr.s, pr.s_now + 1.0)));
+    const CurveSample ahead = sample(t, std::min(s_end, std::max(pr.s, pr.s - ahead_of_delay.travelled + 1.0)));
     const RateLimit bound = rate_limit_ ? steer_rate_speed(t, pr.s, v) : RateLimit{};
     const double v_target = std::min(ahead.velocity, bound.speed);
     double a = ahead.acceleration + speed_gain_ * (v_target - v);
@@ -230,7 +231,7 @@ class TrajectoryController final : public stages::ControllerStage {
     double x, y, heading, curvature, velocity, acceleration;
   };
   struct Projection {
-    double x, y, heading, s, s_now;  // s of the predicted pose's projection; s_now: less the distance predicted
+    double x, y, heading, s;  // s: arc length of the predicted pose's projection
     std::size_t segment;
   };
 
@@ -277,15 +278,18 @@ class TrajectoryController final : public stages::ControllerStage {
     has_projection_ = true;
     const double s = (static_cast<double>(bi) + best_l) * t.spacing;
     const CurveSample c = sample(t, s);
-    return {c.x, c.y, c.heading, s, s - last_shift_, bi};
+    return {c.x, c.y, c.heading, s, bi};
   }
 
   // Bicycle model over the delay: the commands issued in the last `delay` seconds still
   // act, each through the first-order steering lag and the rate limit; speed follows the
   // current acceleration.
-  Pose2 predict(Pose2 p, double v, double accel, double kappa, rt::Time now) {
-    last_shift_ = 0;
-    if (!(delay_ > 0)) return p;
+  struct Prediction {
+    Pose2 pose;
+    double travelled;  // m driven over the delay
+  };
+  Prediction predict(Pose2 p, double v, double accel, double kappa, rt::Time now) const {
+    if (!(delay_ > 0)) return {p, 0.0};
     const int steps = std::max(1, static_cast<int>(std::ceil(delay_ / 0.01)));
     const double h = delay_ / steps;
     double travelled = 0;
@@ -305,8 +309,7 @@ class TrajectoryController final : public stages::ControllerStage {
       p.y += vk * std::sin(p.yaw) * h;
       travelled += vk * h;
     }
-    last_shift_ = travelled;
-    return p;
+    return {p, travelled};
   }
 
   // Curvature commanded at time `at` (the latest command issued at or before it).
@@ -370,7 +373,7 @@ class TrajectoryController final : public stages::ControllerStage {
   bool rate_limit_ = true, dual_ = false;
   double rate_share_ = 0.75, preview_ = 2, comfort_decel_ = 1.5, lever_ = 2.8;
   rt::Time last_{0};
-  double last_a_ = 0, last_front_ = 0, last_rear_ = 0, last_kappa_ = 0, last_shift_ = 0;
+  double last_a_ = 0, last_front_ = 0, last_rear_ = 0, last_kappa_ = 0;
   std::array<std::pair<rt::Time, double>, kHistory> history_{};
   std::size_t history_head_ = 0, history_n_ = 0;
   std::uint64_t generation_ = 0;

@@ -95,7 +95,6 @@ void Judge::start() {
   frames_.clear();
   lat_error_.clear();
   ctrl_error_.clear();
-  frame_speed_.clear();
   perception_.clear();
   last_costmap_.reset();
   next_sample_ = rt::Time{0};
@@ -153,7 +152,6 @@ void Judge::step() {
     // the controller sees the estimate, not the truth: its own error excludes localization's
     if (auto e = estimate_in_->latest()) ctrl = std::abs(map::project(line, {e->pose.position.x, e->pose.position.y}).d);
   }
-  frame_speed_.push_back(f.v);
   frames_.push_back(std::move(f));
   lat_error_.push_back(lat);
   ctrl_error_.push_back(ctrl);
@@ -217,8 +215,11 @@ void Judge::stop() {
 void Judge::write_reports(const judge::Result& r) const {
   namespace fs = std::filesystem;
   fs::create_directories(report_dir_);
-  const judge::TrackingStats truth = judge::tracking_stats(lat_error_, frame_speed_, tracking_speed_cap_);
-  const judge::TrackingStats ctrl = judge::tracking_stats(ctrl_error_, frame_speed_, tracking_speed_cap_);
+  std::vector<double> speed;  // per frame, as the errors
+  speed.reserve(frames_.size());
+  for (const auto& f : frames_) speed.push_back(f.v);
+  const judge::TrackingStats truth = judge::tracking_stats(lat_error_, speed, tracking_speed_cap_);
+  const judge::TrackingStats ctrl = judge::tracking_stats(ctrl_error_, speed, tracking_speed_cap_);
   const judge::PerceptionResult pr = judge::evaluate_perception(perception_, perception_params_);
   std::string perception_json = "null";
   if (pr.evaluated) {

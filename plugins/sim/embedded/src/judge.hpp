@@ -44,7 +44,6 @@ class Judge final : public rt::Component {
   std::vector<judge::Frame> frames_;
   std::vector<double> lat_error_;   // true pose to the guarded trajectory, per frame (NaN: none)
   std::vector<double> ctrl_error_;  // the stack's own pose estimate to it: the controller's error
-  std::vector<double> frame_speed_;
   rt::Reader<msgs::Pose>* estimate_in_ = nullptr;
   double tracking_speed_cap_ = 13.89;
   // perception against the ground truth (when a perception stage publishes)
