@@ -2,6 +2,7 @@
 #include "onestack/runtime/pipeline.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -93,6 +94,16 @@ Pipeline::Pipeline(PipelineConfig config, PluginRegistry& registry, std::unique_
 
 Pipeline::~Pipeline() {
   if (started_) stop();
+  for (const auto& s : slots_)
+    if (s->in_step()) {
+      // A hung step still runs on some thread inside these objects: destroying them would
+      // pull memory from under it. Leave everything to the process's end.
+      s->log().critical("still inside step() as the pipeline is destroyed: its memory is left in place");
+      for (auto& x : slots_) (void)x.release();
+      for (auto& [n, t] : topics_) (void)t.release();
+      (void)clock_.release();
+      return;
+    }
   slots_.clear();  // components die before the topics they point into
   topics_.clear();
 }
@@ -138,6 +149,10 @@ void Pipeline::build(PluginRegistry& registry) {
     }
     s.context_impl_->configuring = false;
     s.trigger_ = c.has_trigger ? c.trigger : s.default_trigger_;
+    if (c.has_deadline) s.deadline_ = c.deadline;
+    else if (s.trigger_.kind == Trigger::Kind::kPeriodic) s.deadline_ = period_from_hz(s.trigger_.rate_hz);
+    s.hung_after_ = c.has_hung ? c.hung : config_.watchdog.hung;
+    if (s.hung_after_.count() > 0 && s.deadline_ > s.hung_after_) s.deadline_ = s.hung_after_;
   };
   for (std::size_t i = 0; i < config_.components.size(); ++i) {
     const auto& c = config_.components[i];
@@ -261,6 +276,7 @@ void Pipeline::start() {
   for (auto& s : slots_) {
     try {
       s->component_->start();
+      s->healthy_since_ = clock_->now();
       s->state_ = ComponentState::kRunning;
       s->status_.ok("running");
     } catch (const std::exception& e) {
@@ -270,12 +286,24 @@ void Pipeline::start() {
     }
   }
   started_ = true;
+  watchdog_quit_ = false;
+  watchdog_ = std::thread([this] { watchdog_loop(); });
 }
 
 void Pipeline::stop() {
   if (!started_) return;
+  {
+    std::lock_guard lock(watchdog_mutex_);
+    watchdog_quit_ = true;
+  }
+  watchdog_cv_.notify_all();
+  if (watchdog_.joinable()) watchdog_.join();
   for (auto it = slots_.rbegin(); it != slots_.rend(); ++it) {
     auto& s = *it;
+    if (s->in_step()) {
+      s->log().error("still inside step(): not stopped");
+      continue;
+    }
     try {
       if (s->state_ != ComponentState::kDisabled) s->component_->stop();
     } catch (const std::exception& e) {
@@ -299,12 +327,24 @@ std::string ComponentSlot::input_topic(const std::string& port) const {
   return "";
 }
 
+std::string ComponentSlot::last_error() const {
+  std::lock_guard lock(fault_mutex_);
+  return last_error_;
+}
+
 void ComponentSlot::execute() {
   const ComponentState st = state_.load();
   if (st == ComponentState::kDisabled || st == ComponentState::kStopped) return;
   if (st == ComponentState::kError) {
+    // Only `restart` brings a component back; after `stop` it waits for the end of the run.
+    if (config_.fault.policy != FaultPolicy::kRestart) return;
     const Time now = pipeline_->clock().now();
-    if (now < restart_at_) return;  // still backing off
+    std::string last;
+    {
+      std::lock_guard lock(fault_mutex_);
+      if (now < restart_at_) return;  // still backing off
+      last = last_error_;
+    }
     try {
       component_->stop();
     } catch (...) {
@@ -312,10 +352,15 @@ void ComponentSlot::execute() {
     try {
       component_->start();
       restarts_.fetch_add(1);
-      state_ = ComponentState::kRunning;
-      status_.warn("restarted after a fault", {{"restarts", std::to_string(restarts_.load())},
-                                               {"last_error", last_error_}});
-      logger_->warn("restarted (restart {} of at most {})", restarts_.load(), config_.fault.max_restarts);
+      int in_row = 0;
+      {
+        std::lock_guard lock(fault_mutex_);
+        healthy_since_ = now;
+        in_row = restarts_in_row_;
+        state_ = ComponentState::kRunning;
+      }
+      status_.warn("restarted after a fault", {{"restarts", std::to_string(restarts_.load())}, {"last_error", last}});
+      logger_->warn("restarted (restart {} in a row, at most {})", in_row, config_.fault.max_restarts);
     } catch (const std::exception& e) {
       handle_fault(std::string("start() threw during restart: ") + e.what());
       return;
@@ -324,6 +369,12 @@ void ComponentSlot::execute() {
       return;
     }
   }
+  // Overruns are wall time against the deadline, so never measured in simulated time
+  // (where they would also make the published diagnostics differ between runs).
+  const bool timed = deadline_.count() > 0 && !pipeline_->clock().is_simulated();
+  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  hung_.store(false);
+  step_seq_.fetch_add(1, std::memory_order_acq_rel);  // odd: inside
   try {
     component_->step();
     steps_.fetch_add(1, std::memory_order_relaxed);
@@ -332,24 +383,55 @@ void ComponentSlot::execute() {
   } catch (...) {
     handle_fault("step() threw a non-standard exception");
   }
+  step_seq_.fetch_add(1, std::memory_order_acq_rel);  // even: outside
+  if (hung_.exchange(false)) logger_->warn("step() returned after the watchdog declared it hung");
+  if (timed) {
+    const Duration took = std::chrono::steady_clock::now() - t0;
+    if (took > deadline_) {
+      overruns_.fetch_add(1, std::memory_order_relaxed);
+      last_overrun_ns_.store(took.count(), std::memory_order_relaxed);
+    }
+  }
+}
+
+void ComponentSlot::declare_hung(std::uint64_t seq, Duration for_how_long) {
+  std::lock_guard lock(fault_mutex_);
+  if (step_seq_.load(std::memory_order_acquire) != seq) return;  // returned meanwhile
+  hung_.store(true);
+  char what[160];
+  std::snprintf(what, sizeof what, "step() has not returned for %.0f ms (hung_ms %.0f): hung",
+                to_seconds(for_how_long) * 1e3, to_seconds(hung_after_) * 1e3);
+  handle_fault_locked(what);
 }
 
 void ComponentSlot::handle_fault(const std::string& what) {
+  std::lock_guard lock(fault_mutex_);
+  handle_fault_locked(what);
+}
+
+void ComponentSlot::handle_fault_locked(const std::string& what) {
   faults_.fetch_add(1);
   last_error_ = what;
   logger_->error("{} -> policy {}", what, to_string(config_.fault.policy));
   status_.error(what, {{"faults", std::to_string(faults_.load())}});
   const FaultConfig& f = config_.fault;
+  const Time now = pipeline_->clock().now();
   switch (f.policy) {
     case FaultPolicy::kRestart:
-      if (static_cast<int>(restarts_.load()) >= f.max_restarts) {
+      // A component that ran long enough since its last (re)start begins a new row.
+      if (f.reset_after.count() > 0 && now - healthy_since_ >= f.reset_after) {
+        restarts_in_row_ = 0;
+        backoff_ = Duration{0};
+      }
+      if (restarts_in_row_ >= f.max_restarts) {
         state_ = ComponentState::kDisabled;
-        logger_->error("disabled after {} restarts", restarts_.load());
-        status_.error("disabled after " + std::to_string(restarts_.load()) + " restarts: " + what);
+        logger_->error("disabled after {} restarts in a row", restarts_in_row_);
+        status_.error("disabled after " + std::to_string(restarts_in_row_) + " restarts in a row: " + what);
         return;
       }
+      ++restarts_in_row_;
       backoff_ = backoff_.count() == 0 ? f.backoff : std::min(backoff_ * 2, f.max_backoff);
-      restart_at_ = pipeline_->clock().now() + backoff_;
+      restart_at_ = now + backoff_;
       state_ = ComponentState::kError;
       return;
     case FaultPolicy::kDisable:
@@ -359,6 +441,48 @@ void ComponentSlot::handle_fault(const std::string& what) {
       state_ = ComponentState::kError;
       pipeline_->request_stop(3);
       return;
+  }
+}
+
+void Pipeline::watchdog_loop() {
+  using Steady = std::chrono::steady_clock;
+  struct Seen {
+    std::uint64_t seq = 0;
+    Steady::time_point since;
+  };
+  std::vector<Seen> seen(slots_.size());
+  Steady::time_point stop_seen{};
+  bool handled = false;
+  std::unique_lock lock(watchdog_mutex_);
+  while (!watchdog_quit_) {
+    watchdog_cv_.wait_for(lock, config_.watchdog.check);
+    if (watchdog_quit_) break;
+    const auto now = Steady::now();
+    std::string inside;
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      ComponentSlot& s = *slots_[i];
+      const std::uint64_t seq = s.step_seq_.load(std::memory_order_acquire);
+      if ((seq & 1) == 0) {
+        seen[i].seq = 0;
+        continue;
+      }
+      inside += (inside.empty() ? "" : ", ") + s.name();
+      if (seen[i].seq != seq) {
+        seen[i] = {seq, now};
+        continue;
+      }
+      if (s.hung_after_.count() > 0 && !s.hung_.load() && now - seen[i].since >= s.hung_after_)
+        s.declare_hung(seq, now - seen[i].since);
+    }
+    if (!stop_requested()) continue;
+    if (stop_seen == Steady::time_point{}) stop_seen = now;
+    if (!handled && !inside.empty() && now - stop_seen >= config_.watchdog.exit_grace) {
+      handled = true;
+      const std::string why = "stop requested, but still inside step() after " +
+                              std::to_string(to_seconds(config_.watchdog.exit_grace)) + " s: " + inside;
+      spdlog::error("{}", why);
+      if (hang_handler_) hang_handler_(why);
+    }
   }
 }
 
@@ -400,15 +524,31 @@ DiagnosticSummary Pipeline::diagnostics(Time now) {
         stale_why[t->writer()] += (stale_why[t->writer()].empty() ? "" : "; ") + name + ": " + h.message;
       }
     }
+    if (t->has_writer()) {
+      const ComponentSlot* w = slot(t->writer());
+      if (w && w->hung()) {
+        h.level = Level::kStale;
+        h.message = "writer '" + w->name() + "' is hung in step()";
+      }
+    }
     sum.overall = worse(sum.overall, h.level);
     sum.topics.push_back(std::move(h));
   }
   for (const auto& s : slots_) {
     DiagnosticStatus d = s->status_.snapshot();
     d.name = s->name();
+    const std::uint64_t overruns = s->overruns_.load();
+    if (overruns > s->overruns_reported_ && d.level == Level::kOk) {
+      d.level = Level::kWarn;
+      d.message = "step overran its deadline: " +
+                  std::to_string(to_seconds(Duration(s->last_overrun_ns_.load())) * 1e3) + " ms > " +
+                  std::to_string(to_seconds(s->deadline_) * 1e3) + " ms (" +
+                  std::to_string(overruns - s->overruns_reported_) + " since the last report)";
+    }
+    s->overruns_reported_ = overruns;
     if (s->state_ == ComponentState::kError || s->state_ == ComponentState::kDisabled) {
       d.level = Level::kError;
-      d.message = std::string(to_string(s->state_.load())) + ": " + s->last_error_;
+      d.message = std::string(to_string(s->state_.load())) + ": " + s->last_error();
     }
     auto st = stale_writers.find(s->name());
     if (st != stale_writers.end() && d.level != Level::kError) {
@@ -418,6 +558,7 @@ DiagnosticSummary Pipeline::diagnostics(Time now) {
     d.values.push_back({"state", to_string(s->state_.load())});
     d.values.push_back({"steps", std::to_string(s->steps_.load())});
     d.values.push_back({"faults", std::to_string(s->faults_.load())});
+    d.values.push_back({"overruns", std::to_string(overruns)});
     sum.overall = worse(sum.overall, d.level);
     sum.components.push_back(std::move(d));
   }

@@ -152,8 +152,9 @@ const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "
 
 ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
   require_map(n, file, "a component entry");
-  check_keys(n, {"name", "component", "trigger", "priority", "on_error", "log_level", "remap", "params"}, file,
-             "component entry");
+  check_keys(n, {"name", "component", "trigger", "priority", "on_error", "deadline_ms", "hung_ms", "log_level", "remap",
+                 "params"},
+             file, "component entry");
   ComponentConfig c;
   c.where = location_of(n, file);
   if (!n["name"]) throw ConfigError(c.where, "component entry has no 'name'");
@@ -174,7 +175,7 @@ ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
   if (n["priority"]) c.priority = scalar_as<int>(n["priority"], file, "priority");
   if (const auto e = n["on_error"]) {
     require_map(e, file, "on_error");
-    check_keys(e, {"policy", "backoff_ms", "max_backoff_ms", "max_restarts"}, file, "on_error");
+    check_keys(e, {"policy", "backoff_ms", "max_backoff_ms", "max_restarts", "reset_after_ms"}, file, "on_error");
     if (e["policy"]) {
       std::string p = one_of(e["policy"], file, "on_error.policy", {"restart", "disable", "stop"});
       c.fault.policy = p == "restart" ? FaultPolicy::kRestart : p == "disable" ? FaultPolicy::kDisable : FaultPolicy::kStop;
@@ -185,7 +186,18 @@ ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
       c.fault.max_restarts = scalar_as<int>(e["max_restarts"], file, "max_restarts");
       if (c.fault.max_restarts < 0) throw ConfigError(location_of(e["max_restarts"], file), "max_restarts must be >= 0");
     }
+    if (e["reset_after_ms"]) c.fault.reset_after = millis(e["reset_after_ms"], file, "reset_after_ms");
   }
+  if (n["deadline_ms"]) {
+    c.has_deadline = true;
+    c.deadline = millis(n["deadline_ms"], file, "deadline_ms");
+  }
+  if (n["hung_ms"]) {
+    c.has_hung = true;
+    c.hung = millis(n["hung_ms"], file, "hung_ms");
+  }
+  if (c.has_deadline && c.has_hung && c.hung.count() > 0 && c.deadline > c.hung)
+    throw ConfigError(location_of(n["deadline_ms"], file), "deadline_ms must not exceed hung_ms (an overrun comes before a hang)");
   if (n["log_level"]) c.log_level = one_of(n["log_level"], file, "log_level", kLogLevels);
   if (const auto r = n["remap"]) {
     require_map(r, file, "remap");
@@ -206,7 +218,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
   cfg.root = root;
   if (!root.IsMap()) throw ConfigError(location_of(root, file), "a pipeline file must be a YAML map");
   std::vector<std::string> allowed = {"pipeline", "clock", "scheduler", "plugin_path", "log_level",
-                                      "diagnostics", "topics", "components"};
+                                      "diagnostics", "watchdog", "topics", "components"};
   allowed.insert(allowed.end(), extra_sections.begin(), extra_sections.end());
   check_keys(root, allowed, file, "the pipeline file");
   if (root["pipeline"]) cfg.name = scalar_as<std::string>(root["pipeline"], file, "pipeline");
@@ -241,6 +253,21 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
     require_map(d, file, "diagnostics");
     check_keys(d, {"rate_hz"}, file, "diagnostics");
     if (d["rate_hz"]) cfg.diagnostics_rate_hz = positive(d["rate_hz"], file, "diagnostics.rate_hz");
+  }
+  if (const auto w = root["watchdog"]) {
+    require_map(w, file, "watchdog");
+    check_keys(w, {"hung_ms", "check_ms", "exit_grace_ms"}, file, "watchdog");
+    if (w["hung_ms"]) cfg.watchdog.hung = millis(w["hung_ms"], file, "watchdog.hung_ms");
+    if (w["check_ms"]) {
+      cfg.watchdog.check = millis(w["check_ms"], file, "watchdog.check_ms");
+      if (cfg.watchdog.check < std::chrono::milliseconds(1) || cfg.watchdog.check > std::chrono::seconds(1))
+        throw ConfigError(location_of(w["check_ms"], file), "watchdog.check_ms must be in [1, 1000]");
+    }
+    if (w["exit_grace_ms"]) {
+      cfg.watchdog.exit_grace = millis(w["exit_grace_ms"], file, "watchdog.exit_grace_ms");
+      if (cfg.watchdog.exit_grace > std::chrono::seconds(10))
+        throw ConfigError(location_of(w["exit_grace_ms"], file), "watchdog.exit_grace_ms must be at most 10000");
+    }
   }
   if (const auto t = root["topics"]) {
     require_map(t, file, "topics");

@@ -21,12 +21,13 @@ namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-class RealtimeScheduler final : public Scheduler {
+// One run's state. Workers hold it by shared_ptr: a worker stuck in a hung step is left
+// behind at the end of the run and may still touch it when (if) the step returns.
+class Core : public std::enable_shared_from_this<Core> {
  public:
-  explicit RealtimeScheduler(SchedulerConfig cfg) : cfg_(std::move(cfg)) {}
-  std::string mode() const override { return "realtime"; }
+  explicit Core(SchedulerConfig cfg) : cfg_(std::move(cfg)) {}
 
-  RunStats run(Pipeline& pipeline, Duration duration) override {
+  RunStats run(Pipeline& pipeline, Duration duration) {
     const auto wall0 = SteadyClock::now();
     const auto& slots = pipeline.slots();
     const std::size_t n = slots.size();
@@ -42,7 +43,7 @@ class RealtimeScheduler final : public Scheduler {
     stop_ = false;
 
     struct Sink final : TriggerSink {
-      RealtimeScheduler* self;
+      Core* self;
       std::size_t slot;
       void on_message() override { self->notify(slot); }
     };
@@ -58,7 +59,16 @@ class RealtimeScheduler final : public Scheduler {
 
     pipeline.start();
     std::vector<std::thread> workers;
-    for (int w = 0; w < cfg_.threads; ++w) workers.emplace_back([this] { worker(); });
+    worker_done_.assign(static_cast<std::size_t>(cfg_.threads), 0);
+    alive_ = cfg_.threads;
+    for (int w = 0; w < cfg_.threads; ++w)
+      workers.emplace_back([core = shared_from_this(), w] {
+        core->worker();
+        std::lock_guard lock(core->mutex_);
+        core->worker_done_[static_cast<std::size_t>(w)] = 1;
+        --core->alive_;
+        core->done_cv_.notify_all();
+      });
     std::thread timer([this, &slots, n] { timer_loop(slots, n); });
 
     const auto deadline = duration.count() > 0 ? wall0 + duration : SteadyClock::time_point::max();
@@ -73,10 +83,26 @@ class RealtimeScheduler final : public Scheduler {
     ready_cv_.notify_all();
     timer_cv_.notify_all();
     timer.join();
-    for (auto& w : workers) w.join();
+    // Workers finish their current step; one stuck in a hung step is left behind after
+    // half the exit grace (the watchdog's last resort comes at the full grace).
+    RunStats stats;
+    {
+      std::unique_lock lock(mutex_);
+      done_cv_.wait_for(lock, pipeline.config().watchdog.exit_grace / 2, [this] { return alive_ == 0; });
+    }
+    for (std::size_t w = 0; w < workers.size(); ++w) {
+      bool done = false;
+      {
+        std::lock_guard lock(mutex_);
+        done = worker_done_[w] != 0;
+      }
+      if (done) workers[w].join();
+      else workers[w].detach();
+    }
+    for (const auto& s : slots)
+      if (s->in_step()) stats.abandoned.push_back(s->name());
     pipeline.stop();
     internal::detach_triggers(pipeline);
-    RunStats stats;
     stats.events = executed_.load();
     stats.missed_ticks = missed_.load();
     stats.end_time = pipeline.clock().now();
@@ -194,10 +220,24 @@ class RealtimeScheduler final : public Scheduler {
   std::vector<std::size_t> rank_;
   std::vector<char> queued_, running_, again_;
   std::atomic<std::size_t> ready_count_{0};
+  std::vector<char> worker_done_;
+  int alive_ = 0;
   int sleepers_ = 0;
   int waking_ = 0;  // notified sleepers that have not woken yet
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> executed_{0}, missed_{0};
+};
+
+class RealtimeScheduler final : public Scheduler {
+ public:
+  explicit RealtimeScheduler(SchedulerConfig cfg) : cfg_(std::move(cfg)) {}
+  std::string mode() const override { return "realtime"; }
+  RunStats run(Pipeline& pipeline, Duration duration) override {
+    return std::make_shared<Core>(cfg_)->run(pipeline, duration);
+  }
+
+ private:
+  SchedulerConfig cfg_;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "onestack/runtime/pipeline.hpp"
@@ -87,29 +88,72 @@ class Faulty : public Component {
     ParamSchema s;
     s.add_int("ok_steps", 0, "", "steps before failing", 0);
     s.add_bool("recover_after_restart", false, "stop throwing after the first restart");
+    s.add_int("fail_every", 0, "", "instead: throw on every n-th step only (0: off)", 0);
     return s;
   }
   void configure(Context& ctx) override {
     ok_ = ctx.params().get_int("ok_steps");
     recover_ = ctx.params().get_bool("recover_after_restart");
+    every_ = ctx.params().get_int("fail_every");
     ctx.set_default_trigger(Trigger::periodic(10));
   }
   void start() override { ++starts; }
   void step() override {
+    ++steps;
+    if (every_ > 0) {
+      if (++n_ % every_ == 0) throw std::runtime_error("boom");
+      return;
+    }
     if (n_++ >= ok_ && !(recover_ && starts > 1)) throw std::runtime_error("boom");
   }
-  std::int64_t ok_ = 0, n_ = 0;
+  static inline std::atomic<int> steps{0};
+  std::int64_t ok_ = 0, n_ = 0, every_ = 0;
   bool recover_ = false;
+};
+
+// Blocks inside step() for `hang_ms` of wall time on its `hang_at`-th step (from 1);
+// publishes Tick on "out" otherwise.
+class Hang : public Component {
+ public:
+  static inline std::atomic<int> returned{0};
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_int("hang_at", 3, "", "the step that blocks", 1);
+    s.add_int("hang_ms", 1500, "ms", "how long it blocks", 0, 600000);
+    s.add_int("busy_ms", 0, "ms", "wall time every other step takes", 0, 10000);
+    return s;
+  }
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    at_ = ctx.params().get_int("hang_at");
+    hang_ = std::chrono::milliseconds(ctx.params().get_int("hang_ms"));
+    busy_ = std::chrono::milliseconds(ctx.params().get_int("busy_ms"));
+    out_ = ctx.writer<Tick>("out");
+    ctx.set_default_trigger(Trigger::periodic(10));
+  }
+  void step() override {
+    const bool hang = ++n_ == at_;
+    const auto until = std::chrono::steady_clock::now() + (hang ? hang_ : busy_);
+    while (std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (hang) returned.fetch_add(1);
+    out_.publish(Tick{ctx_->now(), n_});
+  }
+  Context* ctx_ = nullptr;
+  Writer<Tick> out_;
+  std::int64_t at_ = 3, n_ = 0;
+  std::chrono::milliseconds hang_{0}, busy_{0};
 };
 
 inline const ComponentFactory kSource{"t_source", "generic", "", &schema_of<Source>, []() -> Component* { return new Source(); }};
 inline const ComponentFactory kSink{"t_sink", "generic", "", &schema_of<Sink>, []() -> Component* { return new Sink(); }};
 inline const ComponentFactory kFaulty{"t_faulty", "generic", "", &schema_of<Faulty>, []() -> Component* { return new Faulty(); }};
+inline const ComponentFactory kHang{"t_hang", "generic", "", &schema_of<Hang>, []() -> Component* { return new Hang(); }};
 
 inline void add_test_components(PluginRegistry& reg) {
   reg.add_builtin(&kSource, "test");
   reg.add_builtin(&kSink, "test");
   reg.add_builtin(&kFaulty, "test");
+  reg.add_builtin(&kHang, "test");
 }
 
 }  // namespace onestack::runtime::test

@@ -2,11 +2,21 @@
 // Per-topic pool of large messages. loan() hands out a writable slot; publishing
 // freezes it into a shared_ptr<const T>; when the last reader lets go, the slot is free
 // again. Slots are created once (or when the pool must grow), so steady-state
-// publish/receive does no heap allocation: every published pointer is a copy of the
-// slot's own shared_ptr, and a slot is free exactly when the pool holds the only copy.
+// publish/receive does no heap allocation.
+//
+// How a slot comes back: a loan is a shared_ptr whose control block lives in the slot's
+// own storage (a custom allocator) and whose deleter does nothing (the message stays in
+// the slot with its buffers). When the last copy dies, the control block is deallocated
+// into the slot, and that deallocation marks the slot free with a release store; loan()
+// takes a slot only after an acquire load sees it free. So every reader's last access
+// happens before the next writer's first one (guessing from use_count(), a relaxed load,
+// gave no such order). The slots live in a state shared with every loan, so a message
+// may outlive its pool.
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <vector>
 
 namespace onestack::runtime {
@@ -34,46 +44,101 @@ class Loan {
 
 template <class T>
 class LoanPool {
+  // Room for the shared_ptr control block (vtable, two counts, pointer, allocator);
+  // checked when the block is allocated.
+  static constexpr std::size_t kBlockBytes = 96;
+
+  struct Slot {
+    T value{};
+    std::atomic<bool> out{false};  // on loan or still read by someone
+    alignas(std::max_align_t) std::byte block[kBlockBytes];
+  };
+  struct State {
+    std::mutex mutex;
+    std::vector<std::unique_ptr<Slot>> slots;
+  };
+
+  // Allocates the control block in the slot and frees the slot when it is deallocated.
+  template <class U>
+  struct BlockAllocator {
+    using value_type = U;
+    Slot* slot;
+    std::shared_ptr<State> state;  // keeps the slot alive while the block exists
+    BlockAllocator(Slot* s, std::shared_ptr<State> st) : slot(s), state(std::move(st)) {}
+    template <class V>
+    BlockAllocator(const BlockAllocator<V>& o) : slot(o.slot), state(o.state) {}
+    U* allocate(std::size_t n) {
+      static_assert(alignof(U) <= alignof(std::max_align_t));
+      if (n * sizeof(U) > kBlockBytes) throw std::bad_alloc();  // a layout this pool was not sized for
+      return reinterpret_cast<U*>(slot->block);
+    }
+    void deallocate(U*, std::size_t) { slot->out.store(false, std::memory_order_release); }
+    template <class V>
+    bool operator==(const BlockAllocator<V>& o) const { return slot == o.slot; }
+  };
+  struct KeepValue {
+    void operator()(T*) const {}
+  };
+
  public:
   explicit LoanPool(std::size_t initial_slots = 4, std::size_t max_slots = 64)
-      : max_slots_(max_slots) {
-    slots_.reserve(max_slots);
-    for (std::size_t i = 0; i < initial_slots; ++i) slots_.push_back(std::make_shared<T>());
+      : state_(std::make_shared<State>()), max_slots_(max_slots) {
+    state_->slots.reserve(max_slots);
+    for (std::size_t i = 0; i < initial_slots && i < max_slots; ++i) state_->slots.push_back(std::make_unique<Slot>());
   }
 
   // A free slot, or a new one while below max_slots; an empty Loan when exhausted.
   Loan<T> loan() {
-    std::lock_guard lock(mutex_);
-    const std::size_t n = slots_.size();
+    std::lock_guard lock(state_->mutex);
+    auto& slots = state_->slots;
+    const std::size_t n = slots.size();
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = (next_ + k) % n;
-      if (slots_[i].use_count() == 1) {
+      if (!slots[i]->out.load(std::memory_order_acquire)) {
         next_ = (i + 1) % n;
-        return Loan<T>(slots_[i]);
+        return take(*slots[i]);
       }
     }
-    if (slots_.size() >= max_slots_) {
+    if (slots.size() >= max_slots_) {
       ++exhausted_;
       return Loan<T>();
     }
     ++grown_;
-    slots_.push_back(std::make_shared<T>());
-    return Loan<T>(slots_.back());
+    slots.push_back(std::make_unique<Slot>());
+    return take(*slots.back());
   }
 
-  std::size_t size() const { std::lock_guard lock(mutex_); return slots_.size(); }
+  std::size_t size() const {
+    std::lock_guard lock(state_->mutex);
+    return state_->slots.size();
+  }
   std::size_t in_use() const {
-    std::lock_guard lock(mutex_);
+    std::lock_guard lock(state_->mutex);
     std::size_t used = 0;
-    for (const auto& s : slots_) used += s.use_count() > 1 ? 1 : 0;
+    for (const auto& s : state_->slots) used += s->out.load(std::memory_order_acquire) ? 1 : 0;
     return used;
   }
-  std::size_t times_grown() const { std::lock_guard lock(mutex_); return grown_; }
-  std::size_t times_exhausted() const { std::lock_guard lock(mutex_); return exhausted_; }
+  std::size_t times_grown() const {
+    std::lock_guard lock(state_->mutex);
+    return grown_;
+  }
+  std::size_t times_exhausted() const {
+    std::lock_guard lock(state_->mutex);
+    return exhausted_;
+  }
 
  private:
-  mutable std::mutex mutex_;
-  std::vector<std::shared_ptr<T>> slots_;
+  Loan<T> take(Slot& s) {  // state mutex held, slot free
+    s.out.store(true, std::memory_order_relaxed);
+    try {
+      return Loan<T>(std::shared_ptr<T>(&s.value, KeepValue{}, BlockAllocator<T>(&s, state_)));
+    } catch (...) {
+      s.out.store(false, std::memory_order_relaxed);
+      throw;
+    }
+  }
+
+  std::shared_ptr<State> state_;
   std::size_t max_slots_;
   std::size_t next_ = 0;
   std::size_t grown_ = 0;

@@ -3,11 +3,13 @@
 // validated, configured and wired, ready for a scheduler to run. Building checks
 // everything (factories, parameters, ports, types, triggers) before any component starts.
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "onestack/runtime/clock.hpp"
@@ -38,7 +40,13 @@ class ComponentSlot {
   std::uint64_t steps() const { return steps_.load(); }
   std::uint64_t faults() const { return faults_.load(); }
   std::uint64_t restarts() const { return restarts_.load(); }
-  const std::string& last_error() const { return last_error_; }
+  std::uint64_t overruns() const { return overruns_.load(); }  // steps longer than the deadline
+  std::string last_error() const;
+  Duration deadline() const { return deadline_; }
+  Duration hung_after() const { return hung_after_; }
+  // True while a step declared hung by the watchdog has not returned.
+  bool hung() const { return hung_.load() && in_step(); }
+  bool in_step() const { return (step_seq_.load(std::memory_order_acquire) & 1) != 0; }
   const std::vector<std::string>& inputs() const { return inputs_; }    // topic names
   const std::vector<std::string>& outputs() const { return outputs_; }  // topic names
   // Topic an input port is wired to ("" if the component has no such input).
@@ -55,6 +63,9 @@ class ComponentSlot {
   friend class ContextImpl;
   friend class Context;
   void handle_fault(const std::string& what);
+  void handle_fault_locked(const std::string& what);  // fault_mutex_ held
+  // The watchdog: the step numbered `seq` has run for `for_how_long`.
+  void declare_hung(std::uint64_t seq, Duration for_how_long);
 
   Pipeline* pipeline_ = nullptr;
   ComponentConfig config_;
@@ -70,10 +81,19 @@ class ComponentSlot {
   StatusReporter status_;
   std::vector<std::string> inputs_, outputs_, ports_in_, ports_out_;
   std::atomic<ComponentState> state_{ComponentState::kConfigured};
-  std::atomic<std::uint64_t> steps_{0}, faults_{0}, restarts_{0};
+  std::atomic<std::uint64_t> steps_{0}, faults_{0}, restarts_{0}, overruns_{0};
+  std::atomic<std::uint64_t> step_seq_{0};  // odd while inside step()
+  std::atomic<bool> hung_{false};
+  std::atomic<std::int64_t> last_overrun_ns_{0};
+  Duration deadline_{0}, hung_after_{0};
+  // Fault bookkeeping: written by the step's thread and the watchdog, read by diagnostics.
+  mutable std::mutex fault_mutex_;
   std::string last_error_;
   Duration backoff_{0};
   Time restart_at_{0};
+  Time healthy_since_{0};  // last (re)start
+  int restarts_in_row_ = 0;
+  std::uint64_t overruns_reported_ = 0;  // by diagnostics (its mutex)
 };
 
 struct BuildReport {
@@ -116,6 +136,11 @@ class Pipeline {
 
   DiagnosticSummary diagnostics(Time now);
 
+  // Called on the watchdog's thread when a stop was requested and a step still has not
+  // returned watchdog.exit_grace later (the scheduler cannot end the run): it should end
+  // the process. Without one the watchdog only logs. Set before start.
+  void set_hang_handler(std::function<void(const std::string& why)> handler) { hang_handler_ = std::move(handler); }
+
  private:
   friend class ContextImpl;
   friend class ComponentSlot;
@@ -134,6 +159,12 @@ class Pipeline {
   Time last_diag_{-1};
   std::mutex diag_mutex_;
   BuildReport report_;
+  void watchdog_loop();
+  std::thread watchdog_;
+  std::mutex watchdog_mutex_;
+  std::condition_variable watchdog_cv_;
+  bool watchdog_quit_ = false;
+  std::function<void(const std::string&)> hang_handler_;
   bool started_ = false;
   std::atomic<bool> stop_requested_{false};
   std::atomic<int> exit_code_{0};

@@ -22,7 +22,17 @@ struct FaultConfig {
   FaultPolicy policy = FaultPolicy::kRestart;
   Duration backoff{std::chrono::milliseconds(100)};
   Duration max_backoff{std::chrono::seconds(5)};
-  int max_restarts = 10;  // then disabled
+  int max_restarts = 10;  // restarts in a row, then disabled
+  // Running this long since the last (re)start without a fault ends a row of faults:
+  // the back-off and the restart count start over.
+  Duration reset_after{std::chrono::seconds(10)};
+};
+
+// The step watchdog (docs/architecture.md, Faults).
+struct WatchdogConfig {
+  Duration hung{std::chrono::seconds(1)};             // default hung_ms of every component
+  Duration check{std::chrono::milliseconds(20)};      // how often steps in progress are looked at
+  Duration exit_grace{std::chrono::milliseconds(1000)};  // after a stop request: how long a step may hold up the end
 };
 
 struct ComponentConfig {
@@ -32,6 +42,13 @@ struct ComponentConfig {
   Trigger trigger;
   int priority = 0;       // realtime scheduler: higher runs first
   FaultConfig fault;
+  // A step longer than the deadline is an overrun (WARN; measured on the pipeline's clock,
+  // so never in simulated time); one not returned after `hung` is hung (ERROR).
+  // Unset: the deadline is a periodic trigger's period (none for on-message), hung the
+  // pipeline's watchdog.hung. 0 turns either off.
+  bool has_deadline = false, has_hung = false;
+  Duration deadline{0};
+  Duration hung{0};
   std::string log_level;  // empty = pipeline default
   std::map<std::string, std::string> remap;  // port -> topic
   YAML::Node params;      // validated later against the factory's schema
@@ -53,6 +70,7 @@ struct PipelineConfig {
   std::vector<std::filesystem::path> plugin_path;  // resolved relative to the file
   std::string log_level = "info";
   double diagnostics_rate_hz = 1.0;
+  WatchdogConfig watchdog;
   std::map<std::string, TopicExpectation> topics;
   std::vector<ComponentConfig> components;
   YAML::Node root;  // kept for sections owned by higher layers (vehicle, bridge, ...)

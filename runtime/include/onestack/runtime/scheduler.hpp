@@ -8,6 +8,7 @@
 //  - realtime: worker threads, system clock, ready components ordered by priority.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "onestack/runtime/pipeline.hpp"
 
@@ -18,6 +19,9 @@ struct RunStats {
   std::uint64_t missed_ticks = 0;   // realtime: periodic deadlines skipped on overrun
   Time end_time{0};
   double wall_seconds = 0.0;
+  // realtime: components whose step had not returned when the run ended (hung). Their
+  // threads are left behind: end the process rather than destroying the pipeline.
+  std::vector<std::string> abandoned;
 };
 
 class Scheduler {
