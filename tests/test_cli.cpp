@@ -1,6 +1,11 @@
 // The onestack binary, driven like a script would: --json output, exit codes, stderr.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -106,6 +111,34 @@ TEST_CASE("onestack run stops cleanly on SIGINT") {
   CHECK(j["ok"] == true);
   for (auto& c : j["components"]) CHECK(c["state"] == "stopped");
   std::filesystem::remove("/tmp/onestack_sigint.json");
+}
+
+TEST_CASE("onestack run ends within 2 s of SIGINT/SIGTERM even with a hung plugin") {
+  // realtime: the scheduler leaves the hung worker behind; deterministic: the hung step
+  // holds the scheduler's own thread and the watchdog's last resort ends the process.
+  for (const char* file : {"hang_realtime.yaml", "hang_deterministic.yaml"})
+    for (const char* sig : {"INT", "TERM"}) {
+      CAPTURE(file, sig);
+      const std::string out = "/tmp/onestack_hang_" + std::to_string(::getpid()) + ".txt";
+      const std::string cmd = std::string("\"") + ONESTACK_BINARY + "\" run \"" +
+                              (test::source_dir() / "tests" / "configs" / file).string() + "\" > /dev/null 2> " + out +
+                              " & pid=$!; sleep 1; start=$(date +%s%N); kill -" + sig +
+                              " $pid; (sleep 6; kill -9 $pid 2>/dev/null) & wait $pid; rc=$?; end=$(date +%s%N); echo \"rc=$rc ms=$(( (end - start) / 1000000 ))\" >> " + out;
+      std::system(cmd.c_str());
+      std::ifstream in(out);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      std::filesystem::remove(out);
+      const std::string text = ss.str();
+      INFO(text);
+      CHECK(text.find("hung") != std::string::npos);  // the watchdog named it before the signal
+      CHECK(text.find("stuck") != std::string::npos);
+      const auto rc = text.rfind("rc=");
+      REQUIRE(rc != std::string::npos);
+      CHECK(std::stoi(text.substr(rc + 3)) == 3);
+      const int ms = std::stoi(text.substr(text.rfind("ms=") + 3));
+      CHECK(ms < 2000);
+    }
 }
 
 TEST_CASE("bad command lines are refused with usage") {

@@ -1,8 +1,10 @@
 // Example components exercising the runtime: periodic and on-message triggers, queue
 // readers, loans, faults, silence. Used by the tests and the example pipeline.
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "example_msgs.hpp"
 #include "onestack/runtime/plugin.hpp"
@@ -132,6 +134,38 @@ class Thrower final : public rt::Component {
   bool non_std_ = false;
 };
 
+// Blocks inside step() on purpose (for the step watchdog): its `hang_at`-th step sleeps
+// `hang_ms` (0 = for ever); every other step publishes the step count.
+class Hang final : public rt::Component {
+ public:
+  static rt::ParamSchema schema() {
+    rt::ParamSchema s;
+    s.add_int("hang_at", 3, "steps", "the step that blocks (from 1)", 1)
+        .add_int("hang_ms", 0, "ms", "how long it blocks (0 = for ever)", 0, 3600000);
+    return s;
+  }
+  void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
+    at_ = ctx.params().get_int("hang_at");
+    hang_ms_ = ctx.params().get_int("hang_ms");
+    out_ = ctx.writer<Counter>("out");
+    ctx.set_default_trigger(rt::Trigger::periodic(10));
+  }
+  void step() override {
+    if (++n_ == at_) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(hang_ms_);
+      while (hang_ms_ == 0 || std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    out_.publish(Counter{ctx_->now(), n_, 0, 0});
+  }
+
+ private:
+  rt::Context* ctx_ = nullptr;
+  rt::Writer<Counter> out_;
+  std::int64_t at_ = 3, hang_ms_ = 0, n_ = 0;
+};
+
 // Publishes for `active_steps` steps, then falls silent.
 class Silent final : public rt::Component {
  public:
@@ -223,6 +257,7 @@ ONESTACK_PLUGIN("example_plugins",
                 ONESTACK_COMPONENT(Accumulator, "example_accumulator", "generic", "sums queued counters on each message"),
                 ONESTACK_COMPONENT(LabelSink, "example_label_sink", "generic", "reads a Label topic"),
                 ONESTACK_COMPONENT(Thrower, "example_thrower", "generic", "throws from step() on purpose"),
+                ONESTACK_COMPONENT(Hang, "example_hang", "generic", "blocks inside step() on purpose"),
                 ONESTACK_COMPONENT(Silent, "example_silent", "generic", "publishes a few messages, then falls silent"),
                 ONESTACK_COMPONENT(BlobSource, "example_blob_source", "generic", "publishes large loaned blobs"),
                 ONESTACK_COMPONENT(BlobSink, "example_blob_sink", "generic", "verifies received blobs"))

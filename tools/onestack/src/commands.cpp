@@ -1,6 +1,8 @@
 #include "commands.hpp"
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -105,6 +107,13 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
   }
   for (const auto& w : p->report().warnings) err << "warning: " << w << "\n";
   auto sched = rt::make_scheduler(p->config().scheduler);
+  // The watchdog's last resort: a stop was asked for, but a hung step keeps the
+  // scheduler from ending the run (deterministic: it runs on this thread).
+  p->set_hang_handler([](const std::string& why) {
+    std::fprintf(stderr, "error: %s; exiting (exit 3)\n", why.c_str());
+    std::fflush(nullptr);
+    std::_Exit(3);
+  });
   signals.stop_on_interrupt(p.get());
   rt::RunStats stats;
   try {
@@ -116,7 +125,7 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
   }
   signals.stop_on_interrupt(nullptr);
   const rt::DiagnosticSummary diag = p->diagnostics(p->clock().now());
-  const int code = p->exit_code();
+  const int code = stats.abandoned.empty() ? p->exit_code() : 3;
   if (o.json) {
     json j = pipeline_json(*p);
     j["ok"] = code == 0;
@@ -125,6 +134,7 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
     j["missed_ticks"] = stats.missed_ticks;
     j["wall_s"] = stats.wall_seconds;
     j["end_time_s"] = rt::to_seconds(stats.end_time);
+    j["abandoned"] = stats.abandoned;
     j["diagnostics"] = to_json(diag);
     out << j.dump(2) << "\n";
   } else {
@@ -133,7 +143,18 @@ int cmd_run(const Options& o, std::ostream& out, std::ostream& err) {
         << rt::to_string(diag.overall) << "\n";
     for (const auto& c : diag.components)
       out << "  " << pad(c.name, 24) << pad(rt::to_string(c.level), 7) << c.message << "\n";
-    if (code != 0) err << "error: pipeline stopped by a fault policy (exit " << code << ")\n";
+    if (code != 0 && stats.abandoned.empty()) err << "error: pipeline stopped by a fault policy (exit " << code << ")\n";
+  }
+  if (!stats.abandoned.empty()) {
+    // Their threads are still inside step(): destroying the pipeline or unloading the
+    // plugins would pull memory and code from under them. End the process here.
+    std::string names;
+    for (const auto& n : stats.abandoned) names += (names.empty() ? "" : ", ") + n;
+    err << "error: still inside step() at the end of the run (hung): " << names << "; exiting (exit 3)\n";
+    out.flush();
+    err.flush();
+    std::fflush(nullptr);
+    std::_Exit(3);
   }
   return code;
 }
