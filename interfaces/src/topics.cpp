@@ -14,6 +14,12 @@ const TopicSpec* find_topic(std::string_view name) {
   return nullptr;
 }
 
+runtime::Duration silence_timeout(std::string_view name) {
+  const TopicSpec* s = find_topic(name);
+  if (!s || s->rate_hz <= 0) return runtime::Duration{0};
+  return runtime::period_from_hz(s->rate_hz) * 3 + std::chrono::milliseconds(100);
+}
+
 runtime::ReaderOptions reader_options(std::string_view name) {
   const TopicSpec* s = find_topic(name);
   if (!s || s->reader == RK::kLatest) return runtime::ReaderOptions::latest();
@@ -34,7 +40,7 @@ void apply_topic_table(runtime::Pipeline& pipeline) {
     if (s->rate_hz > 0 && t->has_writer() && t->name() != kDiagnostics) {
       runtime::TopicExpectation e;
       e.min_rate_hz = s->rate_hz / 2;
-      e.timeout = runtime::period_from_hz(s->rate_hz) * 3 + std::chrono::milliseconds(100);
+      e.timeout = silence_timeout(t->name());
       pipeline.expect_topic(t->name(), e);
     }
   }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "onestack/msgs/curvepoints.hpp"
+#include "onestack/stages/controller_stage.hpp"
 #include "onestack/msgs/operator.hpp"
 #include "onestack/msgs/planning.hpp"
 #include "onestack/runtime/plugin.hpp"
@@ -118,6 +119,36 @@ components:
     CHECK(c->acceleration < 0);
   }
   CHECK(r->p->slot("ctrl")->status().snapshot().message == "waiting for guards/trajectory");
+}
+
+TEST_CASE("the controller adapter brakes along a trajectory that has gone stale") {
+  // The planner stops at 1.0 s (as if hung): its last trajectory, guarded at 1.0 s, is
+  // stale 0.4 s later (3 periods + 100 ms at 10 Hz); from then on the speed ramps down.
+  auto r = run(R"(
+components:
+  - {name: loc, component: example_pose_source}
+  - {name: planner, component: example_line_planner, params: {points: 20, spacing: 1.0, plan_until_s: 1.0}}
+  - {name: guard, component: example_speed_cap_guard, params: {max_speed: 6}}
+  - {name: ctrl, component: example_echo_controller}
+)", 3.5);
+  const double decel = stages::kStaleTrajectoryDecel;
+  REQUIRE(r->commands.size() > 150);
+  int braking = 0;
+  for (const auto& c : r->commands) {
+    const double t = to_seconds(c->stamp);
+    if (t <= 1.4 + 1e-9) {
+      if (t > 0.05) CHECK(c->velocity == Approx(6.0));  // fresh (after the first plan)
+      continue;
+    }
+    CAPTURE(t);
+    ++braking;
+    const double cap = std::max(0.0, 6.0 - decel * (t - 1.42));
+    CHECK(c->velocity <= cap + 1e-9);
+    CHECK(c->acceleration <= -decel);
+  }
+  CHECK(braking > 100);
+  CHECK(r->commands.back()->velocity == 0.0);
+  CHECK(r->p->slot("ctrl")->status().snapshot().message.find("stale") != std::string::npos);
 }
 
 namespace {

@@ -71,6 +71,9 @@ inline constexpr std::array<TopicSpec, 22> kTopicTable{{
 
 // The table entry for a topic name, or null.
 const TopicSpec* find_topic(std::string_view name);
+// How long a topic of the table may stay silent before it is stale: 3 periods + 100 ms
+// (0 for event topics and topics not in the table).
+runtime::Duration silence_timeout(std::string_view name);
 // Reader options for a fixed topic (latest for unknown topics).
 runtime::ReaderOptions reader_options(std::string_view name);
 // Checks a built pipeline against the table: message types of fixed topics must match.

@@ -47,7 +47,9 @@ class LinePlanner final : public stages::PlannerStage {
     s.add_int("points", 40, "", "trajectory points", 2, 512)
         .add_double("spacing", 0.5, "m", "point spacing", 0.05, 10)
         .add_double("speed", 8.0, "m/s", "planned speed", 0, 60)
-        .add_bool("break_contract", false, "emit unequal spacing (tests the adapter's contract check)");
+        .add_bool("break_contract", false, "emit unequal spacing (tests the adapter's contract check)")
+        .add_double("plan_until_s", 0, "s", "stop planning after this pipeline time (0 = never; tests stale trajectories)",
+                    0, 1e6);
     return s;
   }
   void configure(rt::Context& ctx) override {
@@ -55,8 +57,10 @@ class LinePlanner final : public stages::PlannerStage {
     spacing_ = ctx.params().get_double("spacing");
     speed_ = ctx.params().get_double("speed");
     broken_ = ctx.params().get_bool("break_contract");
+    until_ = ctx.params().get_double("plan_until_s");
   }
   bool plan(const stages::PlannerInputs& in, msgs::Curvepoints& out) override {
+    if (until_ > 0 && rt::to_seconds(in.now) > until_) return false;
     out.spacing = spacing_;
     const double x0 = in.pose->pose.position.x;
     for (std::uint32_t i = 0; i < n_; ++i) {
@@ -70,7 +74,7 @@ class LinePlanner final : public stages::PlannerStage {
 
  private:
   std::uint32_t n_ = 0;
-  double spacing_ = 0.5, speed_ = 0;
+  double spacing_ = 0.5, speed_ = 0, until_ = 0;
   bool broken_ = false;
 };
 

@@ -1,6 +1,12 @@
 #pragma once
 // Controller stage (paper Sec. II-G2): projects the vehicle onto the guarded
 // trajectory and computes the control command for the vehicle.
+//
+// The adapter does not trust a trajectory that has gone stale (older than the topic
+// table's silence timeout for guards/trajectory: the planner or a guard has stopped,
+// hung or faulted): the controller keeps steering along it, but the speed is capped by
+// a braking ramp at kStaleTrajectoryDecel from the speed when it went stale, down to a standstill.
+#include <algorithm>
 #include <optional>
 
 #include "onestack/msgs/curvepoints.hpp"
@@ -17,6 +23,9 @@ struct ControllerInputs {
   std::shared_ptr<const msgs::Pose> pose;
   std::shared_ptr<const msgs::VehicleState> vehicle;
 };
+
+// Braking on a stale trajectory: firm, within either vehicle's deceleration limit (shuttle: 3).
+inline constexpr double kStaleTrajectoryDecel = 3.0;  // m/s^2
 
 template <class Impl>
 class ControllerComponent;
@@ -53,6 +62,24 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
     auto cmd = this->impl_.control(in);
     if (!cmd) return;
     cmd->stamp = in.now;
+    const runtime::Duration age = in.now - runtime::Time(in.trajectory->stamp);
+    if (stale_after_.count() > 0 && age > stale_after_) {
+      if (!stale_) {
+        stale_ = true;
+        stale_since_ = in.now;
+        stale_v0_ = in.vehicle ? std::max(0.0, in.vehicle->speed) : std::max(0.0, cmd->velocity);
+        this->ctx_->log().warn("{} is {:.0f} ms old: braking along it", this->ctx_->topic_for(topics::kGuardedTrajectory),
+                               runtime::to_seconds(age) * 1e3);
+      }
+      const double cap = std::max(0.0, stale_v0_ - kStaleTrajectoryDecel * runtime::to_seconds(in.now - stale_since_));
+      cmd->velocity = std::min(cmd->velocity, cap);
+      cmd->acceleration = std::min(cmd->acceleration, -kStaleTrajectoryDecel);
+      out_.publish(*cmd);
+      this->ctx_->status().warn(this->ctx_->topic_for(topics::kGuardedTrajectory) + " is stale: braking",
+                                {{"age_ms", std::to_string(static_cast<long>(runtime::to_seconds(age) * 1e3))}});
+      return;
+    }
+    stale_ = false;
     out_.publish(*cmd);
     this->ctx_->status().ok();
   }
@@ -62,6 +89,10 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::Pose>* pose_ = nullptr;
   runtime::Reader<msgs::VehicleState>* vehicle_ = nullptr;
   runtime::Writer<msgs::ControlCommand> out_;
+  runtime::Duration stale_after_ = topics::silence_timeout(topics::kGuardedTrajectory);
+  bool stale_ = false;
+  runtime::Time stale_since_{0};
+  double stale_v0_ = 0;
 };
 
 }  // namespace onestack::stages
