@@ -4,6 +4,7 @@ configure_file(include/onestack/runtime/version.hpp.in
 add_library(onestack_runtime SHARED
   src/basics.cpp
   src/params.cpp
+  src/numbers.cpp
   src/pipeline_config.cpp
   src/plugin_loader.cpp
   src/pipeline.cpp

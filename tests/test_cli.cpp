@@ -141,6 +141,29 @@ TEST_CASE("onestack run ends within 2 s of SIGINT/SIGTERM even with a hung plugi
     }
 }
 
+TEST_CASE("real-time settings without the privilege: a clear error naming the key, nothing runs") {
+  // setpriv drops the capability from the child's bounding set (root keeps the others).
+  if (std::system("command -v setpriv > /dev/null 2>&1") != 0) {
+    WARN("skipped: setpriv (util-linux) is not installed");
+    return;
+  }
+  struct Case {
+    const char* file;
+    const char* drop;
+    const char* expect;
+  };
+  for (const Case c : {Case{"realtime_fifo.yaml", "-sys_nice", "scheduler.realtime.fifo_priority: SCHED_FIFO priority 20 refused"},
+                       Case{"realtime_mlock.yaml", "-ipc_lock", "scheduler.realtime.lock_memory: mlockall failed"}}) {
+    CAPTURE(c.file);
+    const std::string cmd = std::string("setpriv --bounding-set=") + c.drop + " \"" + ONESTACK_BINARY + "\" run \"" +
+                            (test::source_dir() / "tests" / "configs" / c.file).string() + "\" --duration 1";
+    auto r = test::run_shell(cmd);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(r.err.find(std::string(c.file) + ":5:13:") != std::string::npos);  // the realtime section
+  }
+}
+
 TEST_CASE("bad command lines are refused with usage") {
   CHECK(test::run_onestack("").exit_code == 2);
   auto r = test::run_onestack("run x.yaml --duration abc");

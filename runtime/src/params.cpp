@@ -1,11 +1,13 @@
 // Parameter schemas and their strict validation against YAML.
 #include "onestack/runtime/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
+#include "onestack/runtime/numbers.hpp"
 #include "onestack/runtime/pipeline_config.hpp"
 
 namespace onestack::runtime {
@@ -40,8 +42,27 @@ std::string to_string(const ParamValue& v) {
   return os.str();
 }
 
+namespace {
+// Exact for every int64 and double (x86-64: a 64-bit mantissa).
+bool outside(long double v, const std::optional<double>& min, const std::optional<double>& max) {
+  return (min && v < static_cast<long double>(*min)) || (max && v > static_cast<long double>(*max));
+}
+}  // namespace
+
 ParamSchema& ParamSchema::add(ParamSpec spec) {
   if (find(spec.name)) throw ConfigError({}, "parameter '" + spec.name + "' declared twice");
+  if (spec.min && spec.max && *spec.min > *spec.max)
+    throw ConfigError({}, "parameter '" + spec.name + "': its range is empty (min > max)");
+  bool bad_default = false;
+  if (const auto* i = std::get_if<std::int64_t>(&spec.default_value)) bad_default = outside(*i, spec.min, spec.max);
+  if (const auto* d = std::get_if<double>(&spec.default_value)) bad_default = outside(*d, spec.min, spec.max);
+  if (const auto* l = std::get_if<std::vector<double>>(&spec.default_value))
+    for (double d : *l) bad_default = bad_default || outside(d, spec.min, spec.max);
+  if (const auto* str = std::get_if<std::string>(&spec.default_value); str && !spec.choices.empty())
+    bad_default = std::find(spec.choices.begin(), spec.choices.end(), *str) == spec.choices.end();
+  if (bad_default)
+    throw ConfigError({}, "parameter '" + spec.name + "': its default " + to_string(spec.default_value) +
+                              " is outside its own range or choices");
   specs_.push_back(std::move(spec));
   return *this;
 }
@@ -96,34 +117,34 @@ namespace {
   throw ConfigError(location_of(n, file), msg);
 }
 
-double parse_number(const YAML::Node& n, const std::string& file, const ParamSpec& spec, bool integer) {
+double parse_number(const YAML::Node& n, const std::string& file, const ParamSpec& spec) {
   if (!n.IsScalar()) fail(n, file, "parameter '" + spec.name + "' must be a " + to_string(spec.type));
   const std::string& s = n.Scalar();
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    if (integer) {
-      long long i = std::stoll(s, &used, 10);
-      v = static_cast<double>(i);
-    } else {
-      v = std::stod(s, &used);
-    }
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v))
-    fail(n, file, "parameter '" + spec.name + "': '" + s + "' is not a valid " +
-                      (integer ? std::string("integer") : std::string("number")));
-  return v;
+  const auto v = parse_double(s);
+  if (!v) fail(n, file, "parameter '" + spec.name + "': '" + s + "' is not a valid number");
+  return *v;
 }
 
-void check_range(const YAML::Node& n, const std::string& file, const ParamSpec& spec, double v) {
-  auto fmt = [](double x) {
+// An integer as an integer: every int64 exactly (through a double, 2^53 + 1 was 2^53).
+std::int64_t parse_integer(const YAML::Node& n, const std::string& file, const ParamSpec& spec) {
+  if (!n.IsScalar()) fail(n, file, "parameter '" + spec.name + "' must be an int");
+  const std::string& s = n.Scalar();
+  IntError e = IntError::kNone;
+  const auto v = parse_int(s, &e);
+  if (e == IntError::kOutOfRange)
+    fail(n, file, "parameter '" + spec.name + "': '" + s + "' is beyond the 64-bit integer range");
+  if (!v) fail(n, file, "parameter '" + spec.name + "': '" + s + "' is not a valid integer");
+  return *v;
+}
+
+void check_range(const YAML::Node& n, const std::string& file, const ParamSpec& spec, long double v) {
+  auto fmt = [](long double x) {  // integers exactly, other numbers as before
     std::ostringstream os;
-    os << x;
+    if (x == std::floor(x) && std::fabs(x) < 9.2e18L) os << static_cast<long long>(x);
+    else os << static_cast<double>(x);
     return os.str();
   };
-  if ((spec.min && v < *spec.min) || (spec.max && v > *spec.max)) {
+  if (outside(v, spec.min, spec.max)) {
     std::string range = "[" + (spec.min ? fmt(*spec.min) : std::string("-inf")) + ", " +
                         (spec.max ? fmt(*spec.max) : std::string("inf")) + "]";
     fail(n, file, "parameter '" + spec.name + "' = " + fmt(v) + (spec.unit.empty() ? "" : " " + spec.unit) +
@@ -142,12 +163,12 @@ ParamValue parse_value(const YAML::Node& n, const std::string& file, const Param
       fail(n, file, "parameter '" + spec.name + "' must be true or false");
     }
     case ParamType::kInt: {
-      double v = parse_number(n, file, spec, true);
+      const std::int64_t v = parse_integer(n, file, spec);
       check_range(n, file, spec, v);
-      return static_cast<std::int64_t>(v);
+      return v;
     }
     case ParamType::kDouble: {
-      double v = parse_number(n, file, spec, false);
+      double v = parse_number(n, file, spec);
       check_range(n, file, spec, v);
       return v;
     }
@@ -169,7 +190,7 @@ ParamValue parse_value(const YAML::Node& n, const std::string& file, const Param
       if (!n.IsSequence()) fail(n, file, "parameter '" + spec.name + "' must be a list of numbers");
       std::vector<double> out;
       for (const auto& e : n) {
-        double v = parse_number(e, file, spec, false);
+        double v = parse_number(e, file, spec);
         check_range(e, file, spec, v);
         out.push_back(v);
       }

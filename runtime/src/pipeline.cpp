@@ -123,7 +123,14 @@ void Pipeline::build(PluginRegistry& registry) {
       }
     }
     factories.push_back(f);
-    params.push_back(Params::from_yaml(f->schema(), c.params, file));
+    ParamSchema schema;
+    try {
+      schema = f->schema();
+    } catch (const std::exception& e) {
+      throw ConfigError(c.component_where, "component '" + c.name + "' (" + c.component +
+                                               "): its parameter schema is invalid: " + e.what());
+    }
+    params.push_back(Params::from_yaml(schema, c.params, file));
   }
   // 2. Create and configure.
   auto make_slot = [&](const ComponentConfig& c, const ComponentFactory* f, Params p,

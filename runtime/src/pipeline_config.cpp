@@ -1,7 +1,12 @@
 // Strict parsing of pipeline files.
 #include "onestack/runtime/pipeline_config.hpp"
 
+#include "onestack/runtime/numbers.hpp"
+
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -89,13 +94,10 @@ YAML::Node load_yaml_file(const std::filesystem::path& file) {
 
 double yaml_number(const YAML::Node& n, const std::string& file, const std::string& what, double lo, double hi) {
   if (!n || !n.IsScalar()) throw ConfigError(location_of(n, file), what + " must be a number");
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' is not a number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi)
+  const auto parsed = parse_double(n.Scalar());
+  if (!parsed) throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' is not a finite number");
+  const double v = *parsed;
+  if (v < lo || v > hi)
     throw ConfigError(location_of(n, file), what + " = " + n.Scalar() + " is out of range [" + std::to_string(lo) + ", " +
                                                 std::to_string(hi) + "]");
   return v;
@@ -111,10 +113,21 @@ namespace {
 template <class T>
 T scalar_as(const YAML::Node& n, const std::string& file, const std::string& what) {
   if (!n.IsScalar()) throw ConfigError(location_of(n, file), what + " must be a scalar");
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' has the wrong type");
+  if constexpr (std::is_same_v<T, double>) {
+    const auto v = parse_double(n.Scalar());
+    if (!v) throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' is not a finite number");
+    return *v;
+  } else if constexpr (std::is_same_v<T, int>) {
+    const auto v = parse_int(n.Scalar());
+    if (!v || *v < INT32_MIN || *v > INT32_MAX)
+      throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' is not a 32-bit integer");
+    return static_cast<int>(*v);
+  } else {
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(location_of(n, file), what + ": '" + n.Scalar() + "' has the wrong type");
+    }
   }
 }
 
@@ -225,7 +238,7 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
   if (root["clock"]) cfg.clock = one_of(root["clock"], file, "clock", {"simulated", "system"});
   if (const auto s = root["scheduler"]) {
     require_map(s, file, "scheduler");
-    check_keys(s, {"mode", "threads", "spin_us"}, file, "scheduler");
+    check_keys(s, {"mode", "threads", "spin_us", "realtime"}, file, "scheduler");
     if (s["mode"]) cfg.scheduler.mode = one_of(s["mode"], file, "scheduler.mode", {"deterministic", "realtime"});
     if (s["threads"]) {
       cfg.scheduler.threads = scalar_as<int>(s["threads"], file, "scheduler.threads");
@@ -233,10 +246,34 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
         throw ConfigError(location_of(s["threads"], file), "scheduler.threads must be in [1, 64]");
     }
     if (s["spin_us"]) cfg.scheduler.spin = millis(s["spin_us"], file, "spin_us") / 1000;
+    if (const auto r = s["realtime"]) {
+      require_map(r, file, "scheduler.realtime");
+      check_keys(r, {"fifo_priority", "cpus", "lock_memory"}, file, "scheduler.realtime");
+      cfg.scheduler.realtime_where = location_of(r, file);
+      if (r["fifo_priority"]) {
+        cfg.scheduler.fifo_priority = scalar_as<int>(r["fifo_priority"], file, "scheduler.realtime.fifo_priority");
+        if (cfg.scheduler.fifo_priority < 0 || cfg.scheduler.fifo_priority > 99)
+          throw ConfigError(location_of(r["fifo_priority"], file),
+                            "scheduler.realtime.fifo_priority must be in [1, 99] (0: normal scheduling)");
+      }
+      if (const auto c = r["cpus"]) {
+        if (!c.IsSequence() || c.size() == 0)
+          throw ConfigError(location_of(c, file), "scheduler.realtime.cpus must be a non-empty list of CPU numbers");
+        for (const auto& e : c) {
+          const int cpu = scalar_as<int>(e, file, "scheduler.realtime.cpus entry");
+          if (cpu < 0 || cpu >= 1024) throw ConfigError(location_of(e, file), "a CPU number must be in [0, 1023]");
+          cfg.scheduler.cpus.push_back(cpu);
+        }
+      }
+      if (r["lock_memory"]) cfg.scheduler.lock_memory = scalar_as<bool>(r["lock_memory"], file, "scheduler.realtime.lock_memory");
+    }
   }
   if (cfg.scheduler.mode == "deterministic" && cfg.clock != "simulated")
     throw ConfigError(location_of(root["clock"] ? root["clock"] : root, file),
                       "the deterministic scheduler needs clock: simulated");
+  if (cfg.scheduler.mode != "realtime" && root["scheduler"] && root["scheduler"]["realtime"])
+    throw ConfigError(location_of(root["scheduler"]["realtime"], file),
+                      "scheduler.realtime settings apply to the realtime scheduler only (mode: realtime)");
   if (cfg.scheduler.mode == "realtime" && cfg.clock != "system")
     throw ConfigError(location_of(root["clock"] ? root["clock"] : root, file),
                       "the realtime scheduler needs clock: system");

@@ -1,10 +1,19 @@
 // Realtime scheduler: worker threads, a timer thread for periodic triggers, and
 // per-component strands (a component is queued at most once and never runs twice at once).
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <thread>
+
+#include <spdlog/spdlog.h>
 
 #include "onestack/runtime/scheduler.hpp"
 #include "scheduler_internal.hpp"
@@ -20,6 +29,75 @@ void internal::detach_triggers(Pipeline& p) {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
+
+std::string rlimit_text(int resource) {
+  rlimit l{};
+  if (getrlimit(resource, &l) != 0) return "?";
+  return l.rlim_cur == RLIM_INFINITY ? "unlimited" : std::to_string(l.rlim_cur);
+}
+
+// CPU affinity and SCHED_FIFO for one of the scheduler's threads; "" or what went wrong.
+std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c) {
+  if (!c.cpus.empty()) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int cpu : c.cpus) CPU_SET(cpu, &set);
+    if (int rc = pthread_setaffinity_np(t, sizeof set, &set); rc != 0)
+      return "scheduler.realtime.cpus: setting the CPU affinity failed: " + std::string(std::strerror(rc));
+  }
+  if (c.fifo_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = c.fifo_priority;
+    if (int rc = pthread_setschedparam(t, SCHED_FIFO, &sp); rc != 0)
+      return "scheduler.realtime.fifo_priority: SCHED_FIFO priority " + std::to_string(c.fifo_priority) +
+             " refused: " + std::strerror(rc) + " (needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " +
+             std::to_string(c.fifo_priority) + "; ulimit -r is " + rlimit_text(RLIMIT_RTPRIO) + ")";
+  }
+  return "";
+}
+
+// Checks the real-time settings before anything starts: the CPUs exist for this process,
+// the privilege for SCHED_FIFO is there (tried on a probe thread), memory locks.
+// Returns true if memory was locked (the caller unlocks it after the run).
+bool prepare_realtime(const SchedulerConfig& c) {
+  if (!c.cpus.empty()) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) {
+      std::string list;
+      for (int i = 0; i < CPU_SETSIZE; ++i)
+        if (CPU_ISSET(i, &allowed)) list += (list.empty() ? "" : ",") + std::to_string(i);
+      for (int cpu : c.cpus)
+        if (!CPU_ISSET(cpu, &allowed))
+          throw ConfigError(c.realtime_where, "scheduler.realtime.cpus: CPU " + std::to_string(cpu) +
+                                                  " is not available to this process (allowed: " + list + ")");
+    }
+  }
+  if (c.fifo_priority > 0 || !c.cpus.empty()) {
+    std::mutex m;
+    std::condition_variable cv;
+    bool go = false;
+    std::thread probe([&] {
+      std::unique_lock lock(m);
+      cv.wait(lock, [&] { return go; });
+    });
+    const std::string error = apply_thread_settings(probe.native_handle(), c);
+    {
+      std::lock_guard lock(m);
+      go = true;
+    }
+    cv.notify_all();
+    probe.join();
+    if (!error.empty()) throw ConfigError(c.realtime_where, error);
+  }
+  if (c.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    const int e = errno;
+    throw ConfigError(c.realtime_where, "scheduler.realtime.lock_memory: mlockall failed: " + std::string(std::strerror(e)) +
+                                            " (needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK; ulimit -l is " +
+                                            rlimit_text(RLIMIT_MEMLOCK) + " bytes)");
+  }
+  return c.lock_memory;
+}
 
 // One run's state. Workers hold it by shared_ptr: a worker stuck in a hung step is left
 // behind at the end of the run and may still touch it when (if) the step returns.
@@ -57,19 +135,24 @@ class Core : public std::enable_shared_from_this<Core> {
       sinks.push_back(std::move(s));
     }
 
+    const bool locked = prepare_realtime(cfg_);  // throws before anything started
     pipeline.start();
     std::vector<std::thread> workers;
     worker_done_.assign(static_cast<std::size_t>(cfg_.threads), 0);
     alive_ = cfg_.threads;
     for (int w = 0; w < cfg_.threads; ++w)
       workers.emplace_back([core = shared_from_this(), w] {
+        core->apply_settings();
         core->worker();
         std::lock_guard lock(core->mutex_);
         core->worker_done_[static_cast<std::size_t>(w)] = 1;
         --core->alive_;
         core->done_cv_.notify_all();
       });
-    std::thread timer([this, &slots, n] { timer_loop(slots, n); });
+    std::thread timer([this, &slots, n] {
+      apply_settings();
+      timer_loop(slots, n);
+    });
 
     const auto deadline = duration.count() > 0 ? wall0 + duration : SteadyClock::time_point::max();
     {
@@ -103,11 +186,18 @@ class Core : public std::enable_shared_from_this<Core> {
       if (s->in_step()) stats.abandoned.push_back(s->name());
     pipeline.stop();
     internal::detach_triggers(pipeline);
+    if (locked) munlockall();
     stats.events = executed_.load();
     stats.missed_ticks = missed_.load();
     stats.end_time = pipeline.clock().now();
     stats.wall_seconds = std::chrono::duration<double>(SteadyClock::now() - wall0).count();
     return stats;
+  }
+
+  // On each of the run's threads before its first step (the probe passed, so this
+  // succeeds unless the limits changed meanwhile).
+  void apply_settings() {
+    if (const std::string e = apply_thread_settings(pthread_self(), cfg_); !e.empty()) spdlog::error("{}", e);
   }
 
   void notify(std::size_t i) {

@@ -1,4 +1,7 @@
 #pragma once
+#include <pthread.h>
+#include <sched.h>
+
 // In-process components for the runtime's unit tests (no shared library needed).
 #include <atomic>
 #include <stdexcept>
@@ -144,9 +147,29 @@ class Hang : public Component {
   std::chrono::milliseconds hang_{0}, busy_{0};
 };
 
+// Records on which CPUs and under which scheduling policy its steps run.
+class Probe : public Component {
+ public:
+  static inline std::atomic<std::uint64_t> cpus_seen{0};  // bit i: ran on CPU i
+  static inline std::atomic<int> policy{-1}, priority{-1};
+  static ParamSchema schema() { return ParamSchema{}; }
+  void configure(Context& ctx) override { ctx.set_default_trigger(Trigger::periodic(200)); }
+  void step() override {
+    const int cpu = sched_getcpu();
+    if (cpu >= 0 && cpu < 64) cpus_seen.fetch_or(std::uint64_t{1} << cpu);
+    sched_param sp{};
+    int pol = 0;
+    if (pthread_getschedparam(pthread_self(), &pol, &sp) == 0) {
+      policy = pol;
+      priority = sp.sched_priority;
+    }
+  }
+};
+
 inline const ComponentFactory kSource{"t_source", "generic", "", &schema_of<Source>, []() -> Component* { return new Source(); }};
 inline const ComponentFactory kSink{"t_sink", "generic", "", &schema_of<Sink>, []() -> Component* { return new Sink(); }};
 inline const ComponentFactory kFaulty{"t_faulty", "generic", "", &schema_of<Faulty>, []() -> Component* { return new Faulty(); }};
+inline const ComponentFactory kProbe{"t_probe", "generic", "", &schema_of<Probe>, []() -> Component* { return new Probe(); }};
 inline const ComponentFactory kHang{"t_hang", "generic", "", &schema_of<Hang>, []() -> Component* { return new Hang(); }};
 
 inline void add_test_components(PluginRegistry& reg) {
@@ -154,6 +177,7 @@ inline void add_test_components(PluginRegistry& reg) {
   reg.add_builtin(&kSink, "test");
   reg.add_builtin(&kFaulty, "test");
   reg.add_builtin(&kHang, "test");
+  reg.add_builtin(&kProbe, "test");
 }
 
 }  // namespace onestack::runtime::test

@@ -305,3 +305,23 @@ components:
   CHECK(calls.load() == 1);
   CHECK(test::Hang::returned == 1);
 }
+
+TEST_CASE("fault bookkeeping is read by the diagnostics while the step's thread writes it") {
+  // For the tsan preset: a component faulting on every step, restarted at once, while
+  // the diagnostics (1 kHz, another worker) read its last error and state.
+  auto b = build(R"(
+clock: system
+scheduler: {mode: realtime, threads: 2}
+diagnostics: {rate_hz: 1000}
+components:
+  - name: f
+    component: t_faulty
+    trigger: {periodic_hz: 1000}
+    on_error: {policy: restart, backoff_ms: 0, max_restarts: 100000}
+)");
+  auto& p = *b->pipeline;
+  make_scheduler(p.config().scheduler)->run(p, from_seconds(0.5));
+  CHECK(p.slot("f")->faults() > 10);
+  CHECK(p.slot("runtime/diagnostics")->steps() > 10);
+  CHECK(p.slot("f")->last_error().find("boom") != std::string::npos);
+}

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
+
 #include "onestack/runtime/params.hpp"
 #include "onestack/runtime/pipeline_config.hpp"
 
@@ -64,4 +66,39 @@ TEST_CASE("a schema refuses a duplicate declaration") {
   ParamSchema s;
   s.add_bool("a", true, "");
   CHECK_THROWS_AS(s.add_int("a", 1, "", ""), ConfigError);
+}
+
+TEST_CASE("integers are parsed as integers, exactly, over the whole 64-bit range") {
+  ParamSchema s;
+  s.add_int("big", 0, "", "no range").add_int("small", 5, "", "ranged", 1, 9007199254740992.0);
+  auto parse = [&](const std::string& yaml) { return Params::from_yaml(s, load_yaml_string(yaml, "p.yaml"), "p.yaml"); };
+  CHECK(parse("big: 9007199254740993").get_int("big") == 9007199254740993LL);  // 2^53 + 1: a double made it 2^53
+  CHECK(parse("big: 9223372036854775807").get_int("big") == INT64_MAX);
+  CHECK(parse("big: -9223372036854775808").get_int("big") == INT64_MIN);
+  CHECK(parse("big: +7").get_int("big") == 7);
+  auto error = [&](const std::string& yaml) {
+    try {
+      parse(yaml);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(error("big: 9223372036854775808").find("beyond the 64-bit integer range") != std::string::npos);
+  CHECK(error("big: 1e3").find("not a valid integer") != std::string::npos);
+  CHECK(error("big: 0x10").find("not a valid integer") != std::string::npos);
+  CHECK(error("big: ' 5'").find("not a valid integer") != std::string::npos);
+  // The range is checked on the integer: 2^53 + 1 is above a max of 2^53.
+  CHECK(error("small: 9007199254740993").find("out of range") != std::string::npos);
+  CHECK(parse("small: 9007199254740992").get_int("small") == 9007199254740992LL);
+}
+
+TEST_CASE("a schema refuses a default outside its own range or choices") {
+  ParamSchema s;
+  CHECK_THROWS_WITH(s.add_int("n", 0, "", "", 1, 10), Catch::Contains("'n': its default 0 is outside"));
+  CHECK_THROWS_WITH(s.add_double("x", 2.5, "", "", 0, 2), Catch::Contains("'x': its default"));
+  CHECK_THROWS_WITH(s.add_string("m", "medium", "", {"fast", "slow"}), Catch::Contains("'m': its default"));
+  CHECK_THROWS_WITH(s.add_int("r", 5, "", "", 9, 1), Catch::Contains("its range is empty"));
+  CHECK(s.specs().empty());
+  CHECK_NOTHROW(s.add_int("ok", 1, "", "", 1, 10));
 }

@@ -50,7 +50,7 @@ components:
   }
   SECTION("unknown component lists what was found and where the loader looked") {
     auto e = build_error("components:\n  - {name: a, component: t_sorce}\n");
-    CHECK(e.rfind("test.yaml:2:26: component 'a': unknown component 't_sorce'. Found: t_faulty, t_hang, t_sink, t_source.", 0) == 0);
+    CHECK(e.rfind("test.yaml:2:26: component 'a': unknown component 't_sorce'. Found: t_faulty, t_hang, t_probe, t_sink, t_source.", 0) == 0);
     CHECK(e.find("Searched:") != std::string::npos);
   }
   SECTION("bad parameter names its place before anything is created") {

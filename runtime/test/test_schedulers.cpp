@@ -91,3 +91,44 @@ components:
   CHECK(st.wall_seconds < 5.0);
   CHECK(p.slot("src")->state() == ComponentState::kStopped);
 }
+
+TEST_CASE("realtime scheduler: CPU affinity and SCHED_FIFO from the pipeline file") {
+  test::Probe::cpus_seen = 0;
+  test::Probe::policy = -1;
+  auto b = test::build(R"(
+clock: system
+scheduler:
+  mode: realtime
+  threads: 2
+  realtime: {cpus: [0], fifo_priority: 5}
+components:
+  - {name: probe, component: t_probe}
+)");
+  auto& p = *b->pipeline;
+  try {
+    make_scheduler(p.config().scheduler)->run(p, from_seconds(0.3));
+  } catch (const ConfigError& e) {
+    // Without the privilege the run refuses to start and says why (tests/test_cli.cpp
+    // checks that path with the capability dropped).
+    CHECK(std::string(e.what()).find("CAP_SYS_NICE") != std::string::npos);
+    CHECK(p.slot("probe")->steps() == 0);
+    return;
+  }
+  CHECK(p.slot("probe")->steps() > 10);
+  CHECK(test::Probe::cpus_seen.load() == 1);  // CPU 0 only
+  CHECK(test::Probe::policy.load() == SCHED_FIFO);
+  CHECK(test::Probe::priority.load() == 5);
+}
+
+TEST_CASE("realtime scheduler: a CPU this process may not use is refused before anything starts") {
+  auto b = test::build(R"(
+clock: system
+scheduler: {mode: realtime, realtime: {cpus: [1000]}}
+components:
+  - {name: probe, component: t_probe}
+)");
+  auto& p = *b->pipeline;
+  CHECK_THROWS_WITH(make_scheduler(p.config().scheduler)->run(p, from_seconds(0.1)),
+                    Catch::Contains("test.yaml:3:39: scheduler.realtime.cpus: CPU 1000 is not available to this process"));
+  CHECK(p.slot("probe")->steps() == 0);
+}

@@ -1,4 +1,4 @@
-# expect: 5:45 backoff_ms must be finite and at most 86400000
+# expect: 5:45 backoff_ms: '.inf' is not a finite number
 components:
   - name: c
     component: example_counter

@@ -1,4 +1,4 @@
-# expect: 5:28 periodic_hz must be finite and at most 10000
+# expect: 5:28 periodic_hz: '.inf' is not a finite number
 components:
   - name: c
     component: example_counter

@@ -1,4 +1,4 @@
-# expect: 5:45 backoff_ms must be >= 0
+# expect: 5:45 backoff_ms: '.nan' is not a finite number
 components:
   - name: c
     component: example_counter

@@ -26,11 +26,11 @@ struct CommandResult {
   std::string err;
 };
 
-// Runs the onestack binary with `args` (a shell-quoted string).
-inline CommandResult run_onestack(const std::string& args) {
+// Runs a shell command line, capturing stdout and stderr.
+inline CommandResult run_shell(const std::string& command) {
   CommandResult r;
   const auto err_file = std::filesystem::temp_directory_path() / ("onestack_test_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("\"") + ONESTACK_BINARY + "\" " + args + " 2>\"" + err_file.string() + "\"";
+  const std::string cmd = command + " 2>\"" + err_file.string() + "\"";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
@@ -44,6 +44,11 @@ inline CommandResult run_onestack(const std::string& args) {
   }
   std::filesystem::remove(err_file);
   return r;
+}
+
+// Runs the onestack binary with `args` (a shell-quoted string).
+inline CommandResult run_onestack(const std::string& args) {
+  return run_shell(std::string("\"") + ONESTACK_BINARY + "\" " + args);
 }
 
 inline void load_project_plugins(runtime::PluginRegistry& reg) { reg.scan({plugin_dir()}); }

@@ -12,6 +12,7 @@
 #include "map_commands.hpp"
 #include "lidar_commands.hpp"
 #include "scenario_commands.hpp"
+#include "onestack/runtime/numbers.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin_loader.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -245,16 +246,10 @@ void InterruptScope::stop_on_interrupt(rt::Pipeline* pipeline) {
 bool interrupted() { return g_interrupted.load(); }
 
 double parse_number(const std::string& option, const std::string& text, double lo, double hi) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !(v >= lo && v <= hi))
+  const auto v = rt::parse_double(text);
+  if (!v || !(*v >= lo && *v <= hi))
     throw std::invalid_argument(option + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
+  return *v;
 }
 
 int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {

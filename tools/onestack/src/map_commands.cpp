@@ -14,11 +14,13 @@
 #include "onestack/map/driving_area.hpp"
 #include "onestack/map/osm_loader.hpp"
 #include "onestack/map/routing_graph.hpp"
+#include "onestack/runtime/numbers.hpp"
 
 namespace onestack::cli {
 
 using nlohmann::json;
 namespace m = onestack::map;
+namespace rt = onestack::runtime;
 
 namespace {
 
@@ -32,17 +34,11 @@ std::shared_ptr<m::LaneletMap> load(const MapOptions& o) {
   m::LoadOptions lo;
   if (!o.origin.empty()) {
     const auto comma = o.origin.find(',');
-    std::size_t a = 0, b = 0;
-    double lat = 0, lon = 0;
-    try {
-      lat = std::stod(o.origin.substr(0, comma), &a);
-      lon = std::stod(o.origin.substr(comma + 1), &b);
-    } catch (const std::exception&) {
-      a = 0;
-    }
-    if (comma == std::string::npos || a != comma || b != o.origin.size() - comma - 1)
-      throw std::invalid_argument("--origin must be LAT,LON (e.g. 49.0,8.4), got '" + o.origin + "'");
-    lo.origin = msgs::GeoPoint{lat, lon, 0};
+    const auto lat = comma == std::string::npos ? std::nullopt : rt::parse_double(std::string_view(o.origin).substr(0, comma));
+    const auto lon = comma == std::string::npos ? std::nullopt : rt::parse_double(std::string_view(o.origin).substr(comma + 1));
+    if (!lat || !lon || std::abs(*lat) > 90 || std::abs(*lon) > 180)
+      throw std::invalid_argument("--origin must be LAT,LON in degrees (e.g. 49.0,8.4), got '" + o.origin + "'");
+    lo.origin = msgs::GeoPoint{*lat, *lon, 0};
   }
   return m::load_osm_file(o.args.at(0), lo);
 }
@@ -61,15 +57,9 @@ std::string location(const m::LaneletMap& map, const MapOptions& o) {
 }
 
 m::Id parse_id(const std::string& s) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size()) throw std::invalid_argument("'" + s + "' is not a lanelet id");
-  return v;
+  const auto v = rt::parse_int(s);
+  if (!v) throw std::invalid_argument("'" + s + "' is not a lanelet id");
+  return *v;
 }
 
 std::size_t vertex_of(const m::RoutingGraph& g, m::Id id) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "onestack/dds/participant.hpp"
+#include "onestack/runtime/numbers.hpp"
 #include "onestack/topics.hpp"
 
 namespace onestack::plugins::dds_bridge {
@@ -27,16 +28,10 @@ BridgedTopic parse_bridged_topic(const std::string& entry, const std::string& pa
     else if (opt == "volatile") t.transient_local = false;
     else if (opt.rfind("depth=", 0) == 0) {
       const std::string v = opt.substr(6);
-      std::size_t used = 0;
-      int d = 0;
-      try {
-        d = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != v.size() || d < 1 || d > 1000)
+      const auto d = runtime::parse_int(v);
+      if (!d || *d < 1 || *d > 1000)
         throw std::invalid_argument(where + ": depth must be a whole number in 1..1000, got '" + v + "'");
-      t.depth = d;
+      t.depth = static_cast<int>(*d);
     } else if (opt.rfind("as=", 0) == 0) {
       t.dds_name = opt.substr(3);
       if (t.dds_name.empty()) throw std::invalid_argument(where + ": as= needs a DDS topic name");

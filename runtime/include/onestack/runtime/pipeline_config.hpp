@@ -60,6 +60,12 @@ struct SchedulerConfig {
   std::string mode = "deterministic";  // deterministic | realtime
   int threads = 2;                     // realtime workers
   Duration spin{std::chrono::microseconds(50)};  // realtime: busy-wait before sleeping
+  // Real-time settings of the realtime scheduler's threads (workers and timer), applied
+  // when a run starts; without the privilege the run refuses to start, naming the key.
+  int fifo_priority = 0;    // SCHED_FIFO priority 1..99; 0: normal scheduling
+  std::vector<int> cpus;    // CPU affinity; empty: any CPU
+  bool lock_memory = false; // mlockall(MCL_CURRENT | MCL_FUTURE) for the run
+  SourceLocation realtime_where;  // the scheduler.realtime section, for errors
 };
 
 struct PipelineConfig {
