@@ -95,7 +95,7 @@ Pipeline::Pipeline(PipelineConfig config, PluginRegistry& registry, std::unique_
 Pipeline::~Pipeline() {
   if (started_) stop();
   for (const auto& s : slots_)
-    if (s->in_step()) {
+    if (s->busy()) {
       // A hung step still runs on some thread inside these objects: destroying them would
       // pull memory from under it. Leave everything to the process's end.
       s->log().critical("still inside step() as the pipeline is destroyed: its memory is left in place");
@@ -307,7 +307,7 @@ void Pipeline::stop() {
   if (watchdog_.joinable()) watchdog_.join();
   for (auto it = slots_.rbegin(); it != slots_.rend(); ++it) {
     auto& s = *it;
-    if (s->in_step()) {
+    if (s->busy()) {
       s->log().error("still inside step(): not stopped");
       continue;
     }
@@ -340,6 +340,11 @@ std::string ComponentSlot::last_error() const {
 }
 
 void ComponentSlot::execute() {
+  struct Busy {  // cleared as the very last thing execute() does
+    std::atomic<bool>& flag;
+    explicit Busy(std::atomic<bool>& f) : flag(f) { flag.store(true, std::memory_order_relaxed); }
+    ~Busy() { flag.store(false, std::memory_order_release); }
+  } busy(busy_);
   const ComponentState st = state_.load();
   if (st == ComponentState::kDisabled || st == ComponentState::kStopped) return;
   if (st == ComponentState::kError) {
@@ -404,11 +409,11 @@ void ComponentSlot::execute() {
 void ComponentSlot::declare_hung(std::uint64_t seq, Duration for_how_long) {
   std::lock_guard lock(fault_mutex_);
   if (step_seq_.load(std::memory_order_acquire) != seq) return;  // returned meanwhile
-  hung_.store(true);
   char what[160];
   std::snprintf(what, sizeof what, "step() has not returned for %.0f ms (hung_ms %.0f): hung",
                 to_seconds(for_how_long) * 1e3, to_seconds(hung_after_) * 1e3);
   handle_fault_locked(what);
+  hung_.store(true);  // after the state: whoever sees hung() sees the fault
 }
 
 void ComponentSlot::handle_fault(const std::string& what) {

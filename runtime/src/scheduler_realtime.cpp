@@ -183,7 +183,7 @@ class Core : public std::enable_shared_from_this<Core> {
       else workers[w].detach();
     }
     for (const auto& s : slots)
-      if (s->in_step()) stats.abandoned.push_back(s->name());
+      if (s->busy()) stats.abandoned.push_back(s->name());
     pipeline.stop();
     internal::detach_triggers(pipeline);
     if (locked) munlockall();

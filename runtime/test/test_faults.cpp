@@ -266,8 +266,7 @@ components:
   CHECK(stats.abandoned[0] == "h");
   CHECK(p.slot("src")->state() == ComponentState::kStopped);
   // The abandoned step returns later on its own thread; only then may the test tear down.
-  REQUIRE(wait_for([&] { return test::Hang::returned == 1 && !h->in_step(); }, 5.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  REQUIRE(wait_for([&] { return test::Hang::returned == 1 && !h->busy(); }, 5.0));
 }
 
 TEST_CASE("watchdog: the hang handler is called when a stop cannot end a deterministic run") {
@@ -306,13 +305,13 @@ components:
   CHECK(test::Hang::returned == 1);
 }
 
-TEST_CASE("fault bookkeeping is read by the diagnostics while the step's thread writes it") {
+TEST_CASE("fault bookkeeping is read from another thread while the step's thread writes it") {
   // For the tsan preset: a component faulting on every step, restarted at once, while
-  // the diagnostics (1 kHz, another worker) read its last error and state.
+  // this thread (as a monitoring tool would) reads its last error and the diagnostics.
+  // (Between two components the realtime scheduler's own mutex orders the accesses.)
   auto b = build(R"(
 clock: system
 scheduler: {mode: realtime, threads: 2}
-diagnostics: {rate_hz: 1000}
 components:
   - name: f
     component: t_faulty
@@ -320,8 +319,14 @@ components:
     on_error: {policy: restart, backoff_ms: 0, max_restarts: 100000}
 )");
   auto& p = *b->pipeline;
-  make_scheduler(p.config().scheduler)->run(p, from_seconds(0.5));
-  CHECK(p.slot("f")->faults() > 10);
-  CHECK(p.slot("runtime/diagnostics")->steps() > 10);
+  Joined run{std::thread([&] { make_scheduler(p.config().scheduler)->run(p, from_seconds(0.5)); })};
+  std::size_t seen = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (p.slot("f")->faults() < 200 && std::chrono::steady_clock::now() < until) {
+    seen += p.slot("f")->last_error().size();
+    seen += p.diagnostics(p.clock().now()).components.size();
+  }
+  run.t.join();
+  CHECK(seen > 0);
   CHECK(p.slot("f")->last_error().find("boom") != std::string::npos);
 }

@@ -47,6 +47,9 @@ class ComponentSlot {
   // True while a step declared hung by the watchdog has not returned.
   bool hung() const { return hung_.load() && in_step(); }
   bool in_step() const { return (step_seq_.load(std::memory_order_acquire) & 1) != 0; }
+  // True while a scheduler's thread is anywhere inside execute() (a hung step included):
+  // until then the slot must not be destroyed.
+  bool busy() const { return busy_.load(std::memory_order_acquire); }
   const std::vector<std::string>& inputs() const { return inputs_; }    // topic names
   const std::vector<std::string>& outputs() const { return outputs_; }  // topic names
   // Topic an input port is wired to ("" if the component has no such input).
@@ -84,6 +87,7 @@ class ComponentSlot {
   std::atomic<std::uint64_t> steps_{0}, faults_{0}, restarts_{0}, overruns_{0};
   std::atomic<std::uint64_t> step_seq_{0};  // odd while inside step()
   std::atomic<bool> hung_{false};
+  std::atomic<bool> busy_{false};
   std::atomic<std::int64_t> last_overrun_ns_{0};
   Duration deadline_{0}, hung_after_{0};
   // Fault bookkeeping: written by the step's thread and the watchdog, read by diagnostics.
