@@ -1,6 +1,7 @@
 // The onestack binary, driven like a script would: --json output, exit codes, stderr.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -131,8 +132,8 @@ TEST_CASE("onestack run ends within 2 s of SIGINT/SIGTERM even with a hung plugi
       std::filesystem::remove(out);
       const std::string text = ss.str();
       INFO(text);
-      CHECK(text.find("hung") != std::string::npos);  // the watchdog named it before the signal
-      CHECK(text.find("stuck") != std::string::npos);
+      CHECK(text.find("[stuck] [error] step() has not returned for") != std::string::npos);  // the watchdog, before the signal
+      CHECK(text.find("stuck; exiting (exit 3)") != std::string::npos);
       const auto rc = text.rfind("rc=");
       REQUIRE(rc != std::string::npos);
       CHECK(std::stoi(text.substr(rc + 3)) == 3);
@@ -147,14 +148,24 @@ TEST_CASE("real-time settings without the privilege: a clear error naming the ke
     WARN("skipped: setpriv (util-linux) is not installed");
     return;
   }
+  // Limits that would grant the settings without the capability make the check moot.
+  rlimit rtprio{}, memlock{};
+  getrlimit(RLIMIT_RTPRIO, &rtprio);
+  getrlimit(RLIMIT_MEMLOCK, &memlock);
+  const bool rtprio_grants = rtprio.rlim_cur == RLIM_INFINITY || rtprio.rlim_cur >= 21;
+  const bool memlock_grants = memlock.rlim_cur == RLIM_INFINITY || memlock.rlim_cur >= (rlim_t{1} << 34);
   struct Case {
     const char* file;
     const char* drop;
     const char* expect;
   };
-  for (const Case c : {Case{"realtime_fifo.yaml", "-sys_nice", "scheduler.realtime.fifo_priority: SCHED_FIFO priority 20 refused"},
+  for (const Case c : {Case{"realtime_fifo.yaml", "-sys_nice", "scheduler.realtime.fifo_priority: SCHED_FIFO priority 21 refused"},
                        Case{"realtime_mlock.yaml", "-ipc_lock", "scheduler.realtime.lock_memory: mlockall failed"}}) {
     CAPTURE(c.file);
+    if ((c.drop[1] == 's' && rtprio_grants) || (c.drop[1] == 'i' && memlock_grants)) {
+      WARN("skipped " << c.file << ": this machine's limits grant it without the capability");
+      continue;
+    }
     const std::string cmd = std::string("setpriv --bounding-set=") + c.drop + " \"" + ONESTACK_BINARY + "\" run \"" +
                             (test::source_dir() / "tests" / "configs" / c.file).string() + "\" --duration 1";
     auto r = test::run_shell(cmd);

@@ -1,8 +1,13 @@
 // Pipeline building (factories, parameters, configure, wiring) and fault handling.
 #include "onestack/runtime/pipeline.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -39,6 +44,11 @@ std::string Context::topic_for(const std::string& port) const {
   const auto& remap = impl_->slot->config_.remap;
   auto it = remap.find(port);
   return it == remap.end() ? port : it->second;
+}
+Duration Context::silence_timeout(const std::string& port) const {
+  const auto& ex = impl_->pipeline->expectations_;
+  auto it = ex.find(topic_for(port));
+  return it == ex.end() ? Duration{0} : it->second.timeout;
 }
 std::string Context::resolve_path(const std::string& path) const {
   std::filesystem::path p(path);
@@ -94,15 +104,18 @@ Pipeline::Pipeline(PipelineConfig config, PluginRegistry& registry, std::unique_
 
 Pipeline::~Pipeline() {
   if (started_) stop();
+  // A step left behind (hung) still runs inside these objects on some thread: freeing
+  // them would pull memory from under it. Wait a grace period, then end the process
+  // rather than crash it later (onestack run never gets here: it exits first).
+  const auto until = std::chrono::steady_clock::now() + config_.watchdog.exit_grace;
   for (const auto& s : slots_)
-    if (s->busy()) {
-      // A hung step still runs on some thread inside these objects: destroying them would
-      // pull memory from under it. Leave everything to the process's end.
-      s->log().critical("still inside step() as the pipeline is destroyed: its memory is left in place");
-      for (auto& x : slots_) (void)x.release();
-      for (auto& [n, t] : topics_) (void)t.release();
-      (void)clock_.release();
-      return;
+    while (s->busy()) {
+      if (std::chrono::steady_clock::now() > until) {
+        s->log().critical("still inside step() as its pipeline is destroyed: ending the process (exit 3)");
+        spdlog::shutdown();
+        std::_Exit(3);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   slots_.clear();  // components die before the topics they point into
   topics_.clear();
@@ -159,7 +172,16 @@ void Pipeline::build(PluginRegistry& registry) {
     if (c.has_deadline) s.deadline_ = c.deadline;
     else if (s.trigger_.kind == Trigger::Kind::kPeriodic) s.deadline_ = period_from_hz(s.trigger_.rate_hz);
     s.hung_after_ = c.has_hung ? c.hung : config_.watchdog.hung;
-    if (s.hung_after_.count() > 0 && s.deadline_ > s.hung_after_) s.deadline_ = s.hung_after_;
+    s.simulated_ = clock_->is_simulated();
+    if (s.hung_after_.count() > 0 && s.deadline_ > s.hung_after_) {
+      // A deadline given is never changed behind the user's back; one taken from a slow
+      // trigger's period is capped there (a step that long is declared hung first anyway).
+      if (c.has_deadline)
+        throw ConfigError(c.where, "component '" + c.name + "': deadline_ms (" +
+                                       std::to_string(to_seconds(s.deadline_) * 1e3) + ") exceeds hung_ms (" +
+                                       std::to_string(to_seconds(s.hung_after_) * 1e3) + "): an overrun comes before a hang");
+      s.deadline_ = s.hung_after_;
+    }
   };
   for (std::size_t i = 0; i < config_.components.size(); ++i) {
     const auto& c = config_.components[i];
@@ -278,9 +300,22 @@ void Pipeline::set_publish_observer(PublishObserver observer) {
   for (auto& [n, t] : topics_) t->set_observer(observer);
 }
 
+namespace {
+// Marks a slot busy while the pipeline calls into its component (start, stop).
+struct BusyScope {
+  std::atomic<bool>& flag;
+  explicit BusyScope(std::atomic<bool>& f) : flag(f) { flag.store(true, std::memory_order_relaxed); }
+  ~BusyScope() { flag.store(false, std::memory_order_release); }
+};
+}  // namespace
+
 void Pipeline::start() {
   if (started_) return;
+  // The watchdog first: a start() that hangs must not keep Ctrl-C from ending the run.
+  watchdog_quit_ = false;
+  watchdog_ = std::thread([this] { watchdog_loop(); });
   for (auto& s : slots_) {
+    BusyScope busy(s->busy_);
     try {
       s->component_->start();
       s->healthy_since_ = clock_->now();
@@ -293,24 +328,17 @@ void Pipeline::start() {
     }
   }
   started_ = true;
-  watchdog_quit_ = false;
-  watchdog_ = std::thread([this] { watchdog_loop(); });
 }
 
 void Pipeline::stop() {
   if (!started_) return;
-  {
-    std::lock_guard lock(watchdog_mutex_);
-    watchdog_quit_ = true;
-  }
-  watchdog_cv_.notify_all();
-  if (watchdog_.joinable()) watchdog_.join();
   for (auto it = slots_.rbegin(); it != slots_.rend(); ++it) {
     auto& s = *it;
-    if (s->busy()) {
+    if (s->busy()) {  // left behind in a hung step on another thread
       s->log().error("still inside step(): not stopped");
       continue;
     }
+    BusyScope busy(s->busy_);
     try {
       if (s->state_ != ComponentState::kDisabled) s->component_->stop();
     } catch (const std::exception& e) {
@@ -320,6 +348,13 @@ void Pipeline::stop() {
     }
     if (s->state_ == ComponentState::kRunning) s->state_ = ComponentState::kStopped;
   }
+  // The watchdog last: a stop() that hangs is watched too.
+  {
+    std::lock_guard lock(watchdog_mutex_);
+    watchdog_quit_ = true;
+  }
+  watchdog_cv_.notify_all();
+  if (watchdog_.joinable()) watchdog_.join();
   started_ = false;
 }
 
@@ -340,11 +375,7 @@ std::string ComponentSlot::last_error() const {
 }
 
 void ComponentSlot::execute() {
-  struct Busy {  // cleared as the very last thing execute() does
-    std::atomic<bool>& flag;
-    explicit Busy(std::atomic<bool>& f) : flag(f) { flag.store(true, std::memory_order_relaxed); }
-    ~Busy() { flag.store(false, std::memory_order_release); }
-  } busy(busy_);
+  BusyScope busy(busy_);  // cleared as the very last thing execute() does
   const ComponentState st = state_.load();
   if (st == ComponentState::kDisabled || st == ComponentState::kStopped) return;
   if (st == ComponentState::kError) {
@@ -368,6 +399,7 @@ void ComponentSlot::execute() {
       {
         std::lock_guard lock(fault_mutex_);
         healthy_since_ = now;
+        ok_steps_since_restart_.store(0, std::memory_order_relaxed);
         in_row = restarts_in_row_;
         state_ = ComponentState::kRunning;
       }
@@ -383,20 +415,27 @@ void ComponentSlot::execute() {
   }
   // Overruns are wall time against the deadline, so never measured in simulated time
   // (where they would also make the published diagnostics differ between runs).
-  const bool timed = deadline_.count() > 0 && !pipeline_->clock().is_simulated();
+  const bool timed = deadline_.count() > 0 && !simulated_;
   const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-  hung_.store(false);
-  step_seq_.fetch_add(1, std::memory_order_acq_rel);  // odd: inside
+  // Only this thread writes step_seq_: plain stores, no read-modify-write on the hot path.
+  const std::uint64_t seq = step_seq_.load(std::memory_order_relaxed) + 1;
+  step_seq_.store(seq, std::memory_order_release);  // odd: inside
+  bool ok = false;
   try {
     component_->step();
     steps_.fetch_add(1, std::memory_order_relaxed);
+    ok = true;
   } catch (const std::exception& e) {
     handle_fault(std::string("step() threw: ") + e.what());
   } catch (...) {
     handle_fault("step() threw a non-standard exception");
   }
-  step_seq_.fetch_add(1, std::memory_order_acq_rel);  // even: outside
-  if (hung_.exchange(false)) logger_->warn("step() returned after the watchdog declared it hung");
+  step_seq_.store(seq + 1, std::memory_order_release);  // even: outside
+  if (hung_seq_.load(std::memory_order_acquire) == seq) {
+    logger_->warn("step() returned after the watchdog declared it hung");
+    ok = false;  // a hung step is no proof of health
+  }
+  if (ok) ok_steps_since_restart_.fetch_add(1, std::memory_order_relaxed);
   if (timed) {
     const Duration took = std::chrono::steady_clock::now() - t0;
     if (took > deadline_) {
@@ -412,8 +451,15 @@ void ComponentSlot::declare_hung(std::uint64_t seq, Duration for_how_long) {
   char what[160];
   std::snprintf(what, sizeof what, "step() has not returned for %.0f ms (hung_ms %.0f): hung",
                 to_seconds(for_how_long) * 1e3, to_seconds(hung_after_) * 1e3);
+  if (simulated_) {
+    // Wall time says nothing about a simulated run: a fault (or a STALE in the published
+    // diagnostics) would make its outputs depend on the machine. Only say so; the exit
+    // path still ends a run that cannot go on.
+    logger_->error("{} (simulated time: no fault raised)", what);
+    return;
+  }
   handle_fault_locked(what);
-  hung_.store(true);  // after the state: whoever sees hung() sees the fault
+  hung_seq_.store(seq, std::memory_order_release);  // after the state: whoever sees hung() sees the fault
 }
 
 void ComponentSlot::handle_fault(const std::string& what) {
@@ -430,8 +476,10 @@ void ComponentSlot::handle_fault_locked(const std::string& what) {
   const Time now = pipeline_->clock().now();
   switch (f.policy) {
     case FaultPolicy::kRestart:
-      // A component that ran long enough since its last (re)start begins a new row.
-      if (f.reset_after.count() > 0 && now - healthy_since_ >= f.reset_after) {
+      // A component that ran long enough since its last (re)start, with steps that
+      // completed, begins a new row (time spent in one long or hung step does not count).
+      if (f.reset_after.count() > 0 && now - healthy_since_ >= f.reset_after &&
+          ok_steps_since_restart_.load(std::memory_order_relaxed) > 0) {
         restarts_in_row_ = 0;
         backoff_ = Duration{0};
       }
@@ -458,9 +506,18 @@ void ComponentSlot::handle_fault_locked(const std::string& what) {
 
 void Pipeline::watchdog_loop() {
   using Steady = std::chrono::steady_clock;
+  if (config_.scheduler.fifo_priority > 0) {
+    // Above the scheduler's threads (and on any CPU), so a spinning hung step cannot
+    // starve the thread that is to notice it.
+    sched_param sp{};
+    sp.sched_priority = std::min(99, config_.scheduler.fifo_priority + 2);
+    if (int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0)
+      spdlog::warn("watchdog: SCHED_FIFO priority {} refused: {}", sp.sched_priority, std::strerror(rc));
+  }
   struct Seen {
     std::uint64_t seq = 0;
     Steady::time_point since;
+    bool declared = false;
   };
   std::vector<Seen> seen(slots_.size());
   Steady::time_point stop_seen{};
@@ -473,27 +530,31 @@ void Pipeline::watchdog_loop() {
     std::string inside;
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       ComponentSlot& s = *slots_[i];
+      if (s.busy()) inside += (inside.empty() ? "" : ", ") + s.name();
       const std::uint64_t seq = s.step_seq_.load(std::memory_order_acquire);
       if ((seq & 1) == 0) {
         seen[i].seq = 0;
         continue;
       }
-      inside += (inside.empty() ? "" : ", ") + s.name();
       if (seen[i].seq != seq) {
-        seen[i] = {seq, now};
+        seen[i] = {seq, now, false};
         continue;
       }
-      if (s.hung_after_.count() > 0 && !s.hung_.load() && now - seen[i].since >= s.hung_after_)
+      if (s.hung_after_.count() > 0 && !seen[i].declared && now - seen[i].since >= s.hung_after_) {
+        seen[i].declared = true;
         s.declare_hung(seq, now - seen[i].since);
+      }
     }
     if (!stop_requested()) continue;
     if (stop_seen == Steady::time_point{}) stop_seen = now;
-    if (!handled && !inside.empty() && now - stop_seen >= config_.watchdog.exit_grace) {
+    // The last resort, after the scheduler's own grace (realtime: it leaves a hung worker
+    // behind at exit_grace) and a margin for it to finish.
+    if (!handled && !inside.empty() && now - stop_seen >= config_.watchdog.exit_grace + kExitMargin) {
       handled = true;
-      const std::string why = "stop requested, but still inside step() after " +
-                              std::to_string(to_seconds(config_.watchdog.exit_grace)) + " s: " + inside;
-      spdlog::error("{}", why);
+      const std::string why = "stop requested, but still inside a component after " +
+                              std::to_string(to_seconds(config_.watchdog.exit_grace + kExitMargin)) + " s: " + inside;
       if (hang_handler_) hang_handler_(why);
+      else spdlog::error("{}", why);
     }
   }
 }
@@ -550,12 +611,12 @@ DiagnosticSummary Pipeline::diagnostics(Time now) {
     DiagnosticStatus d = s->status_.snapshot();
     d.name = s->name();
     const std::uint64_t overruns = s->overruns_.load();
-    if (overruns > s->overruns_reported_ && d.level == Level::kOk) {
-      d.level = Level::kWarn;
-      d.message = "step overran its deadline: " +
-                  std::to_string(to_seconds(Duration(s->last_overrun_ns_.load())) * 1e3) + " ms > " +
-                  std::to_string(to_seconds(s->deadline_) * 1e3) + " ms (" +
-                  std::to_string(overruns - s->overruns_reported_) + " since the last report)";
+    if (overruns > s->overruns_reported_) {
+      d.level = worse(d.level, Level::kWarn);
+      d.message += (d.message.empty() ? "" : "; ") + std::string("step overran its deadline: ") +
+                   std::to_string(to_seconds(Duration(s->last_overrun_ns_.load())) * 1e3) + " ms > " +
+                   std::to_string(to_seconds(s->deadline_) * 1e3) + " ms (" +
+                   std::to_string(overruns - s->overruns_reported_) + " since the last report)";
     }
     s->overruns_reported_ = overruns;
     if (s->state_ == ComponentState::kError || s->state_ == ComponentState::kDisabled) {

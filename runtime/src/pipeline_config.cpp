@@ -147,7 +147,10 @@ Duration millis(const YAML::Node& n, const std::string& file, const std::string&
   double v = scalar_as<double>(n, file, what);
   if (!(v >= 0)) throw ConfigError(location_of(n, file), what + " must be >= 0");
   if (!(v <= kMaxMillis)) throw ConfigError(location_of(n, file), what + " must be finite and at most 86400000 (one day)");
-  return Duration(static_cast<std::int64_t>(v * 1e6));
+  const Duration d(static_cast<std::int64_t>(v * 1e6));
+  if (v > 0 && d.count() == 0)  // would silently mean "off" where 0 does
+    throw ConfigError(location_of(n, file), what + " = " + n.Scalar() + " is below a nanosecond: give 0 or at least 1e-6");
+  return d;
 }
 
 std::string one_of(const YAML::Node& n, const std::string& file, const std::string& what,
@@ -302,8 +305,9 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
     }
     if (w["exit_grace_ms"]) {
       cfg.watchdog.exit_grace = millis(w["exit_grace_ms"], file, "watchdog.exit_grace_ms");
-      if (cfg.watchdog.exit_grace > std::chrono::seconds(10))
-        throw ConfigError(location_of(w["exit_grace_ms"], file), "watchdog.exit_grace_ms must be at most 10000");
+      // At most 1.5 s: with the watchdog's 0.3 s margin a stop still ends within 2 s.
+      if (cfg.watchdog.exit_grace < std::chrono::milliseconds(100) || cfg.watchdog.exit_grace > std::chrono::milliseconds(1500))
+        throw ConfigError(location_of(w["exit_grace_ms"], file), "watchdog.exit_grace_ms must be in [100, 1500]");
     }
   }
   if (const auto t = root["topics"]) {

@@ -11,6 +11,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -37,7 +38,7 @@ std::string rlimit_text(int resource) {
 }
 
 // CPU affinity and SCHED_FIFO for one of the scheduler's threads; "" or what went wrong.
-std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c) {
+std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c, int priority_above = 0) {
   if (!c.cpus.empty()) {
     cpu_set_t set;
     CPU_ZERO(&set);
@@ -47,11 +48,12 @@ std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c) {
   }
   if (c.fifo_priority > 0) {
     sched_param sp{};
-    sp.sched_priority = c.fifo_priority;
+    sp.sched_priority = std::min(99, c.fifo_priority + priority_above);
     if (int rc = pthread_setschedparam(t, SCHED_FIFO, &sp); rc != 0)
-      return "scheduler.realtime.fifo_priority: SCHED_FIFO priority " + std::to_string(c.fifo_priority) +
+      return "scheduler.realtime.fifo_priority: SCHED_FIFO priority " + std::to_string(sp.sched_priority) +
              " refused: " + std::strerror(rc) + " (needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " +
-             std::to_string(c.fifo_priority) + "; ulimit -r is " + rlimit_text(RLIMIT_RTPRIO) + ")";
+             std::to_string(sp.sched_priority) + "; ulimit -r is " + rlimit_text(RLIMIT_RTPRIO) +
+             "; in a container, also real-time time in its cgroup: cpu.rt_runtime_us)";
   }
   return "";
 }
@@ -81,7 +83,7 @@ bool prepare_realtime(const SchedulerConfig& c) {
       std::unique_lock lock(m);
       cv.wait(lock, [&] { return go; });
     });
-    const std::string error = apply_thread_settings(probe.native_handle(), c);
+    const std::string error = apply_thread_settings(probe.native_handle(), c, c.fifo_priority > 0 ? 1 : 0);
     {
       std::lock_guard lock(m);
       go = true;
@@ -120,39 +122,53 @@ class Core : public std::enable_shared_from_this<Core> {
     for (std::size_t r = 0; r < order.size(); ++r) rank_[order[r]] = r;
     stop_ = false;
 
-    struct Sink final : TriggerSink {
-      Core* self;
-      std::size_t slot;
-      void on_message() override { self->notify(slot); }
-    };
-    std::vector<std::unique_ptr<Sink>> sinks;
+    // Checked before anything is attached or started: a refusal leaves nothing behind.
+    const bool locked = prepare_realtime(cfg_);
+    // The sinks live with the run's state: a step left behind may still publish.
     for (std::size_t i = 0; i < n; ++i) {
       if (slots[i]->trigger().kind != Trigger::Kind::kOnMessage) continue;
       auto s = std::make_unique<Sink>();
       s->self = this;
       s->slot = i;
       pipeline.topic(internal::trigger_topic(*slots[i]))->add_trigger(s.get());
-      sinks.push_back(std::move(s));
+      sinks_.push_back(std::move(s));
     }
 
-    const bool locked = prepare_realtime(cfg_);  // throws before anything started
     pipeline.start();
     std::vector<std::thread> workers;
     worker_done_.assign(static_cast<std::size_t>(cfg_.threads), 0);
-    alive_ = cfg_.threads;
-    for (int w = 0; w < cfg_.threads; ++w)
-      workers.emplace_back([core = shared_from_this(), w] {
-        core->apply_settings();
-        core->worker();
-        std::lock_guard lock(core->mutex_);
-        core->worker_done_[static_cast<std::size_t>(w)] = 1;
-        --core->alive_;
-        core->done_cv_.notify_all();
+    std::thread timer;
+    try {
+      for (int w = 0; w < cfg_.threads; ++w) {
+        workers.emplace_back([core = shared_from_this(), w] {
+          core->apply_settings(0);
+          core->worker();
+          std::lock_guard lock(core->mutex_);
+          core->worker_done_[static_cast<std::size_t>(w)] = 1;
+          --core->alive_;
+          core->done_cv_.notify_all();
+        });
+        std::lock_guard lock(mutex_);
+        ++alive_;
+      }
+      // One above the workers: a busy worker on the same CPU does not hold back the ticks.
+      timer = std::thread([this, &slots, n] {
+        apply_settings(1);
+        timer_loop(slots, n);
       });
-    std::thread timer([this, &slots, n] {
-      apply_settings();
-      timer_loop(slots, n);
-    });
+    } catch (const std::system_error& e) {  // e.g. thread stacks beyond a locked-memory limit
+      {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+      }
+      ready_cv_.notify_all();
+      for (auto& w : workers) w.join();
+      pipeline.stop();
+      internal::detach_triggers(pipeline);
+      if (locked) munlockall();
+      throw ConfigError(cfg_.realtime_where, std::string("the realtime scheduler could not start its threads: ") + e.what() +
+                                                 (locked ? " (with lock_memory the thread stacks count against RLIMIT_MEMLOCK)" : ""));
+    }
 
     const auto deadline = duration.count() > 0 ? wall0 + duration : SteadyClock::time_point::max();
     {
@@ -166,12 +182,14 @@ class Core : public std::enable_shared_from_this<Core> {
     ready_cv_.notify_all();
     timer_cv_.notify_all();
     timer.join();
-    // Workers finish their current step; one stuck in a hung step is left behind after
-    // half the exit grace (the watchdog's last resort comes at the full grace).
+    // Workers finish their current step; one still inside after the exit grace is left
+    // behind (the watchdog's last resort comes a margin later).
     RunStats stats;
     {
       std::unique_lock lock(mutex_);
-      done_cv_.wait_for(lock, pipeline.config().watchdog.exit_grace / 2, [this] { return alive_ == 0; });
+      done_cv_.wait_for(lock, pipeline.config().watchdog.exit_grace, [this] { return alive_ == 0; });
+      for (std::size_t i = 0; i < n; ++i)
+        if (running_[i]) stats.abandoned.push_back(slots[i]->name());
     }
     for (std::size_t w = 0; w < workers.size(); ++w) {
       bool done = false;
@@ -182,10 +200,10 @@ class Core : public std::enable_shared_from_this<Core> {
       if (done) workers[w].join();
       else workers[w].detach();
     }
-    for (const auto& s : slots)
-      if (s->busy()) stats.abandoned.push_back(s->name());
     pipeline.stop();
-    internal::detach_triggers(pipeline);
+    // With a step left behind the triggers stay: it may still publish into them (the
+    // sinks live as long as that worker); the pipeline is not to be run again.
+    if (stats.abandoned.empty()) internal::detach_triggers(pipeline);
     if (locked) munlockall();
     stats.events = executed_.load();
     stats.missed_ticks = missed_.load();
@@ -196,8 +214,9 @@ class Core : public std::enable_shared_from_this<Core> {
 
   // On each of the run's threads before its first step (the probe passed, so this
   // succeeds unless the limits changed meanwhile).
-  void apply_settings() {
-    if (const std::string e = apply_thread_settings(pthread_self(), cfg_); !e.empty()) spdlog::error("{}", e);
+  void apply_settings(int priority_above) {
+    if (const std::string e = apply_thread_settings(pthread_self(), cfg_, priority_above); !e.empty())
+      spdlog::error("{}", e);
   }
 
   void notify(std::size_t i) {
@@ -312,6 +331,12 @@ class Core : public std::enable_shared_from_this<Core> {
   std::atomic<std::size_t> ready_count_{0};
   std::vector<char> worker_done_;
   int alive_ = 0;
+  struct Sink final : TriggerSink {
+    Core* self;
+    std::size_t slot;
+    void on_message() override { self->notify(slot); }
+  };
+  std::vector<std::unique_ptr<Sink>> sinks_;
   int sleepers_ = 0;
   int waking_ = 0;  // notified sleepers that have not woken yet
   std::atomic<bool> stop_{false};

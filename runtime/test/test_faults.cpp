@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
@@ -148,6 +149,12 @@ const TopicHealth* topic_health(const DiagnosticSummary& d, const std::string& n
     if (t.topic == name) return &t;
   return nullptr;
 }
+// Sanitizer builds run several times slower: $ONESTACK_TEST_SLOWDOWN stretches wall-time bounds.
+double slowdown() {
+  const char* s = std::getenv("ONESTACK_TEST_SLOWDOWN");
+  const double f = s ? std::atof(s) : 1.0;
+  return f >= 1.0 ? f : 1.0;
+}
 // Joins on every way out of the test (a failed REQUIRE must not leave a joinable thread).
 struct Joined {
   std::thread t;
@@ -261,7 +268,8 @@ components:
   p.request_stop(0);
   run.t.join();
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CHECK(took < 1.0);  // half the grace, plus the stop of the others
+  CHECK(took >= 0.55);  // the scheduler waits the grace for its workers
+  CHECK(took < 1.0 * slowdown());  // then leaves the hung one behind and stops the others
   REQUIRE(stats.abandoned.size() == 1);
   CHECK(stats.abandoned[0] == "h");
   CHECK(p.slot("src")->state() == ComponentState::kStopped);
@@ -270,11 +278,13 @@ components:
 }
 
 TEST_CASE("watchdog: the hang handler is called when a stop cannot end a deterministic run") {
+  // In simulated time a hang raises no fault (wall time must not change a simulation's
+  // outputs); the exit path still ends the run: exit grace + the watchdog's 0.3 s margin.
   test::Hang::returned = 0;
   auto b = build(R"(
 watchdog: {exit_grace_ms: 300, check_ms: 10}
 components:
-  - {name: h, component: t_hang, params: {hang_at: 2, hang_ms: 1500}, hung_ms: 100}
+  - {name: h, component: t_hang, params: {hang_at: 2, hang_ms: 2000}, hung_ms: 100}
 )");
   auto& p = *b->pipeline;
   std::atomic<int> calls{0};
@@ -286,18 +296,21 @@ components:
     calls.fetch_add(1);
   });
   Joined run{std::thread([&] { make_scheduler(p.config().scheduler)->run(p, from_seconds(10)); })};
-  const bool hung = wait_for([&] { return p.slot("h")->hung(); }, 2.0);
-  if (!hung) p.request_stop(0);
-  REQUIRE(hung);
+  const bool inside = wait_for([&] { return p.slot("h")->in_step(); }, 2.0);
+  if (!inside) p.request_stop(0);
+  REQUIRE(inside);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CHECK_FALSE(p.slot("h")->hung());  // no fault, no STALE in simulated time
+  CHECK(p.slot("h")->faults() == 0);
   const auto t0 = std::chrono::steady_clock::now();
   p.request_stop(0);
-  REQUIRE(wait_for([&] { return calls.load() > 0; }, 2.0));
+  REQUIRE(wait_for([&] { return calls.load() > 0; }, 2.0 * slowdown()));
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CHECK(took >= 0.25);
-  CHECK(took < 0.8);
+  CHECK(took >= 0.55);
+  CHECK(took < 1.0 * slowdown());
   {
     std::lock_guard lock(m);
-    CHECK(why.find("still inside step()") != std::string::npos);
+    CHECK(why.find("still inside a component") != std::string::npos);
     CHECK(why.find("h") != std::string::npos);
   }
   run.t.join();  // the step returns after 1.5 s and the run ends

@@ -95,12 +95,18 @@ components:
 TEST_CASE("realtime scheduler: CPU affinity and SCHED_FIFO from the pipeline file") {
   test::Probe::cpus_seen = 0;
   test::Probe::policy = -1;
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  REQUIRE(sched_getaffinity(0, sizeof allowed, &allowed) == 0);
+  int cpu = 0;
+  while (cpu < 63 && !CPU_ISSET(cpu, &allowed)) ++cpu;
+  REQUIRE(CPU_ISSET(cpu, &allowed));
   auto b = test::build(R"(
 clock: system
 scheduler:
   mode: realtime
   threads: 2
-  realtime: {cpus: [0], fifo_priority: 5}
+  realtime: {cpus: [)" + std::to_string(cpu) + R"(], fifo_priority: 5}
 components:
   - {name: probe, component: t_probe}
 )");
@@ -115,7 +121,7 @@ components:
     return;
   }
   CHECK(p.slot("probe")->steps() > 10);
-  CHECK(test::Probe::cpus_seen.load() == 1);  // CPU 0 only
+  CHECK(test::Probe::cpus_seen.load() == (std::uint64_t{1} << cpu));  // that CPU only
   CHECK(test::Probe::policy.load() == SCHED_FIFO);
   CHECK(test::Probe::priority.load() == 5);
 }

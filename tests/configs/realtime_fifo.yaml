@@ -2,6 +2,6 @@
 clock: system
 scheduler:
   mode: realtime
-  realtime: {fifo_priority: 20, cpus: [0]}
+  realtime: {fifo_priority: 20}
 components:
   - {name: counter, component: example_counter, remap: {out: count}}

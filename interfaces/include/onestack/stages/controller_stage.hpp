@@ -2,10 +2,12 @@
 // Controller stage (paper Sec. II-G2): projects the vehicle onto the guarded
 // trajectory and computes the control command for the vehicle.
 //
-// The adapter does not trust a trajectory that has gone stale (older than the topic
-// table's silence timeout for guards/trajectory: the planner or a guard has stopped,
-// hung or faulted): the controller keeps steering along it, but the speed is capped by
-// a braking ramp at kStaleTrajectoryDecel from the speed when it went stale, down to a standstill.
+// The adapter does not trust a trajectory that has gone stale (older than the pipeline's
+// silence timeout for guards/trajectory, by default the topic table's 3 periods + 100 ms:
+// the planner or a guard has stopped, hung or faulted): the controller keeps steering
+// along it, but the speed is capped by a braking ramp at kStaleTrajectoryDecel from the
+// speed when it went stale, down to a standstill; without a command from the controller
+// it commands a stop.
 #include <algorithm>
 #include <optional>
 
@@ -48,6 +50,12 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
     out_ = ctx.writer<msgs::ControlCommand>(topics::kControlCommand);
     this->configure_impl(ctx, runtime::Trigger::periodic(50));
   }
+  void start() override {
+    stale_after_ = this->ctx_->silence_timeout(topics::kGuardedTrajectory);
+    if (stale_after_.count() == 0) stale_after_ = topics::silence_timeout(topics::kGuardedTrajectory);
+    stale_ = false;
+    StageAdapterBase<Impl>::start();
+  }
   void step() override {
     ControllerInputs in{this->ctx_->now(), trajectory_->latest(), pose_->latest(), vehicle_->latest()};
     if (!this->require(in.pose, topics::kPose) || !this->require(in.trajectory, topics::kGuardedTrajectory)) {
@@ -60,10 +68,16 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
       return;
     }
     auto cmd = this->impl_.control(in);
+    const runtime::Duration age = in.now - runtime::Time(in.trajectory->stamp);
+    const bool stale = stale_after_.count() > 0 && age > stale_after_;
+    if (!cmd && stale) {
+      cmd.emplace();
+      cmd->acceleration = -kStaleTrajectoryDecel;
+      cmd->emergency_stop = true;
+    }
     if (!cmd) return;
     cmd->stamp = in.now;
-    const runtime::Duration age = in.now - runtime::Time(in.trajectory->stamp);
-    if (stale_after_.count() > 0 && age > stale_after_) {
+    if (stale) {
       if (!stale_) {
         stale_ = true;
         stale_since_ = in.now;
@@ -89,7 +103,7 @@ class ControllerComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::Pose>* pose_ = nullptr;
   runtime::Reader<msgs::VehicleState>* vehicle_ = nullptr;
   runtime::Writer<msgs::ControlCommand> out_;
-  runtime::Duration stale_after_ = topics::silence_timeout(topics::kGuardedTrajectory);
+  runtime::Duration stale_after_{0};
   bool stale_ = false;
   runtime::Time stale_since_{0};
   double stale_v0_ = 0;

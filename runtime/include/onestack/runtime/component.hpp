@@ -66,6 +66,10 @@ class Context {
   StatusReporter& status() const;
   // Topic name a port is wired to (the port name unless the YAML remaps it).
   std::string topic_for(const std::string& port) const;
+  // How long the topic a port is wired to may stay silent before the diagnostics call it
+  // stale (the pipeline file's `topics:` expectation, else the defaults the higher layers
+  // added, e.g. the interfaces' topic table); 0 when nothing is expected. From start() on.
+  Duration silence_timeout(const std::string& port) const;
   // A path from a parameter, resolved relative to the pipeline file's directory.
   std::string resolve_path(const std::string& path) const;
   // The trigger used when the YAML names none.

@@ -45,10 +45,13 @@ class ComponentSlot {
   Duration deadline() const { return deadline_; }
   Duration hung_after() const { return hung_after_; }
   // True while a step declared hung by the watchdog has not returned.
-  bool hung() const { return hung_.load() && in_step(); }
+  bool hung() const {
+    const std::uint64_t seq = step_seq_.load(std::memory_order_acquire);
+    return (seq & 1) != 0 && hung_seq_.load(std::memory_order_acquire) == seq;
+  }
   bool in_step() const { return (step_seq_.load(std::memory_order_acquire) & 1) != 0; }
-  // True while a scheduler's thread is anywhere inside execute() (a hung step included):
-  // until then the slot must not be destroyed.
+  // True while a thread is inside the component: anywhere in execute() (a hung step
+  // included) or in the pipeline's start()/stop() of it. Until then it must not be destroyed.
   bool busy() const { return busy_.load(std::memory_order_acquire); }
   const std::vector<std::string>& inputs() const { return inputs_; }    // topic names
   const std::vector<std::string>& outputs() const { return outputs_; }  // topic names
@@ -86,8 +89,10 @@ class ComponentSlot {
   std::atomic<ComponentState> state_{ComponentState::kConfigured};
   std::atomic<std::uint64_t> steps_{0}, faults_{0}, restarts_{0}, overruns_{0};
   std::atomic<std::uint64_t> step_seq_{0};  // odd while inside step()
-  std::atomic<bool> hung_{false};
+  std::atomic<std::uint64_t> hung_seq_{0};  // the step the watchdog declared hung
   std::atomic<bool> busy_{false};
+  std::atomic<std::uint64_t> ok_steps_since_restart_{0};
+  bool simulated_ = false;
   std::atomic<std::int64_t> last_overrun_ns_{0};
   Duration deadline_{0}, hung_after_{0};
   // Fault bookkeeping: written by the step's thread and the watchdog, read by diagnostics.
@@ -164,6 +169,8 @@ class Pipeline {
   std::mutex diag_mutex_;
   BuildReport report_;
   void watchdog_loop();
+  // The watchdog's last resort comes this long after the scheduler's own exit grace.
+  static constexpr Duration kExitMargin = std::chrono::milliseconds(300);
   std::thread watchdog_;
   std::mutex watchdog_mutex_;
   std::condition_variable watchdog_cv_;
