@@ -435,7 +435,8 @@ void ComponentSlot::execute() {
     logger_->warn("step() returned after the watchdog declared it hung");
     ok = false;  // a hung step is no proof of health
   }
-  if (ok) ok_steps_since_restart_.fetch_add(1, std::memory_order_relaxed);
+  if (ok)  // only this thread writes it: no read-modify-write
+    ok_steps_since_restart_.store(ok_steps_since_restart_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   if (timed) {
     const Duration took = std::chrono::steady_clock::now() - t0;
     if (took > deadline_) {

@@ -10,8 +10,9 @@
 // into the slot, and that deallocation marks the slot free with a release store; loan()
 // takes a slot only after an acquire load sees it free. So every reader's last access
 // happens before the next writer's first one (guessing from use_count(), a relaxed load,
-// gave no such order). The slots live in a state shared with every loan, so a message
-// may outlive its pool.
+// gave no such order). The slots live in a state counted by the pool and by every slot
+// on loan (one increment per loan, one decrement when it comes back), so a message may
+// outlive its pool.
 #include <atomic>
 #include <cstddef>
 #include <memory>
@@ -56,15 +57,20 @@ class LoanPool {
   struct State {
     std::mutex mutex;
     std::vector<std::unique_ptr<Slot>> slots;
+    std::atomic<std::size_t> refs{1};  // the pool + every slot on loan
+    static void release(State* st) {
+      if (st->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete st;
+    }
   };
 
   // Allocates the control block in the slot and frees the slot when it is deallocated.
+  // Plain pointers: copies of it (the control block keeps one) cost nothing.
   template <class U>
   struct BlockAllocator {
     using value_type = U;
     Slot* slot;
-    std::shared_ptr<State> state;  // keeps the slot alive while the block exists
-    BlockAllocator(Slot* s, std::shared_ptr<State> st) : slot(s), state(std::move(st)) {}
+    State* state;
+    BlockAllocator(Slot* s, State* st) : slot(s), state(st) {}
     template <class V>
     BlockAllocator(const BlockAllocator<V>& o) : slot(o.slot), state(o.state) {}
     U* allocate(std::size_t n) {
@@ -72,7 +78,10 @@ class LoanPool {
       if (n * sizeof(U) > kBlockBytes) throw std::bad_alloc();  // a layout this pool was not sized for
       return reinterpret_cast<U*>(slot->block);
     }
-    void deallocate(U*, std::size_t) { slot->out.store(false, std::memory_order_release); }
+    void deallocate(U*, std::size_t) {  // the last thing that touches the block
+      slot->out.store(false, std::memory_order_release);
+      State::release(state);
+    }
     template <class V>
     bool operator==(const BlockAllocator<V>& o) const { return slot == o.slot; }
   };
@@ -82,10 +91,14 @@ class LoanPool {
 
  public:
   explicit LoanPool(std::size_t initial_slots = 4, std::size_t max_slots = 64)
-      : state_(std::make_shared<State>()), max_slots_(max_slots) {
+      : state_(new State()), max_slots_(max_slots) {
     state_->slots.reserve(max_slots);
     for (std::size_t i = 0; i < initial_slots && i < max_slots; ++i) state_->slots.push_back(std::make_unique<Slot>());
   }
+
+  ~LoanPool() { State::release(state_); }
+  LoanPool(const LoanPool&) = delete;
+  LoanPool& operator=(const LoanPool&) = delete;
 
   // A free slot, or a new one while below max_slots; an empty Loan when exhausted.
   Loan<T> loan() {
@@ -130,15 +143,17 @@ class LoanPool {
  private:
   Loan<T> take(Slot& s) {  // state mutex held, slot free
     s.out.store(true, std::memory_order_relaxed);
+    state_->refs.fetch_add(1, std::memory_order_relaxed);
     try {
       return Loan<T>(std::shared_ptr<T>(&s.value, KeepValue{}, BlockAllocator<T>(&s, state_)));
-    } catch (...) {
+    } catch (...) {  // the block did not fit: nothing was constructed
       s.out.store(false, std::memory_order_relaxed);
+      state_->refs.fetch_sub(1, std::memory_order_relaxed);
       throw;
     }
   }
 
-  std::shared_ptr<State> state_;
+  State* state_;
   std::size_t max_slots_;
   std::size_t next_ = 0;
   std::size_t grown_ = 0;
