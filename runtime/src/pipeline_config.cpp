@@ -248,7 +248,12 @@ PipelineConfig PipelineConfig::parse(const std::string& text, const std::string&
       if (cfg.scheduler.threads < 1 || cfg.scheduler.threads > 64)
         throw ConfigError(location_of(s["threads"], file), "scheduler.threads must be in [1, 64]");
     }
-    if (s["spin_us"]) cfg.scheduler.spin = millis(s["spin_us"], file, "spin_us") / 1000;
+    if (s["spin_us"]) {  // microseconds: finite, in [0, 1e6] (a worker spinning longer is a busy loop)
+      const double us = scalar_as<double>(s["spin_us"], file, "scheduler.spin_us");
+      if (!(us >= 0 && us <= 1e6))
+        throw ConfigError(location_of(s["spin_us"], file), "scheduler.spin_us must be in [0, 1000000] (microseconds)");
+      cfg.scheduler.spin = Duration(static_cast<std::int64_t>(us * 1e3));
+    }
     if (const auto r = s["realtime"]) {
       require_map(r, file, "scheduler.realtime");
       check_keys(r, {"fifo_priority", "cpus", "lock_memory"}, file, "scheduler.realtime");
