@@ -27,6 +27,12 @@ class SimVehicle final : public rt::Component {
   std::unique_ptr<vehicles::VehicleModel> model_;
   double dt_ = 0.01;
   bool first_ = true;
+  // Drive-by-wire watchdog: a controller silent this long after its last command (0: off)
+  // makes the vehicle brake at its maximum deceleration, keeping the last steering.
+  rt::Duration command_timeout_{0};
+  bool commanded_ = false, timed_out_ = false;
+  rt::Time last_command_{0};
+  msgs::ControlCommand last_{};
   rt::Reader<msgs::ControlCommand>* command_ = nullptr;
   rt::Writer<msgs::VehicleState> state_out_;
   rt::Writer<msgs::Pose> truth_out_;

@@ -32,6 +32,10 @@ rt::ParamSchema SimVehicle::schema() {
   rt::ParamSchema s;
   add_scenario_params(s, true);
   s.add_double("rate_hz", 100, "Hz", "integration and publication rate", 10, 1000);
+  s.add_double("command_timeout_ms", 200, "ms",
+               "a controller silent this long after its last command makes the vehicle brake at its maximum "
+               "deceleration, as a drive-by-wire watchdog does (0: off)",
+               0, 10000);
   return s;
 }
 
@@ -40,6 +44,7 @@ void SimVehicle::configure(rt::Context& ctx) {
   scenario_ = load_scenario(ctx);
   model_ = std::make_unique<vehicles::VehicleModel>(load_vehicle(ctx));
   dt_ = 1.0 / ctx.params().get_double("rate_hz");
+  command_timeout_ = rt::from_seconds(ctx.params().get_double("command_timeout_ms") * 1e-3);
   command_ = ctx.reader<msgs::ControlCommand>(topics::kControlCommand);
   state_out_ = ctx.writer<msgs::VehicleState>(topics::kVehicleState);
   truth_out_ = ctx.writer<msgs::Pose>(kGroundTruth);
@@ -59,11 +64,27 @@ void SimVehicle::start() {
   s.v = scenario_.ego_speed;
   model_->reset(s);
   first_ = true;
+  commanded_ = timed_out_ = false;
 }
 
 void SimVehicle::step() {
   const rt::Time now = ctx_->now();
-  if (auto c = command_->latest_if_new()) model_->command(*c, now);
+  if (auto c = command_->latest_if_new()) {
+    model_->command(*c, now);
+    commanded_ = true;
+    timed_out_ = false;
+    last_command_ = now;
+    last_ = *c;
+  } else if (commanded_ && !timed_out_ && command_timeout_.count() > 0 && now - last_command_ > command_timeout_) {
+    timed_out_ = true;
+    msgs::ControlCommand stop = last_;
+    stop.stamp = now;
+    stop.emergency_stop = true;
+    model_->command(stop, now);
+    ctx_->log().warn("no control command for {:.0f} ms: braking at the vehicle's maximum deceleration",
+                     rt::to_seconds(now - last_command_) * 1e3);
+    ctx_->status().warn("control commands timed out: braking");
+  }
   if (!first_) model_->step(dt_, now - rt::from_seconds(dt_));
   first_ = false;
   const auto& s = model_->state();

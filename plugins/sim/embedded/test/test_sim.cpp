@@ -10,6 +10,7 @@
 #include "onestack/map/projector.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/msgs/environment.hpp"
+#include "onestack/msgs/planning.hpp"
 #include "onestack/msgs/pose.hpp"
 #include "onestack/msgs/sensors.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -394,4 +395,60 @@ TEST_CASE("LiDAR rays hit the map's static geometry: the urban town's noise wall
     if (std::abs(az + 30) < 0.5 && pt.z > -0.2 && std::abs(r - 5.8) < 0.3) wall = true;
   }
   CHECK(wall);
+}
+
+namespace {
+// Commands 10 m/s with no acceleration at 50 Hz until `until_s`, then falls silent (a
+// hung controller).
+struct Commander final : Component {
+  static inline double until_s = 1.0;
+  Context* ctx = nullptr;
+  Writer<msgs::ControlCommand> out;
+  void configure(Context& c) override {
+    ctx = &c;
+    out = c.writer<msgs::ControlCommand>(topics::kControlCommand);
+    c.set_default_trigger(Trigger::periodic(50));
+  }
+  void step() override {
+    if (to_seconds(ctx->now()) > until_s + 1e-9) return;
+    msgs::ControlCommand cmd;
+    cmd.stamp = ctx->now();
+    cmd.velocity = 10;
+    cmd.acceleration = 0;
+    out.publish(cmd);
+  }
+};
+const ComponentFactory kCommander{"test_commander", "generic", "", []() { return ParamSchema{}; },
+                                  []() -> Component* { return new Commander(); }};
+}  // namespace
+
+TEST_CASE("the simulated vehicle brakes when its controller falls silent (command timeout)") {
+  PluginRegistry reg;
+  reg.scan({ONESTACK_PLUGIN_DIR});
+  reg.add_builtin(&kCommander, "test");
+  const auto s = scenario_file("command_timeout", "ego: {start: {x: -200, y: -5.25, yaw_deg: 0}, speed: 10, goals: [{x: 100, y: -5.25}]}\n");
+  for (const double timeout_ms : {200.0, 0.0}) {
+    CAPTURE(timeout_ms);
+    const std::string v = kSrc + "/vehicles/cocar.yaml";
+    const std::string yaml = "components:\n  - {name: map, component: lanelet2_map_loader, params: {file: " + kSrc +
+                             "/configs/maps/town_right.osm}}\n  - {name: vehicle, component: sim_vehicle, params: {scenario: " + s +
+                             ", vehicle: " + v + ", command_timeout_ms: " + std::to_string(timeout_ms) +
+                             "}}\n  - {name: ctrl, component: test_commander}\n";
+    Pipeline p(PipelineConfig::parse(yaml, kSrc + "/configs/test.yaml"), reg);
+    auto* state = static_cast<Topic<msgs::VehicleState>*>(p.topic(topics::kVehicleState))->add_reader("test", ReaderOptions::queue(1000));
+    std::map<int, double> speed;  // per 0.1 s
+    make_scheduler(p.config().scheduler)->run(p, from_seconds(4.5));
+    while (auto m = state->take()) speed[static_cast<int>(std::lround(to_seconds(m->stamp) * 10))] = m->speed;
+    REQUIRE(speed.count(10));
+    REQUIRE(speed.count(45));
+    CHECK(speed[10] == Approx(10).margin(0.3));  // commanded until 1.0 s
+    CHECK(speed[12] == Approx(10).margin(0.3));  // within the timeout: the last command holds
+    if (timeout_ms > 0) {
+      CHECK(speed[20] < 9.0);   // braking since 1.2 s (jerk-limited towards 6 m/s²)
+      CHECK(speed[45] < 0.05);  // at a standstill
+    } else {
+      CHECK(speed[20] == Approx(10).margin(0.3));  // off: the last command holds for ever
+      CHECK(speed[45] == Approx(10).margin(0.3));
+    }
+  }
 }
