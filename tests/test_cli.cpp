@@ -166,6 +166,10 @@ TEST_CASE("real-time settings without the privilege: a clear error naming the ke
       WARN("skipped " << c.file << ": this machine's limits grant it without the capability");
       continue;
     }
+    if (std::system((std::string("setpriv --bounding-set=") + c.drop + " true > /dev/null 2>&1").c_str()) != 0) {
+      WARN("skipped " << c.file << ": setpriv cannot drop capabilities here (no CAP_SETPCAP)");
+      continue;
+    }
     const std::string cmd = std::string("setpriv --bounding-set=") + c.drop + " \"" + ONESTACK_BINARY + "\" run \"" +
                             (test::source_dir() / "tests" / "configs" / c.file).string() + "\" --duration 1";
     auto r = test::run_shell(cmd);
