@@ -1,18 +1,16 @@
 // Pipeline building (factories, parameters, configure, wiring) and fault handling.
 #include "onestack/runtime/pipeline.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include "scheduler_internal.hpp"
 
 namespace onestack::runtime {
 
@@ -507,14 +505,10 @@ void ComponentSlot::handle_fault_locked(const std::string& what) {
 
 void Pipeline::watchdog_loop() {
   using Steady = std::chrono::steady_clock;
-  if (config_.scheduler.fifo_priority > 0) {
-    // Above the scheduler's threads (and on any CPU), so a spinning hung step cannot
-    // starve the thread that is to notice it.
-    sched_param sp{};
-    sp.sched_priority = std::min(99, config_.scheduler.fifo_priority + 2);
-    if (int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0)
-      spdlog::warn("watchdog: SCHED_FIFO priority {} refused: {}", sp.sched_priority, std::strerror(rc));
-  }
+  // Above the scheduler's threads (and on any CPU), so a spinning hung step cannot
+  // starve the thread that is to notice it.
+  if (const std::string e = internal::set_fifo_priority(pthread_self(), config_.scheduler.fifo_priority, 2); !e.empty())
+    spdlog::warn("watchdog: {}", e);
   struct Seen {
     std::uint64_t seq = 0;
     Steady::time_point since;
@@ -528,10 +522,8 @@ void Pipeline::watchdog_loop() {
     watchdog_cv_.wait_for(lock, config_.watchdog.check);
     if (watchdog_quit_) break;
     const auto now = Steady::now();
-    std::string inside;
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       ComponentSlot& s = *slots_[i];
-      if (s.busy()) inside += (inside.empty() ? "" : ", ") + s.name();
       const std::uint64_t seq = s.step_seq_.load(std::memory_order_acquire);
       if ((seq & 1) == 0) {
         seen[i].seq = 0;
@@ -546,11 +538,15 @@ void Pipeline::watchdog_loop() {
         s.declare_hung(seq, now - seen[i].since);
       }
     }
-    if (!stop_requested()) continue;
+    if (!stop_requested() || handled) continue;
     if (stop_seen == Steady::time_point{}) stop_seen = now;
     // The last resort, after the scheduler's own grace (realtime: it leaves a hung worker
     // behind at exit_grace) and a margin for it to finish.
-    if (!handled && !inside.empty() && now - stop_seen >= config_.watchdog.exit_grace + kExitMargin) {
+    if (now - stop_seen < config_.watchdog.exit_grace + kExitMargin) continue;
+    std::string inside;
+    for (const auto& s : slots_)
+      if (s->busy()) inside += (inside.empty() ? "" : ", ") + s->name();
+    if (!inside.empty()) {
       handled = true;
       const std::string why = "stop requested, but still inside a component after " +
                               std::to_string(to_seconds(config_.watchdog.exit_grace + kExitMargin)) + " s: " + inside;

@@ -37,6 +37,22 @@ std::string rlimit_text(int resource) {
   return l.rlim_cur == RLIM_INFINITY ? "unlimited" : std::to_string(l.rlim_cur);
 }
 
+}  // namespace
+
+std::string internal::set_fifo_priority(pthread_t t, int fifo_priority, int priority_above) {
+  if (fifo_priority <= 0) return "";
+  sched_param sp{};
+  sp.sched_priority = std::min(99, fifo_priority + priority_above);
+  if (int rc = pthread_setschedparam(t, SCHED_FIFO, &sp); rc != 0)
+    return "scheduler.realtime.fifo_priority: SCHED_FIFO priority " + std::to_string(sp.sched_priority) +
+           " refused: " + std::strerror(rc) + " (needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " +
+           std::to_string(sp.sched_priority) + "; ulimit -r is " + rlimit_text(RLIMIT_RTPRIO) +
+           "; in a container, also real-time time in its cgroup: cpu.rt_runtime_us)";
+  return "";
+}
+
+namespace {
+
 // CPU affinity and SCHED_FIFO for one of the scheduler's threads; "" or what went wrong.
 std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c, int priority_above = 0) {
   if (!c.cpus.empty()) {
@@ -46,16 +62,7 @@ std::string apply_thread_settings(pthread_t t, const SchedulerConfig& c, int pri
     if (int rc = pthread_setaffinity_np(t, sizeof set, &set); rc != 0)
       return "scheduler.realtime.cpus: setting the CPU affinity failed: " + std::string(std::strerror(rc));
   }
-  if (c.fifo_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = std::min(99, c.fifo_priority + priority_above);
-    if (int rc = pthread_setschedparam(t, SCHED_FIFO, &sp); rc != 0)
-      return "scheduler.realtime.fifo_priority: SCHED_FIFO priority " + std::to_string(sp.sched_priority) +
-             " refused: " + std::strerror(rc) + " (needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " +
-             std::to_string(sp.sched_priority) + "; ulimit -r is " + rlimit_text(RLIMIT_RTPRIO) +
-             "; in a container, also real-time time in its cgroup: cpu.rt_runtime_us)";
-  }
-  return "";
+  return internal::set_fifo_priority(t, c.fifo_priority, priority_above);
 }
 
 // Checks the real-time settings before anything starts: the CPUs exist for this process,

@@ -30,12 +30,13 @@ std::string scenario_file(const std::string& name, const std::string& body) {
   return path;
 }
 
+// `vehicle_params`: more entries of sim_vehicle's params map (", key: value, ...").
 std::unique_ptr<Pipeline> pipeline(PluginRegistry& reg, const std::string& scenario, const std::string& vehicle,
-                                   const std::string& extra) {
+                                   const std::string& extra, const std::string& vehicle_params = "") {
   const std::string v = kSrc + "/vehicles/" + vehicle + ".yaml";
   const std::string yaml = "components:\n  - {name: map, component: lanelet2_map_loader, params: {file: " + kSrc +
                            "/configs/maps/town_right.osm}}\n  - {name: vehicle, component: sim_vehicle, params: {scenario: " +
-                           scenario + ", vehicle: " + v + "}}\n  - {name: world, component: sim_world, params: {scenario: " +
+                           scenario + ", vehicle: " + v + vehicle_params + "}}\n  - {name: world, component: sim_world, params: {scenario: " +
                            scenario + "}}\n" + extra;
   std::string text = yaml;
   for (std::size_t p; (p = text.find("$S")) != std::string::npos;) text.replace(p, 2, scenario);
@@ -429,12 +430,9 @@ TEST_CASE("the simulated vehicle brakes when its controller falls silent (comman
   const auto s = scenario_file("command_timeout", "ego: {start: {x: -200, y: -5.25, yaw_deg: 0}, speed: 10, goals: [{x: 100, y: -5.25}]}\n");
   for (const double timeout_ms : {200.0, 0.0}) {
     CAPTURE(timeout_ms);
-    const std::string v = kSrc + "/vehicles/cocar.yaml";
-    const std::string yaml = "components:\n  - {name: map, component: lanelet2_map_loader, params: {file: " + kSrc +
-                             "/configs/maps/town_right.osm}}\n  - {name: vehicle, component: sim_vehicle, params: {scenario: " + s +
-                             ", vehicle: " + v + ", command_timeout_ms: " + std::to_string(timeout_ms) +
-                             "}}\n  - {name: ctrl, component: test_commander}\n";
-    Pipeline p(PipelineConfig::parse(yaml, kSrc + "/configs/test.yaml"), reg);
+    auto pp = pipeline(reg, s, "cocar", "  - {name: ctrl, component: test_commander}\n",
+                       ", command_timeout_ms: " + std::to_string(timeout_ms));
+    Pipeline& p = *pp;
     auto* state = static_cast<Topic<msgs::VehicleState>*>(p.topic(topics::kVehicleState))->add_reader("test", ReaderOptions::queue(1000));
     std::map<int, double> speed;  // per 0.1 s
     make_scheduler(p.config().scheduler)->run(p, from_seconds(4.5));
