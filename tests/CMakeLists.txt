@@ -53,3 +53,12 @@ add_executable(onestack_fuzz_replay_commonroad fuzz/fuzz_commonroad.cpp)
 target_compile_definitions(onestack_fuzz_replay_commonroad PRIVATE ONESTACK_FUZZ_REPLAY)
 target_link_libraries(onestack_fuzz_replay_commonroad PRIVATE onestack::map onestack::scenario)
 add_test(NAME commonroad_import_fuzz_corpus COMMAND onestack_fuzz_replay_commonroad ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/commonroad_corpus)
+
+# The closed loop's per-component heap allocations in its steady state (docs/performance.md).
+# Own executable: it replaces the global operator new.
+add_executable(onestack_alloc_tests support/catch_main.cpp test_closed_loop_alloc.cpp)
+target_link_libraries(onestack_alloc_tests PRIVATE onestack_test_support onestack::vehicles)
+set_target_properties(onestack_alloc_tests PROPERTIES ENABLE_EXPORTS ON)  # names in ONESTACK_ALLOC_TRACE stacks
+add_dependencies(onestack_alloc_tests sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission
+  route_area centerline_planner collision_guard pure_pursuit lidar_perception)
+catch_discover_tests(onestack_alloc_tests PROPERTIES TIMEOUT 600)

@@ -65,16 +65,32 @@ Level worse(Level a, Level b) {
   return rank(a) >= rank(b) ? a : b;
 }
 
-void StatusReporter::report(Level level, std::string message, std::vector<KeyValue> values) {
+void StatusReporter::report(Level level, std::string_view message, std::initializer_list<KeyValueView> values) {
   std::lock_guard l(m_);
   status_.level = level;
-  status_.message = std::move(message);
-  status_.values = std::move(values);
+  status_.message.assign(message);
+  assign_values(status_.values, values.begin(), values.size());
+}
+
+void StatusReporter::report(Level level, std::string_view message, const std::vector<KeyValue>& values) {
+  std::lock_guard l(m_);
+  status_.level = level;
+  status_.message.assign(message);
+  assign_values(status_.values, values.data(), values.size());
 }
 
 DiagnosticStatus StatusReporter::snapshot() const {
+  DiagnosticStatus out;
+  snapshot_into(out);
+  return out;
+}
+
+void StatusReporter::snapshot_into(DiagnosticStatus& out) const {
   std::lock_guard l(m_);
-  return status_;
+  out.name.assign(status_.name);
+  out.level = status_.level;
+  out.message.assign(status_.message);
+  assign_values(out.values, status_.values.data(), status_.values.size());
 }
 
 std::string Trigger::str() const {

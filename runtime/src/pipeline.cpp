@@ -72,7 +72,15 @@ class DiagnosticsComponent final : public Component {
     ctx_ = &ctx;
     out_ = ctx.writer<DiagnosticSummary>(kDiagnosticsTopic, {.latched = true});
   }
-  void step() override { out_.publish(pipeline_->diagnostics(ctx_->now())); }
+  void step() override {
+    // Into a slot of the topic's pool: refilled in place, no allocation while all is well.
+    if (auto loan = out_.loan()) {
+      pipeline_->diagnostics_into(ctx_->now(), *loan);
+      out_.publish(std::move(loan));
+    } else {
+      out_.publish(pipeline_->diagnostics(ctx_->now()));
+    }
+  }
 
  private:
   Pipeline* pipeline_;
@@ -299,13 +307,27 @@ void Pipeline::set_publish_observer(PublishObserver observer) {
 }
 
 namespace {
-// Marks a slot busy while the pipeline calls into its component (start, stop).
+thread_local const ComponentSlot* tl_current_component = nullptr;
+
+// Marks a slot busy while a thread is in its component (a step, a restart, the pipeline's
+// start or stop of it), and makes it this thread's current component meanwhile.
 struct BusyScope {
   std::atomic<bool>& flag;
-  explicit BusyScope(std::atomic<bool>& f) : flag(f) { flag.store(true, std::memory_order_relaxed); }
-  ~BusyScope() { flag.store(false, std::memory_order_release); }
+  const ComponentSlot* previous;
+  BusyScope(std::atomic<bool>& f, const ComponentSlot* slot) : flag(f), previous(tl_current_component) {
+    flag.store(true, std::memory_order_relaxed);
+    tl_current_component = slot;
+  }
+  ~BusyScope() {
+    tl_current_component = previous;
+    flag.store(false, std::memory_order_release);
+  }
+  BusyScope(const BusyScope&) = delete;
+  BusyScope& operator=(const BusyScope&) = delete;
 };
 }  // namespace
+
+const ComponentSlot* current_component() noexcept { return tl_current_component; }
 
 void Pipeline::start() {
   if (started_) return;
@@ -313,7 +335,7 @@ void Pipeline::start() {
   watchdog_quit_ = false;
   watchdog_ = std::thread([this] { watchdog_loop(); });
   for (auto& s : slots_) {
-    BusyScope busy(s->busy_);
+    BusyScope busy(s->busy_, s.get());
     try {
       s->component_->start();
       s->healthy_since_ = clock_->now();
@@ -336,7 +358,7 @@ void Pipeline::stop() {
       s->log().error("still inside step(): not stopped");
       continue;
     }
-    BusyScope busy(s->busy_);
+    BusyScope busy(s->busy_, s.get());
     try {
       if (s->state_ != ComponentState::kDisabled) s->component_->stop();
     } catch (const std::exception& e) {
@@ -373,7 +395,7 @@ std::string ComponentSlot::last_error() const {
 }
 
 void ComponentSlot::execute() {
-  BusyScope busy(busy_);  // cleared as the very last thing execute() does
+  BusyScope busy(busy_, this);  // cleared as the very last thing execute() does
   const ComponentState st = state_.load();
   if (st == ComponentState::kDisabled || st == ComponentState::kStopped) return;
   if (st == ComponentState::kError) {
@@ -557,22 +579,35 @@ void Pipeline::watchdog_loop() {
 }
 
 DiagnosticSummary Pipeline::diagnostics(Time now) {
-  std::lock_guard lock(diag_mutex_);
   DiagnosticSummary sum;
+  diagnostics_into(now, sum);
+  return sum;
+}
+
+void Pipeline::diagnostics_into(Time now, DiagnosticSummary& sum) {
+  std::lock_guard lock(diag_mutex_);
+  // `sum` is refilled in place (strings assigned, not rebuilt): a summary from the
+  // diagnostics' loan pool allocates nothing while every topic and component is healthy.
   sum.stamp = now;
+  sum.overall = Level::kOk;
   const double dt = last_diag_.count() < 0 ? 0.0 : to_seconds(now - last_diag_);
   std::map<std::string, Level> stale_writers;
   std::map<std::string, std::string> stale_why;
+  std::size_t nt = 0;
   for (const auto& [name, t] : topics_) {
     if (name == kDiagnosticsTopic) continue;
     const TopicStats st = t->stats();
-    TopicHealth h;
-    h.topic = name;
-    h.writer = t->writer();
+    if (nt == sum.topics.size()) sum.topics.emplace_back().message.reserve(StatusReporter::kMessageReserve);
+    TopicHealth& h = sum.topics[nt++];
+    h.topic.assign(name);
+    h.writer.assign(t->writer());
     h.published = st.published;
-    const std::uint64_t before = last_counts_.count(name) ? last_counts_[name] : 0;
-    h.rate_hz = dt > 0 ? static_cast<double>(st.published - before) / dt : 0.0;
-    last_counts_[name] = st.published;
+    h.level = Level::kOk;
+    h.message.clear();
+    auto counted = last_counts_.find(name);
+    if (counted == last_counts_.end()) counted = last_counts_.emplace(name, 0).first;
+    h.rate_hz = dt > 0 ? static_cast<double>(st.published - counted->second) / dt : 0.0;
+    counted->second = st.published;
     h.delay_ms = st.last_delay.count() >= 0 ? to_seconds(st.last_delay) * 1e3 : -1.0;
     h.silent_s = st.last_publish.count() >= 0 ? to_seconds(now - st.last_publish) : -1.0;
     auto e = expectations_.find(name);
@@ -602,11 +637,24 @@ DiagnosticSummary Pipeline::diagnostics(Time now) {
       }
     }
     sum.overall = worse(sum.overall, h.level);
-    sum.topics.push_back(std::move(h));
   }
+  sum.topics.resize(nt);
+  std::size_t nc = 0;
+  char num[32];
+  const auto put = [](std::vector<KeyValue>& values, std::size_t at, const char* key, std::string_view value) {
+    if (at == values.size()) values.emplace_back();
+    values[at].key.assign(key);
+    values[at].value.assign(value);
+  };
+  const auto count_text = [&num](std::uint64_t v) {
+    const int n = std::snprintf(num, sizeof num, "%llu", static_cast<unsigned long long>(v));
+    return std::string_view(num, static_cast<std::size_t>(n));
+  };
   for (const auto& s : slots_) {
-    DiagnosticStatus d = s->status_.snapshot();
-    d.name = s->name();
+    if (nc == sum.components.size()) sum.components.emplace_back().message.reserve(StatusReporter::kMessageReserve);
+    DiagnosticStatus& d = sum.components[nc++];
+    s->status_.snapshot_into(d);
+    d.name.assign(s->name());
     const std::uint64_t overruns = s->overruns_.load();
     if (overruns > s->overruns_reported_) {
       d.level = worse(d.level, Level::kWarn);
@@ -625,15 +673,15 @@ DiagnosticSummary Pipeline::diagnostics(Time now) {
       d.level = Level::kStale;
       d.message = "output stale: " + stale_why[s->name()];
     }
-    d.values.push_back({"state", to_string(s->state_.load())});
-    d.values.push_back({"steps", std::to_string(s->steps_.load())});
-    d.values.push_back({"faults", std::to_string(s->faults_.load())});
-    d.values.push_back({"overruns", std::to_string(overruns)});
+    std::size_t k = d.values.size();
+    put(d.values, k++, "state", to_string(s->state_.load()));
+    put(d.values, k++, "steps", count_text(s->steps_.load()));
+    put(d.values, k++, "faults", count_text(s->faults_.load()));
+    put(d.values, k++, "overruns", count_text(overruns));
     sum.overall = worse(sum.overall, d.level);
-    sum.components.push_back(std::move(d));
   }
+  sum.components.resize(nc);
   last_diag_ = now;
-  return sum;
 }
 
 }  // namespace onestack::runtime

@@ -168,19 +168,24 @@ VehicleModel::VehicleModel(VehicleDescription d) : d_(std::move(d)) {}
 void VehicleModel::reset(const VehicleState& s) {
   s_ = s;
   queue_.clear();
+  queue_head_ = 0;
   has_command_ = false;
 }
 
 void VehicleModel::command(const msgs::ControlCommand& c, runtime::Time now) {
+  if (queue_head_ > 0 && queue_head_ * 2 >= queue_.size()) {  // drop the taken ones in place
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
+    queue_head_ = 0;
+  }
   queue_.emplace_back(now + rt::from_seconds(d_.actuator_delay), c);
 }
 
 void VehicleModel::step(double dt, runtime::Time now) {
   const runtime::Time t_end = now + rt::from_seconds(dt);
-  while (!queue_.empty() && queue_.front().first <= t_end) {
-    active_ = queue_.front().second;
+  while (queue_head_ < queue_.size() && queue_[queue_head_].first <= t_end) {
+    active_ = queue_[queue_head_].second;
     has_command_ = true;
-    queue_.pop_front();
+    ++queue_head_;
   }
   // Targets from the active command (none yet: hold still).
   double front_target = 0, rear_target = 0, accel_target = has_command_ ? active_.acceleration : -d_.max_deceleration;

@@ -16,9 +16,22 @@ struct MissionInputs {
   std::shared_ptr<const msgs::Pose> pose;
 };
 
+// What a step changed: set_route() / set_status() publish it. The adapter keeps this
+// between steps, so a new status is copied into storage that already has its size (no
+// allocation for the periodic progress status); it clears the flags before each step.
 struct MissionOutputs {
-  std::optional<msgs::Route> route;    // set when the route changes
-  std::optional<msgs::MissionStatus> status;  // set when the status changes
+  bool route_changed = false;
+  msgs::Route route;
+  bool status_changed = false;
+  msgs::MissionStatus status;
+  void set_route(const msgs::Route& r) {
+    route = r;
+    route_changed = true;
+  }
+  void set_status(const msgs::MissionStatus& s) {
+    status = s;
+    status_changed = true;
+  }
 };
 
 template <class Impl>
@@ -29,7 +42,8 @@ class MissionStage : public Stage {
   static constexpr const char* kStageName = "mission";
   template <class Impl>
   using ComponentFor = MissionComponent<Impl>;
-  virtual MissionOutputs update(const MissionInputs& in) = 0;
+  // Handles new requests and progress; what changed goes into `out` (set_route, set_status).
+  virtual void update(const MissionInputs& in, MissionOutputs& out) = 0;
 };
 
 template <class Impl>
@@ -40,6 +54,13 @@ class MissionComponent final : public StageAdapterBase<Impl> {
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
     route_ = ctx.writer<msgs::Route>(topics::kRoute, {.latched = true});
     status_ = ctx.writer<msgs::MissionStatus>(topics::kMissionStatus, {.latched = true});
+    // Room for ids and reasons up front: a status (sent about every 10 m) never allocates.
+    const auto room = [](msgs::MissionStatus& s) {
+      s.mission_id.reserve(kIdReserve);
+      s.reason.reserve(kReasonReserve);
+    };
+    status_.prepare(room);
+    room(out_.status);
     this->configure_impl(ctx, runtime::Trigger::periodic(5));
   }
   void step() override {
@@ -47,15 +68,10 @@ class MissionComponent final : public StageAdapterBase<Impl> {
     in_.requests.clear();
     while (auto r = requests_->take()) in_.requests.push_back(std::move(r));
     in_.pose = pose_->latest();
-    MissionOutputs out = this->impl_.update(in_);
-    if (out.route) {
-      out.route->stamp = in_.now;
-      route_.publish(std::move(*out.route));
-    }
-    if (out.status) {
-      out.status->stamp = in_.now;
-      status_.publish(std::move(*out.status));
-    }
+    out_.route_changed = out_.status_changed = false;
+    this->impl_.update(in_, out_);
+    if (out_.route_changed) publish_copy(route_, out_.route);
+    if (out_.status_changed) publish_copy(status_, out_.status);
   }
 
  private:
@@ -63,7 +79,23 @@ class MissionComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::Pose>* pose_ = nullptr;
   runtime::Writer<msgs::Route> route_;
   runtime::Writer<msgs::MissionStatus> status_;
+  static constexpr std::size_t kIdReserve = 64, kReasonReserve = 160;
   MissionInputs in_;
+  MissionOutputs out_;
+
+  // Copies into a loaned slot (its storage reused); a fresh message when the pool is out.
+  template <class T>
+  void publish_copy(runtime::Writer<T>& w, const T& value) {
+    if (auto l = w.loan()) {
+      *l = value;
+      l->stamp = in_.now;
+      w.publish(std::move(l));
+    } else {
+      T copy = value;
+      copy.stamp = in_.now;
+      w.publish(std::move(copy));
+    }
+  }
 };
 
 }  // namespace onestack::stages

@@ -31,15 +31,14 @@ class RouteMission final : public stages::MissionStage {
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
   }
 
-  stages::MissionOutputs update(const stages::MissionInputs& in) override {
-    stages::MissionOutputs out;
+  void update(const stages::MissionInputs& in, stages::MissionOutputs& out) override {
     if (!graph_) {
       map_ = map_in_->latest();
-      if (!map_) return out;
+      if (!map_) return;
       graph_.emplace(*map_, map::TrafficRules(rules_, map::Participant::kVehicle), cost_);
     }
     for (const auto& r : in.requests) pending_.push_back(r);
-    if (!in.pose) return out;
+    if (!in.pose) return;
     const msgs::Point2 here{in.pose->pose.position.x, in.pose->pose.position.y};
     while (!pending_.empty()) {
       auto req = pending_.front();
@@ -53,13 +52,12 @@ class RouteMission final : public stages::MissionStage {
       if (remaining < arrival_) {
         status_.state = MissionStatus::State::kArrived;
         status_.goals_reached = status_.goals_total;
-        out.status = status_;
+        out.set_status(status_);
       } else if (std::abs(status_.remaining_m - reported_remaining_) > 10) {
         reported_remaining_ = status_.remaining_m;
-        out.status = status_;
+        out.set_status(status_);
       }
     }
-    return out;
   }
 
  private:
@@ -68,7 +66,7 @@ class RouteMission final : public stages::MissionStage {
     st.mission_id = r.mission_id;
     st.state = MissionStatus::State::kRejected;
     st.reason = why;
-    out.status = st;
+    out.set_status(st);
     ctx_->log().warn("mission '{}' rejected: {}", r.mission_id, why);
     ctx_->status().warn("last mission rejected: " + why);
   }
@@ -78,9 +76,10 @@ class RouteMission final : public stages::MissionStage {
       route_.reset();
       status_ = MissionStatus{};
       status_.mission_id = r.mission_id;
-      out.status = status_;
-      out.route = msgs::Route{};
-      out.route->revision = ++revision_;
+      out.set_status(status_);
+      msgs::Route none;
+      none.revision = ++revision_;
+      out.set_route(none);
       return;
     }
     if (r.goals.empty()) return reject(r, "no goals", out);
@@ -138,10 +137,10 @@ class RouteMission final : public stages::MissionStage {
     route.goal = {r.goals.back().x, r.goals.back().y};
     goal_s_ = map::project(centerline_, route.goal).s;
     route_ = route;
-    out.route = route;
+    out.set_route(route);
     status_.state = MissionStatus::State::kDriving;
     status_.remaining_m = route.length;
-    out.status = status_;
+    out.set_status(status_);
     ctx_->status().ok("driving mission '" + status_.mission_id + "'");
   }
 

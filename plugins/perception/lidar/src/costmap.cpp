@@ -25,6 +25,8 @@ RollingCostmap::RollingCostmap(CostmapParams p) : p_(p) {
   const int reach = static_cast<int>(std::ceil(p_.inflation_radius / p_.resolution));
   cost_of_d2_.assign(static_cast<std::size_t>(reach) * reach + 1, 0);
   const auto cells = static_cast<std::size_t>(n_) * n_;
+  // Every cell may be lethal: the list never grows in a frame (4 bytes per cell).
+  lethal_.reserve(cells);
   dist_.reserve(cells), line_.reserve(static_cast<std::size_t>(n_)), env_v_.reserve(static_cast<std::size_t>(n_) + 1),
       env_z_.reserve(static_cast<std::size_t>(n_) + 2);
   for (std::size_t d2 = 1; d2 < cost_of_d2_.size(); ++d2) {

@@ -39,6 +39,8 @@ LidarPipeline::LidarPipeline(PipelineParams p, std::vector<SensorSetup> sensors)
     total += n;
   }
   xy_.reserve(total), merged_xy_.reserve(total);
+  for (auto* v : {&cluster_parent_, &cluster_fill_, &detection_of_cluster_, &group_members_, &group_fill_}) v->reserve(4096);
+  group_start_.reserve(4097);
   clusters_.reserve(4096), detections_.reserve(1024), motion_.reserve(2048), dynamic_.reserve(2048), rays_.reserve(sensors_.size());
   pose_of_scan_.reserve(sensors_.size());
 }
@@ -273,6 +275,7 @@ void LidarPipeline::anchor_to_tracks(double ego_x, double ego_y) {
 
 void LidarPipeline::fill_objects(msgs::ObjectList& out) const {
   out.objects.clear();
+  out.objects.reserve(std::max<std::size_t>(dynamic_.size(), 256));  // once per loaned list (about 80 kB)
   for (const Track* t : dynamic_) {
     msgs::Object o;
     o.id = t->label;

@@ -69,6 +69,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
     costmap_inset_ = p.get_double("costmap_inset");
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
+    // Buffers for the longest horizon (top speed), so that planning allocates nothing;
+    // lists that depend on the scene (objects, the area's ring) grow to their high-water mark.
+    const auto most = static_cast<std::size_t>(std::ceil(std::max(min_horizon_, v_max_ * horizon_time_) / ds_)) + 4;
+    for (auto* b : {&scratch_.pts, &scratch_.path, &scratch_.res}) b->reserve(most);
+    for (auto* b : {&scratch_.ss, &scratch_.limit, &scratch_.offset, &scratch_.head, &scratch_.curv, &scratch_.v, &scratch_.trial})
+      b->reserve(most);
+    obstacles_.reserve(kObstacleReserve), costmap_objects_.reserve(kObstacleReserve);
+    scratch_.where.reserve(64), scratch_.pass_ring.reserve(1024);
   }
 
   bool plan(const stages::PlannerInputs& in, msgs::Curvepoints& out) override {
@@ -91,8 +99,12 @@ class CenterlinePlanner final : public stages::PlannerStage {
     const double s_begin = std::max(0.0, c.s - ds_);
     const double length = std::max(min_horizon_, v0 * horizon_time_);
     const double s_end = std::min(s_.back(), s_begin + length);
-    std::vector<Point2> pts;
-    std::vector<double> ss, limit;
+    // Scratch buffers are members: they keep their capacity, so planning allocates nothing
+    // once they have grown to the longest horizon.
+    auto& pts = scratch_.pts;
+    auto& ss = scratch_.ss;
+    auto& limit = scratch_.limit;
+    pts.clear(), ss.clear(), limit.clear();
     for (double s = s_begin; s <= s_end + 1e-9; s += ds_) {
       pts.push_back(at(s));
       ss.push_back(s);
@@ -100,7 +112,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
     }
     if (pts.size() < 3) return finish_stop(in, out, here);
     // Objects: standing ones in the corridor may be passed; everything else is followed.
-    std::vector<double> offset(pts.size(), 0.0);
+    auto& offset = scratch_.offset;
+    offset.assign(pts.size(), 0.0);
     double stop_s = INFINITY, lead_v = 0;
     obstacles_.clear();
     if (in.objects)
@@ -115,7 +128,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
         // Pedestrians get a wider corridor and a longer look: they change their minds.
         const bool walker = o.classification == msgs::ObjectClass::kPedestrian;
         const double widen = walker ? 1.0 : 0.0, look = walker ? 6.0 : 4.0;
-        std::vector<Point2> where{{o.position.x, o.position.y}};
+        auto& where = scratch_.where;
+        where.assign(1, Point2{o.position.x, o.position.y});
         for (const auto& tr : o.predictions)
           for (const auto& p : tr.points)
             if (p.t <= look) where.push_back({p.x, p.y});
@@ -159,15 +173,20 @@ class CenterlinePlanner final : public stages::PlannerStage {
       if (s_line < stop_s) stop_s = s_line, lead_v = 0;
     }
     // Shift by the passing offsets and resample to exact spacing (the Curvepoints contract).
-    std::vector<Point2> path(pts.size());
+    auto& path = scratch_.path;
+    path.resize(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const double h = heading(ss[i]);
       path[i] = {pts[i].x - std::sin(h) * offset[i], pts[i].y + std::cos(h) * offset[i]};
     }
-    auto res = resample(path);
+    auto& res = scratch_.res;
+    resample(path, res);
     const std::size_t n = std::min<std::size_t>(res.size(), msgs::Curvepoints::kCapacity);
     if (n < 3) return finish_stop(in, out, here);
-    std::vector<double> head(n), curv(n, 0), v(n);
+    auto& head = scratch_.head;
+    auto& curv = scratch_.curv;
+    auto& v = scratch_.v;
+    head.resize(n), curv.assign(n, 0.0), v.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
       head[i] = std::atan2(res[b].y - res[a].y, res[b].x - res[a].x);
@@ -288,7 +307,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // Tries to move the path sideways past a standing obstacle at arc length s_obj.
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
                 double obj_len, double obj_d, const msgs::DrivingArea* area) {
-    std::vector<Point2> ring = area->left;
+    auto& ring = scratch_.pass_ring;
+    ring.assign(area->left.begin(), area->left.end());
     ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
     if (ring.size() < 3) return false;
     const double clearance = 0.5;
@@ -296,7 +316,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
       const double shift = side * 3.5;
       // needs to clear the obstacle: |obj_d - shift| large enough
       if (std::abs(obj_d - shift) < half_width_ + clearance + 0.9) continue;
-      std::vector<double> trial = offset;
+      auto& trial = scratch_.trial;
+      trial.assign(offset.begin(), offset.end());
       const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
       const double ramp = pass_ramp_;
       bool ok = true;
@@ -355,8 +376,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
   }
   double limit_at(double s) const { return limits_[std::min(index_at(s), limits_.size() - 1)]; }
 
-  std::vector<Point2> resample(const std::vector<Point2>& p) const {
-    std::vector<Point2> out{p.front()};
+  void resample(const std::vector<Point2>& p, std::vector<Point2>& out) const {
+    out.assign(1, p.front());
     for (std::size_t i = 1; i < p.size(); ++i) {
       Point2 a = out.back();
       const Point2 b = p[i];
@@ -368,7 +389,6 @@ class CenterlinePlanner final : public stages::PlannerStage {
         d = std::hypot(b.x - a.x, b.y - a.y);
       }
     }
-    return out;
   }
 
   rt::Context* ctx_ = nullptr;
@@ -385,7 +405,12 @@ class CenterlinePlanner final : public stages::PlannerStage {
   std::optional<map::RoutingGraph> graph_;
   bool use_costmap_ = true;
   double costmap_inset_ = 0.4;
+  static constexpr std::size_t kObstacleReserve = 256;  // objects and costmap runs without growing
   std::vector<const msgs::Object*> obstacles_;
+  struct Scratch {
+    std::vector<Point2> pts, where, path, res, pass_ring;
+    std::vector<double> ss, limit, offset, head, curv, v, trial;
+  } scratch_;
   std::vector<msgs::Object> costmap_objects_;
   std::vector<Point2> ring_;
   std::uint64_t revision_ = ~0ull;

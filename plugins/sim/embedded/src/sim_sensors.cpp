@@ -6,6 +6,9 @@
 
 namespace onestack::sim {
 
+// Obstacles a scan considers (objects and map features in range) without growing its lists.
+constexpr std::size_t kObstacleReserve = 1024;
+
 // ------------------------------------------------------------------ GNSS + IMU
 rt::ParamSchema SimGnssImu::schema() {
   rt::ParamSchema s;
@@ -101,6 +104,9 @@ void SimLidar::configure(rt::Context& ctx) {
     const std::size_t k = mounts_.size();
     mounts_.push_back(&m);
     outs_.push_back(ctx.writer<msgs::PointCloud>(topics::kLidarPrefix + std::to_string(k), {.pool_slots = 3, .pool_max = 8}));
+    // Room for a return on every ray: a scan never grows its cloud.
+    const auto rays = static_cast<std::size_t>(std::max(0LL, std::llround(m.hfov / m.resolution))) * static_cast<std::size_t>(std::max(0, m.layers));
+    outs_.back().prepare([rays](msgs::PointCloud& c) { c.points.reserve(rays); });
     std::vector<double> se, ce;
     for (int l = 0; l < m.layers; ++l) {
       const double el = m.layers == 1 ? 0 : m.vfov_min + (m.vfov_max - m.vfov_min) * l / (m.layers - 1);
@@ -136,6 +142,7 @@ void SimLidar::step() {
     // Obstacles within range, once per scan.
     thread_local std::vector<Obstacle> obs;
     obs.clear();
+    obs.reserve(kObstacleReserve);
     if (objects)
       for (const auto& o : objects->objects) {
         const Obstacle ob = actor_obstacle(o);
@@ -159,6 +166,7 @@ void SimLidar::step() {
       // Obstacles this azimuth can reach (a cheap 2-D test, once for every layer).
       thread_local std::vector<const Obstacle*> near;
       near.clear();
+      near.reserve(kObstacleReserve);
       for (const auto& ob : obs) {
         const double rx = ob.cx - sx, ry = ob.cy - sy;
         if (rx * wc + ry * ws < -ob.reach) continue;          // behind the sensor

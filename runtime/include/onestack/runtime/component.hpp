@@ -26,7 +26,7 @@ struct Trigger {
 
 struct WriterOptions {
   bool latched = false;       // late readers get the last message (maps, routes)
-  std::size_t pool_slots = 4;  // initial loan-pool size (only if loan() is used)
+  std::size_t pool_slots = 4;  // initial loan-pool size (made at the first publish or loan)
   std::size_t pool_max = 64;
 };
 
@@ -37,11 +37,27 @@ class Writer {
   Writer(Topic<T>* topic, const Clock* clock, WriterOptions opts)
       : topic_(topic), clock_(clock), opts_(opts) {}
   void publish(const std::shared_ptr<const T>& msg) { topic_->publish(msg, clock_->now()); }
-  void publish(T value) { publish(std::make_shared<const T>(std::move(value))); }
+  // A value goes into a slot of the topic's pool, so publishing allocates nothing once the
+  // pool has as many slots as readers hold; only when every slot is held (pool_max) does
+  // it get a block of its own. A message's own buffers (vectors) move with it.
+  void publish(T value) {
+    if (Loan<T> l = loan()) {
+      *l = std::move(value);
+      publish(std::move(l));
+    } else {
+      publish(std::make_shared<const T>(std::move(value)));
+    }
+  }
   // A writable message from the topic's pool: fill it, then publish(std::move(loan)).
   // Empty when the pool is exhausted (all slots still held by readers).
   Loan<T> loan() { return topic_->pool(opts_.pool_slots, opts_.pool_max).loan(); }
   void publish(Loan<T>&& loan) { publish(std::move(loan).freeze()); }
+  // Sets up every free slot of the pool (pool_slots of them at first), e.g. reserves its
+  // buffers, so that no publication allocates even the first time it fills a slot.
+  template <class Init>
+  void prepare(Init init) {
+    topic_->pool(opts_.pool_slots, opts_.pool_max).prepare(init);
+  }
   const std::string& topic_name() const { return topic_->name(); }
   explicit operator bool() const { return topic_ != nullptr; }
 

@@ -4,7 +4,9 @@
 // topic for absence, rate and delay and publishes an aggregated summary.
 #include <cstdint>
 #include <mutex>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,6 +22,12 @@ Level worse(Level a, Level b);
 struct KeyValue {
   std::string key;
   std::string value;
+};
+
+// A key-value as reported: viewed, copied into the reporter's own storage.
+struct KeyValueView {
+  std::string_view key;
+  std::string_view value;
 };
 
 struct DiagnosticStatus {
@@ -55,23 +63,39 @@ struct DiagnosticSummary {
   std::vector<TopicHealth> topics;
 };
 
-// Thread-safe slot a component writes its own status into.
+// Thread-safe slot a component writes its own status into. A report is copied into
+// storage the reporter keeps, so reporting every step allocates nothing once its strings
+// have grown to their size (a message or value longer than any before may allocate).
 class StatusReporter {
  public:
-  void report(Level level, std::string message, std::vector<KeyValue> values = {});
-  void ok(std::string message = "") { report(Level::kOk, std::move(message)); }
-  void warn(std::string message, std::vector<KeyValue> values = {}) {
-    report(Level::kWarn, std::move(message), std::move(values));
-  }
-  void error(std::string message, std::vector<KeyValue> values = {}) {
-    report(Level::kError, std::move(message), std::move(values));
-  }
+  static constexpr std::size_t kMessageReserve = 160;  // room for a message without growing
+  StatusReporter() { status_.message.reserve(kMessageReserve); }
+  void report(Level level, std::string_view message, std::initializer_list<KeyValueView> values = {});
+  void report(Level level, std::string_view message, const std::vector<KeyValue>& values);
+  void ok(std::string_view message = "") { report(Level::kOk, message); }
+  void warn(std::string_view message, std::initializer_list<KeyValueView> values = {}) { report(Level::kWarn, message, values); }
+  void warn(std::string_view message, const std::vector<KeyValue>& values) { report(Level::kWarn, message, values); }
+  void error(std::string_view message, std::initializer_list<KeyValueView> values = {}) { report(Level::kError, message, values); }
+  void error(std::string_view message, const std::vector<KeyValue>& values) { report(Level::kError, message, values); }
   DiagnosticStatus snapshot() const;
+  // The same into `out`, reusing its storage (the diagnostics summary, every period).
+  void snapshot_into(DiagnosticStatus& out) const;
   void set_name(std::string n) { std::lock_guard l(m_); status_.name = std::move(n); }
 
  private:
   mutable std::mutex m_;
   DiagnosticStatus status_;
 };
+
+// Copies `from` into `to` element by element, so that `to` keeps its strings' storage.
+template <class KV>
+void assign_values(std::vector<KeyValue>& to, const KV* from, std::size_t n) {
+  if (to.size() > n) to.resize(n);  // shrinking keeps the capacity
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == to.size()) to.emplace_back();
+    to[i].key.assign(from[i].key);
+    to[i].value.assign(from[i].value);
+  }
+}
 
 }  // namespace onestack::runtime

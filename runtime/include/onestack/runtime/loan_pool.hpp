@@ -121,6 +121,15 @@ class LoanPool {
     return take(*slots.back());
   }
 
+  // Calls init(T&) on every slot no loan holds, e.g. to reserve a message's buffers before
+  // the first publication (so that even a slot's first use allocates nothing).
+  template <class Init>
+  void prepare(Init init) {
+    std::lock_guard lock(state_->mutex);
+    for (auto& s : state_->slots)
+      if (!s->out.load(std::memory_order_acquire)) init(s->value);
+  }
+
   std::size_t size() const {
     std::lock_guard lock(state_->mutex);
     return state_->slots.size();

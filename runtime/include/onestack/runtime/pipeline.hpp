@@ -105,6 +105,11 @@ class ComponentSlot {
   std::uint64_t overruns_reported_ = 0;  // by diagnostics (its mutex)
 };
 
+// The component whose code runs on this thread now: inside its slot's execute() (a step or
+// a restart) or the pipeline's start()/stop() of it; nullptr anywhere else. For tools that
+// attribute work to components, such as the tests' allocation counter. A thread-local read.
+const ComponentSlot* current_component() noexcept;
+
 struct BuildReport {
   std::vector<std::string> warnings;  // e.g. an input nobody writes (external source)
 };
@@ -144,6 +149,8 @@ class Pipeline {
   int exit_code() const { return exit_code_.load(); }
 
   DiagnosticSummary diagnostics(Time now);
+  // The same into `sum`, reusing its storage.
+  void diagnostics_into(Time now, DiagnosticSummary& sum);
 
   // Called on the watchdog's thread when a stop was requested and a step still has not
   // returned watchdog.exit_grace later (the scheduler cannot end the run): it should end

@@ -4,7 +4,7 @@
 // (Ackermann cars) and symmetric dual-axle steering about the centre between the axles
 // (shuttles), both with actuator delay, first-order steering dynamics and rate limits.
 #include <array>
-#include <deque>
+#include <vector>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -86,7 +86,10 @@ class VehicleModel {
  private:
   VehicleDescription d_;
   VehicleState s_;
-  std::deque<std::pair<runtime::Time, msgs::ControlCommand>> queue_;
+  // Commands in flight, oldest from queue_head_: a vector compacted in place, so that a
+  // steady command rate allocates nothing (a deque allocates a block every few commands).
+  std::vector<std::pair<runtime::Time, msgs::ControlCommand>> queue_;
+  std::size_t queue_head_ = 0;
   msgs::ControlCommand active_;
   bool has_command_ = false;
 };
