@@ -171,7 +171,7 @@ Run run(const std::string& mode, int domain, int seconds) {
   if (bridge)  // the bridge reports its final counts when it stops
     for (const auto& kv : p.slot("dds")->status().snapshot().values) {
       if (kv.key == "rt/localization/pose") r.bridge_pose = kv.value;
-      if (kv.key == "rt/sensors/lidar/0") r.bridge_cloud = kv.value;
+      if (kv.key == "rt/sensors/lidar_0") r.bridge_cloud = kv.value;
     }
   for (pid_t pid : readers) {  // a clean exit frees their shared-memory segments
     kill(pid, SIGCONT);

@@ -308,5 +308,14 @@ TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridg
                            std::to_string(90 + getpid() % 50) + ", outbound: [" + out +  // not the two-process range
                            "], inbound: [mission/request, operator/command]}}\n";
   INFO(yaml);
+  // Building the bridge creates every topic, and a DDS topic whose name breaks the rmw rules
+  // is refused there (dds::find_or_create_topic): a bad default name turns this red.
   CHECK_NOTHROW(runtime::Pipeline(runtime::PipelineConfig::parse(yaml, "all_bridged.yaml"), reg));
+  for (const auto& t : topics::kTopicTable) {
+    if (!t.bridged) continue;
+    std::string name(t.name);
+    if (name.back() == '*') name = name.substr(0, name.size() - 1) + "0";
+    INFO(name << " -> " << onestack::dds::ros_topic(name));
+    CHECK(onestack::dds::dds_name_problem(onestack::dds::ros_topic(name)).empty());
+  }
 }

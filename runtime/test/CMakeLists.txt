@@ -6,7 +6,8 @@ add_executable(onestack_runtime_tests
   test_pipeline.cpp
   test_schedulers.cpp
   test_faults.cpp
-  test_diagnostics.cpp)
+  test_diagnostics.cpp
+  test_drop_oldest_ring.cpp)
 target_link_libraries(onestack_runtime_tests PRIVATE onestack::runtime Catch2::Catch2)
 catch_discover_tests(onestack_runtime_tests)
 

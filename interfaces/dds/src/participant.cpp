@@ -1,5 +1,6 @@
 #include "onestack/dds/participant.hpp"
 
+#include <cctype>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -75,6 +76,9 @@ void delete_participant(fdds::DomainParticipant* participant) {
 
 fdds::Topic* find_or_create_topic(fdds::DomainParticipant* participant, const std::string& name,
                                   std::unique_ptr<fdds::TopicDataType> type) {
+  // Every topic of the edge is a ROS 2 topic: a name ROS tools could not subscribe to is refused here.
+  if (const std::string why = dds_name_problem(name); !why.empty())
+    throw std::invalid_argument("DDS topic '" + name + "' " + why);
   const std::string type_name = type->getName();
   if (!participant->find_type(type_name)) fdds::TypeSupport(type.release()).register_type(participant);
   if (auto* existing = participant->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) return existing;
@@ -103,7 +107,36 @@ int domain_from_environment() {
   return static_cast<int>(v);
 }
 
-std::string ros_topic(std::string_view onestack_topic) { return "rt/" + std::string(onestack_topic); }
+std::string ros_topic(std::string_view onestack_topic) {
+  std::string out = "rt/";
+  for (std::size_t i = 0; i < onestack_topic.size(); ++i) {
+    const char c = onestack_topic[i];
+    const bool digit_token = c == '/' && i + 1 < onestack_topic.size() && std::isdigit(static_cast<unsigned char>(onestack_topic[i + 1]));
+    out += digit_token && out.size() > 3 ? '_' : c;
+  }
+  return out;
+}
+
+std::string ros_name_problem(std::string_view n) {
+  if (n.empty()) return "is empty";
+  if (n.front() != '/') return "is not absolute (must start with '/')";
+  if (n.size() > 1 && n.back() == '/') return "ends with '/'";
+  if (n.size() > kMaxRosTopicLength) return "is longer than " + std::to_string(kMaxRosTopicLength) + " characters";
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const auto c = static_cast<unsigned char>(n[i]);
+    if (!std::isalnum(c) && c != '_' && c != '/')
+      return std::string("contains '") + n[i] + "' (only letters, digits, '_' and '/')";
+    if (c == '/' && i + 1 < n.size() && n[i + 1] == '/') return "contains '//'";
+    if (c == '/' && i + 1 < n.size() && std::isdigit(static_cast<unsigned char>(n[i + 1])))
+      return "has a token that starts with a digit ('" + std::string(n.substr(i + 1, n.find('/', i + 1) - i - 1)) + "')";
+  }
+  return "";
+}
+
+std::string dds_name_problem(std::string_view d) {
+  if (d.substr(0, 3) != "rt/") return "does not start with 'rt/' (the prefix of ROS 2 topics)";
+  return ros_name_problem(std::string("/") + std::string(d.substr(3)));
+}
 
 std::string onestack_topic(std::string_view dds_topic) {
   if (dds_topic.substr(0, 3) != "rt/") return "";

@@ -140,6 +140,21 @@ TEST_CASE("outbound conversions keep ROS 2 semantics") {
 
 TEST_CASE("names and domains follow the ROS 2 conventions") {
   CHECK(dds::ros_topic("localization/pose") == "rt/localization/pose");
+  CHECK(dds::ros_topic("sensors/lidar/0") == "rt/sensors/lidar_0");  // a token may not start with a digit
+  CHECK(dds::ros_topic("sensors/lidar/12/raw") == "rt/sensors/lidar_12/raw");
+  CHECK(dds::ros_name_problem("/sensors/lidar_0") == "");
+  CHECK(dds::ros_name_problem("/a/B_c9") == "");
+  CHECK_THAT(dds::ros_name_problem("/sensors/lidar/0"), Catch::Contains("starts with a digit ('0')"));
+  CHECK_THAT(dds::ros_name_problem(""), Catch::Contains("empty"));
+  CHECK_THAT(dds::ros_name_problem("a/b"), Catch::Contains("absolute"));
+  CHECK_THAT(dds::ros_name_problem("/a/"), Catch::Contains("ends with '/'"));
+  CHECK_THAT(dds::ros_name_problem("/a//b"), Catch::Contains("'//'"));
+  CHECK_THAT(dds::ros_name_problem("/a-b"), Catch::Contains("'-'"));
+  CHECK_THAT(dds::ros_name_problem("/" + std::string(dds::kMaxRosTopicLength, 'a')), Catch::Contains("longer"));
+  CHECK(dds::ros_name_problem("/" + std::string(dds::kMaxRosTopicLength - 1, 'a')) == "");
+  CHECK(dds::dds_name_problem("rt/sensors/lidar_0") == "");
+  CHECK_THAT(dds::dds_name_problem("sensors/lidar_0"), Catch::Contains("rt/"));
+  CHECK_THAT(dds::dds_name_problem("rt/sensors/lidar/0"), Catch::Contains("digit"));
   CHECK(dds::onestack_topic("rt/mission/status") == "mission/status");
   CHECK(dds::onestack_topic("ros_discovery_info") == "");
   const auto* t = dds::find_type("nav_msgs/msg/Odometry");

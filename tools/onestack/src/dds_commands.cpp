@@ -28,6 +28,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "commands.hpp"
+#include "onestack/runtime/drop_oldest_ring.hpp"
 #include "onestack/dds/convert.hpp"
 #include "onestack/dds/participant.hpp"
 
@@ -175,18 +176,22 @@ class JsonReader : public fdds::DataReaderListener {
       if (!si.valid_data) continue;
       ++count_;
       if (!keep_) continue;
-      if (pending_.size() >= 256) pending_.erase(pending_.begin());  // a slow terminal drops the oldest
-      pending_.push_back(info_.to_json(sample_));
+      if (!pending_.push(info_.to_json(sample_))) ++dropped_;  // a slow terminal drops the oldest
     }
   }
   std::uint64_t count() const {
     std::lock_guard l(m_);
     return count_;
   }
+  std::uint64_t dropped() const {  // samples the terminal did not keep up with
+    std::lock_guard l(m_);
+    return dropped_;
+  }
   std::vector<json> drain() {
     std::lock_guard l(m_);
     std::vector<json> out;
-    out.swap(pending_);
+    out.reserve(pending_.size());
+    pending_.drain([&out](json j) { out.push_back(std::move(j)); });
     return out;
   }
   fdds::DataReader* reader() const { return reader_; }
@@ -200,7 +205,9 @@ class JsonReader : public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   mutable std::mutex m_;
   std::uint64_t count_ = 0;
-  std::vector<json> pending_;
+  static constexpr std::size_t kPending = 256;  // samples held for a slow terminal
+  onestack::runtime::DropOldestRing<json> pending_{kPending};
+  std::uint64_t dropped_ = 0;
 };
 
 std::string dds_name(const std::string& topic) {
@@ -304,8 +311,13 @@ int tool_echo(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   auto last = Clock::now() - std::chrono::hours(1);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   const long limit = o.once ? 1 : o.count;
+  std::uint64_t told_dropped = 0;
   while (!interrupted()) {
     auto samples = reader.drain();
+    if (const std::uint64_t d = reader.dropped(); d > told_dropped) {
+      err << "(" << d - told_dropped << " samples dropped: the output is slower than " << topic << ")\n";
+      told_dropped = d;
+    }
     for (auto& j : samples) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last).count() < min_gap) continue;

@@ -24,6 +24,7 @@
 #include "onestack/dds/convert.hpp"
 #include "onestack/dds/guarded_type.hpp"
 #include "onestack/dds/participant.hpp"
+#include "onestack/runtime/drop_oldest_ring.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/topics.hpp"
 #include "topic_spec.hpp"
@@ -94,33 +95,26 @@ class Outbound {
   BridgedTopic spec_;
 };
 
-// A fixed ring of messages the bridge thread has not written yet; full: the oldest goes.
-// No allocation after construction (the step runs on the pipeline's strand).
+// Messages the bridge thread has not written yet: the runtime's drop-oldest ring under a
+// lock (the step and the bridge thread). No allocation after construction.
 template <class T>
 class DropOldestQueue {
  public:
-  explicit DropOldestQueue(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
+  explicit DropOldestQueue(std::size_t capacity) : ring_(capacity) {}
   bool push(std::shared_ptr<const T> m) {  // false: the oldest was dropped
     std::lock_guard l(m_);
-    const bool full = count_ == ring_.size();
-    if (full) head_ = (head_ + 1) % ring_.size(), --count_;
-    ring_[(head_ + count_) % ring_.size()] = std::move(m);
-    ++count_;
-    return !full;
+    return ring_.push(std::move(m));
   }
   std::shared_ptr<const T> pop() {
     std::lock_guard l(m_);
-    if (count_ == 0) return nullptr;
-    auto m = std::move(ring_[head_]);
-    head_ = (head_ + 1) % ring_.size();
-    --count_;
+    std::shared_ptr<const T> m;
+    ring_.pop(m);
     return m;
   }
 
  private:
   std::mutex m_;
-  std::vector<std::shared_ptr<const T>> ring_;
-  std::size_t head_ = 0, count_ = 0;
+  rt::DropOldestRing<std::shared_ptr<const T>> ring_;
 };
 
 template <rt::Message T>

@@ -34,12 +34,16 @@ BridgedTopic parse_bridged_topic(const std::string& entry, const std::string& pa
       t.depth = static_cast<int>(*d);
     } else if (opt.rfind("as=", 0) == 0) {
       t.dds_name = opt.substr(3);
-      if (t.dds_name.empty()) throw std::invalid_argument(where + ": as= needs a DDS topic name");
+      if (t.dds_name.empty()) throw std::invalid_argument(where + ": as= needs a topic name");
+      if (t.dds_name.front() == '/') t.dds_name = "rt" + t.dds_name;  // the ROS 2 form /a/b
     } else {
       throw std::invalid_argument(where + ": unknown option '" + opt +
                                   "' (reliable, best_effort, transient_local, volatile, depth=N, as=NAME)");
     }
   }
+  if (const std::string why = dds::dds_name_problem(t.dds_name); !why.empty())
+    throw std::invalid_argument(where + ": the DDS topic '" + t.dds_name + "' " + why +
+                                " (as=/ros/name or as=rt/ros/name gives a valid one)");
   if (t.transient_local && !t.reliable)
     throw std::invalid_argument(where + ": transient_local needs reliable delivery");
   return t;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "onestack/runtime/drop_oldest_ring.hpp"
 #include "onestack/runtime/loan_pool.hpp"
 #include "onestack/runtime/message.hpp"
 #include "onestack/runtime/time.hpp"
@@ -139,16 +140,13 @@ class Reader final : public ReaderBase {
       fresh_ = false;
       return newest_;
     }
-    if (count_ == 0) return nullptr;
-    Ptr out = std::move(ring_[head_]);
-    ring_[head_].reset();
-    head_ = (head_ + 1) % ring_.size();
-    --count_;
+    Ptr out;
+    ring_.pop(out);
     return out;
   }
   std::size_t pending() const {
     std::lock_guard lock(mutex_);
-    return options_.kind == ReaderKind::kQueue ? count_ : (fresh_ ? 1 : 0);
+    return options_.kind == ReaderKind::kQueue ? ring_.size() : (fresh_ ? 1 : 0);
   }
 
  private:
@@ -162,22 +160,13 @@ class Reader final : public ReaderBase {
       fresh_ = true;
       return;
     }
-    if (count_ == ring_.size()) {  // drop the oldest
-      ring_[head_] = msg;
-      head_ = (head_ + 1) % ring_.size();
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    ring_[(head_ + count_) % ring_.size()] = msg;
-    ++count_;
+    if (!ring_.push(msg)) dropped_.fetch_add(1, std::memory_order_relaxed);  // the oldest went
   }
 
   mutable std::mutex mutex_;
   Ptr newest_;
   bool fresh_ = false;
-  std::vector<Ptr> ring_;
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
+  DropOldestRing<Ptr> ring_;
 };
 
 template <Message T>

@@ -38,7 +38,8 @@ eprosima::fastdds::dds::DomainParticipant* create_participant(const ParticipantO
 void delete_participant(eprosima::fastdds::dds::DomainParticipant* participant);
 
 // The topic `name` of `type`'s registered name: registers the type on first use (else
-// drops `type`), reuses the topic when the participant already has it. Throws on failure.
+// drops `type`), reuses the topic when the participant already has it. Throws on failure,
+// and std::invalid_argument for a name that is not a valid ROS 2 topic's (dds_name_problem).
 eprosima::fastdds::dds::Topic* find_or_create_topic(eprosima::fastdds::dds::DomainParticipant* participant,
                                                     const std::string& name,
                                                     std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
@@ -46,8 +47,17 @@ eprosima::fastdds::dds::Topic* find_or_create_topic(eprosima::fastdds::dds::Doma
 // Keep-last reader QoS with the given reliability, durability and depth.
 eprosima::fastdds::dds::DataReaderQos reader_qos(bool reliable, bool transient_local, int depth);
 
-// "rt/<name>": the DDS topic name ROS 2 gives the ROS topic /<name>.
+// The DDS name of an in-process topic, as ROS 2 names the ROS topic: "rt/" + the name,
+// a token that starts with a digit joined to the one before it by '_' (ROS names may not
+// start a token with a digit): "sensors/lidar/0" -> "rt/sensors/lidar_0".
 std::string ros_topic(std::string_view onestack_topic);
+// Why `ros_name` (fully qualified, "/a/b") is not a valid ROS 2 topic name under the rmw
+// rules (not empty, absolute, no trailing or repeated '/', only [A-Za-z0-9_/], no token
+// starting with a digit, at most kMaxRosTopicLength characters); "" when it is valid.
+std::string ros_name_problem(std::string_view ros_name);
+inline constexpr std::size_t kMaxRosTopicLength = 255 - 8;  // rmw's limit (room for prefixes)
+// The same for a DDS topic name: "rt/" followed by a valid ROS name without its '/'.
+std::string dds_name_problem(std::string_view dds_name);
 // The onestack name of a DDS topic ("" when it does not start with "rt/").
 std::string onestack_topic(std::string_view dds_topic);
 // $ROS_DOMAIN_ID when set (throws if it is not a whole number in 0..232), else 0.
