@@ -57,6 +57,9 @@ class AllocProbe : public Component {
   static inline std::array<const void*, test::kMaxKeys> keys{};
   static inline std::uint64_t unattributed_from = 0, unattributed_to = 0;
   static inline bool have_from = false, have_to = false;
+  static inline const Pipeline* pipeline = nullptr;
+  static constexpr std::size_t kMaxSlots = 64;
+  static inline std::array<std::uint64_t, kMaxSlots> steps_from{}, steps_to{};
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.set_default_trigger(Trigger::periodic(100));
@@ -65,17 +68,23 @@ class AllocProbe : public Component {
     const double t = to_seconds(ctx_->now());
     if (!have_from && t >= from_s) {
       snapshot(at_from, unattributed_from);
+      steps(steps_from);
       have_from = true;
       g_in_window = true;
     }
     if (!have_to && t >= to_s) {
       g_in_window = false;
       snapshot(at_to, unattributed_to);
+      steps(steps_to);
       have_to = true;
     }
   }
 
  private:
+  static void steps(std::array<std::uint64_t, kMaxSlots>& into) {
+    const auto& slots = pipeline->slots();
+    for (std::size_t i = 0; i < slots.size() && i < kMaxSlots; ++i) into[i] = slots[i]->steps();
+  }
   static void snapshot(std::array<std::uint64_t, test::kMaxKeys>& into, std::uint64_t& unattributed) {
     for (std::size_t i = 0; i < test::kMaxKeys; ++i) {
       keys[i] = test::g_by_key[i].key.load();
@@ -95,7 +104,8 @@ void set_param(ComponentConfig& c, const std::string& key, const std::string& va
 
 struct Row {
   std::string name, component;
-  std::uint64_t steps = 0, allocations = 0;
+  std::uint64_t steps = 0, allocations = 0;  // inside the window
+  bool healthy = false;                      // running at the end
 };
 
 // Runs `scenario` with `vehicle` on the shipped closed_loop.yaml (filled in as
@@ -129,22 +139,31 @@ std::vector<Row> count_closed_loop(const std::string& scenario, const std::strin
   AllocProbe::have_from = AllocProbe::have_to = false;
   Pipeline p(std::move(cfg), reg);
   topics::apply_topic_table(p);
+  REQUIRE(p.slots().size() <= AllocProbe::kMaxSlots);
+  AllocProbe::pipeline = &p;
+  // A fresh table per run: a slot of this pipeline may sit where one of the last run did.
+  for (auto& k : test::g_by_key) k.key = nullptr, k.count = 0;
+  test::g_unattributed = 0;
   test::g_attribute_to = &attribute;
   make_scheduler(p.config().scheduler)->run(p, from_seconds(to_s + 0.5));
   test::g_attribute_to = nullptr;
   REQUIRE(AllocProbe::have_to);
   std::vector<Row> rows;
   std::uint64_t seen = 0;
-  for (const auto& s : p.slots()) {
-    Row r{s->name(), s->factory_name(), s->steps(), 0};
+  for (std::size_t i = 0; i < p.slots().size(); ++i) {
+    const auto& s = p.slots()[i];
+    Row r{s->name(), s->factory_name(), AllocProbe::steps_to[i] - AllocProbe::steps_from[i], 0,
+          s->state() == ComponentState::kRunning || s->state() == ComponentState::kStopped};
     for (std::size_t i = 0; i < test::kMaxKeys; ++i)
       if (AllocProbe::keys[i] == s.get()) r.allocations = AllocProbe::at_to[i] - AllocProbe::at_from[i];
     seen += r.allocations;
     rows.push_back(r);
   }
-  rows.push_back({"(outside any component)", "runtime", 0, AllocProbe::unattributed_to - AllocProbe::unattributed_from});
+  rows.push_back({"(outside any component)", "runtime", 0, AllocProbe::unattributed_to - AllocProbe::unattributed_from, true});
   std::printf("\n%s / %s, allocations from %.0f s to %.0f s of simulated time:\n", scenario.c_str(), vehicle.c_str(), from_s, to_s);
-  for (const auto& r : rows) std::printf("  %-26s %-30s %8llu\n", r.name.c_str(), r.component.c_str(), static_cast<unsigned long long>(r.allocations));
+  for (const auto& r : rows)
+    std::printf("  %-26s %-30s %8llu allocations in %6llu steps\n", r.name.c_str(), r.component.c_str(),
+                static_cast<unsigned long long>(r.allocations), static_cast<unsigned long long>(r.steps));
   fs::remove_all(report_dir.parent_path());
   return rows;
 }
@@ -160,15 +179,19 @@ TEST_CASE("the closed loop's steady state allocates nothing, per component") {
   const std::string scenario = GENERATE(as<std::string>{}, "urban_dense_traffic", "urban_red_light_queue");
   const std::string vehicle = GENERATE(as<std::string>{}, "cocar", "ez10_shuttle");
   INFO(scenario << " / " << vehicle);
-  const auto rows = count_closed_loop(scenario, vehicle, 10.0, 30.0);
-  std::size_t stepped = 0;
+  // From the end of the warm-up to near the end of either scenario: the dense traffic's
+  // overtaking, the queue at the red light and its start on green at 30 s.
+  const auto rows = count_closed_loop(scenario, vehicle, 10.0, 60.0);
   for (const auto& r : rows) {
     INFO(r.name << " (" << r.component << ")");
-    if (r.component == "lidar_perception" || r.component == "centerline_planner") CHECK(r.steps > 100);
-    stepped += r.steps > 0;
+    CHECK(r.healthy);
+    // Every component worked in the window (the map loader and the mission request only
+    // publish once), and the runtime outside the components allocates nothing either.
+    if (r.component != "lanelet2_map_loader" && r.component != "sim_mission_request" && r.component != "runtime")
+      CHECK(r.steps > 0);
+    if (r.component == "lidar_perception" || r.component == "centerline_planner") CHECK(r.steps >= 400);
     if (!harness_only(r.component)) CHECK(r.allocations == 0);
   }
-  CHECK(stepped >= 14);  // the whole loop ran
   // The counter and its attribution work: the harness's traffic allocates in the window.
   std::uint64_t harness = 0;
   for (const auto& r : rows) harness += harness_only(r.component) ? r.allocations : 0;

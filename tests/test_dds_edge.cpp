@@ -315,7 +315,7 @@ TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridg
     if (!t.bridged) continue;
     std::string name(t.name);
     if (name.back() == '*') name = name.substr(0, name.size() - 1) + "0";
-    INFO(name << " -> " << onestack::dds::ros_topic(name));
-    CHECK(onestack::dds::dds_name_problem(onestack::dds::ros_topic(name)).empty());
+    INFO(name << " -> " << onestack::dds::edge_dds_name(name));
+    CHECK(onestack::dds::dds_name_problem(onestack::dds::edge_dds_name(name)).empty());
   }
 }

@@ -34,7 +34,8 @@ TEST_CASE("a plugin with another descriptor ABI version is refused") {
   PluginRegistry reg;
   const PluginInfo& info = reg.load(test::bad_plugin_dir() / "onestack_bad_version.so");
   CHECK_FALSE(info.accepted);
-  CHECK(info.refusal == "plugin ABI version 2, runtime expects 1");
+  CHECK(info.refusal == "plugin ABI version " + std::to_string(kPluginAbiVersion + 1) + ", runtime expects " +
+                         std::to_string(kPluginAbiVersion));
 }
 
 TEST_CASE("a file that is not a plugin is refused with the loader's reason") {

@@ -111,3 +111,45 @@ TEST_CASE("Curvepoints contract check") {
 TEST_CASE("quaternion yaw round trip") {
   for (double yaw : {-3.0, -1.0, 0.0, 0.5, 2.9}) CHECK(msgs::Quaternion::from_yaw(yaw).yaw() == Approx(yaw));
 }
+
+#include "onestack/msgs/reuse.hpp"
+
+TEST_CASE("recycler: elements come back with their buffers, the spares are bounded") {
+  using onestack::msgs::Object;
+  onestack::msgs::Recycler<Object> r;
+  std::vector<Object> list;
+  Object& a = r.append(list);  // nothing kept yet: a new one
+  a.predictions.resize(1);
+  a.predictions[0].points.reserve(40);
+  const auto* buffer = a.predictions[0].points.data();
+  r.recycle(list);
+  CHECK(list.empty());
+  CHECK(r.spare() == 1);
+  Object& b = r.append(list);
+  REQUIRE(b.predictions.size() == 1);
+  CHECK(b.predictions[0].points.data() == buffer);  // the same storage
+  CHECK(b.predictions[0].points.capacity() >= 40);
+  // assign_state copies the tracked state and keeps the predictions' storage
+  Object src;
+  src.id = 7;
+  src.position.x = 3;
+  src.covariance[24] = 0.5;
+  onestack::msgs::assign_state(b, src);
+  CHECK(b.id == 7);
+  CHECK(b.position.x == 3);
+  CHECK(b.covariance[24] == 0.5);
+  REQUIRE(b.predictions.size() == 1);
+  CHECK(b.predictions[0].points.data() == buffer);
+  // a caller that never takes spares back cannot make them grow without bound
+  r.set_limit(5);
+  for (int i = 0; i < 20; ++i) {
+    list.resize(3);
+    r.recycle(list);
+  }
+  CHECK(r.spare() == 5);
+  // prepare() keeps what it made ready
+  onestack::msgs::Recycler<Object> p;
+  p.prepare(300, [](Object& o) { o.predictions.resize(1); });
+  CHECK(p.spare() == 300);
+  CHECK(p.limit() >= 300);
+}

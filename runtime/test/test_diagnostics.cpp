@@ -71,3 +71,26 @@ components:
   }
   CHECK(last.overall == Level::kStale);
 }
+
+TEST_CASE("status reports are copied into kept storage: fewer values, shorter text, no leftovers") {
+  StatusReporter r;
+  r.warn("a rather long message about something that went wrong", {{"k1", "v1"}, {"k2", "v2"}, {"k3", "v3"}});
+  auto s = r.snapshot();
+  CHECK(s.level == Level::kWarn);
+  REQUIRE(s.values.size() == 3);
+  r.ok("fine");
+  DiagnosticStatus into = s;  // refilled in place from a fuller status
+  r.snapshot_into(into);
+  CHECK(into.level == Level::kOk);
+  CHECK(into.message == "fine");
+  CHECK(into.values.empty());
+  const std::string value = std::to_string(12.5);
+  r.report(Level::kError, "x", {{"only", value}});
+  r.snapshot_into(into);
+  REQUIRE(into.values.size() == 1);
+  CHECK(into.values[0].key == "only");
+  CHECK(into.values[0].value == value);
+  std::vector<KeyValue> kv{{"a", "1"}, {"b", "2"}};
+  r.report(Level::kOk, "vector", kv);
+  CHECK(r.snapshot().values.size() == 2);
+}

@@ -137,3 +137,20 @@ TEST_CASE("a message outlives its pool") {
   CHECK(kept->data[9] == 3);
   kept.reset();  // returns the slot to the pool's state, which dies now
 }
+
+TEST_CASE("prepare() sets up every free slot before its first use") {
+  LoanPool<test::Big> pool(3, 3);
+  auto held = pool.loan();
+  REQUIRE(held);
+  std::size_t prepared = 0;
+  pool.prepare([&](test::Big& b) {
+    b.data.reserve(1000);
+    ++prepared;
+  });
+  CHECK(prepared == 2);  // not the slot on loan
+  auto a = pool.loan(), b = pool.loan();
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->data.capacity() >= 1000);
+  CHECK(b->data.capacity() >= 1000);
+}

@@ -1,4 +1,5 @@
 #include "onestack/dds/participant.hpp"
+#include "onestack/topics.hpp"
 
 #include <cctype>
 #include <cstdlib>
@@ -120,14 +121,15 @@ std::string ros_topic(std::string_view onestack_topic) {
 std::string ros_name_problem(std::string_view n) {
   if (n.empty()) return "is empty";
   if (n.front() != '/') return "is not absolute (must start with '/')";
-  if (n.size() > 1 && n.back() == '/') return "ends with '/'";
+  if (n.back() == '/') return "ends with '/'";  // "/" itself too, as rmw says
   if (n.size() > kMaxRosTopicLength) return "is longer than " + std::to_string(kMaxRosTopicLength) + " characters";
   for (std::size_t i = 0; i < n.size(); ++i) {
     const auto c = static_cast<unsigned char>(n[i]);
-    if (!std::isalnum(c) && c != '_' && c != '/')
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');  // not the locale's
+    if (!alnum && c != '_' && c != '/')
       return std::string("contains '") + n[i] + "' (only letters, digits, '_' and '/')";
     if (c == '/' && i + 1 < n.size() && n[i + 1] == '/') return "contains '//'";
-    if (c == '/' && i + 1 < n.size() && std::isdigit(static_cast<unsigned char>(n[i + 1])))
+    if (c == '/' && i + 1 < n.size() && n[i + 1] >= '0' && n[i + 1] <= '9')
       return "has a token that starts with a digit ('" + std::string(n.substr(i + 1, n.find('/', i + 1) - i - 1)) + "')";
   }
   return "";
@@ -138,8 +140,28 @@ std::string dds_name_problem(std::string_view d) {
   return ros_name_problem(std::string("/") + std::string(d.substr(3)));
 }
 
+std::string edge_dds_name(std::string_view onestack_topic) {
+  if (onestack_topic == topics::kMap) return "rt/map/info";
+  if (onestack_topic == topics::kDiagnostics) return "rt/diagnostics";
+  return ros_topic(onestack_topic);
+}
+
 std::string onestack_topic(std::string_view dds_topic) {
   if (dds_topic.substr(0, 3) != "rt/") return "";
+  for (const auto& t : topics::kTopicTable) {
+    if (t.name.back() != '*') {
+      if (edge_dds_name(t.name) == dds_topic) return std::string(t.name);
+      continue;
+    }
+    // per-sensor topics: "<prefix>/<index>" went out as "<prefix>_<index>"
+    const std::string_view prefix = t.name.substr(0, t.name.size() - 1);  // "sensors/lidar/"
+    if (prefix.empty() || prefix.back() != '/') continue;
+    const std::string head = ros_topic(prefix.substr(0, prefix.size() - 1)) + "_";
+    if (dds_topic.substr(0, head.size()) != head) continue;
+    const std::string_view index = dds_topic.substr(head.size());
+    if (!index.empty() && index.find_first_not_of("0123456789") == std::string_view::npos)
+      return std::string(prefix) + std::string(index);
+  }
   return std::string(dds_topic.substr(3));
 }
 

@@ -148,6 +148,8 @@ TEST_CASE("names and domains follow the ROS 2 conventions") {
   CHECK_THAT(dds::ros_name_problem(""), Catch::Contains("empty"));
   CHECK_THAT(dds::ros_name_problem("a/b"), Catch::Contains("absolute"));
   CHECK_THAT(dds::ros_name_problem("/a/"), Catch::Contains("ends with '/'"));
+  CHECK_THAT(dds::ros_name_problem("/"), Catch::Contains("ends with '/'"));
+  CHECK_THAT(dds::dds_name_problem("rt/"), Catch::Contains("ends with '/'"));
   CHECK_THAT(dds::ros_name_problem("/a//b"), Catch::Contains("'//'"));
   CHECK_THAT(dds::ros_name_problem("/a-b"), Catch::Contains("'-'"));
   CHECK_THAT(dds::ros_name_problem("/" + std::string(dds::kMaxRosTopicLength, 'a')), Catch::Contains("longer"));
@@ -156,6 +158,12 @@ TEST_CASE("names and domains follow the ROS 2 conventions") {
   CHECK_THAT(dds::dds_name_problem("sensors/lidar_0"), Catch::Contains("rt/"));
   CHECK_THAT(dds::dds_name_problem("rt/sensors/lidar/0"), Catch::Contains("digit"));
   CHECK(dds::onestack_topic("rt/mission/status") == "mission/status");
+  CHECK(dds::edge_dds_name("map") == "rt/map/info");
+  CHECK(dds::edge_dds_name("diagnostics/summary") == "rt/diagnostics");  // where ROS's aggregator listens
+  CHECK(dds::edge_dds_name("sensors/lidar/4") == "rt/sensors/lidar_4");
+  for (const char* t : {"map", "diagnostics/summary", "sensors/lidar/4", "sensors/lidar/12", "localization/pose"})
+    CHECK(dds::onestack_topic(dds::edge_dds_name(t)) == t);  // the inverse
+  CHECK(dds::onestack_topic("rt/sensors/lidar_x") == "sensors/lidar_x");
   CHECK(dds::onestack_topic("ros_discovery_info") == "");
   const auto* t = dds::find_type("nav_msgs/msg/Odometry");
   REQUIRE(t);

@@ -29,6 +29,7 @@
 
 #include "commands.hpp"
 #include "onestack/runtime/drop_oldest_ring.hpp"
+#include "onestack/topics.hpp"
 #include "onestack/dds/convert.hpp"
 #include "onestack/dds/participant.hpp"
 
@@ -213,7 +214,7 @@ class JsonReader : public fdds::DataReaderListener {
 std::string dds_name(const std::string& topic) {
   if (topic.rfind("rt/", 0) == 0) return topic;
   if (!topic.empty() && topic[0] == '/') return "rt" + topic;
-  return dds::ros_topic(topic);
+  return dds::edge_dds_name(topic);
 }
 
 int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
@@ -252,6 +253,7 @@ int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
     if (!info) continue;
     // The writer's reliability; volatile, so a latched sample does not count as traffic.
     Endpoint e{topic, r.type, reliable[topic], false};
+    if (!dds::dds_name_problem(topic).empty()) continue;  // listed, not read: not a valid ROS 2 name
     r.reader = std::make_unique<JsonReader>(s, e, *info, false);
   }
   std::map<std::string, std::uint64_t> at_start;  // samples that arrived while readers were made
@@ -424,7 +426,7 @@ struct RawTerminal {
 };
 
 int tool_monitor(const ToolOptions& o, std::ostream& out, std::ostream& err) {
-  const std::string topic = dds::ros_topic("diagnostics/summary");
+  const std::string topic = dds::edge_dds_name(topics::kDiagnostics);
   Session s(o);
   auto e = s.wait_for_writer(topic, o.timeout_s);
   if (!e && interrupted()) return 130;

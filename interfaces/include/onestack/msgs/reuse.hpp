@@ -13,11 +13,17 @@ namespace onestack::msgs {
 template <class T>
 class Recycler {
  public:
-  // Empties `v`, keeping its elements for append().
+  // Empties `v`, keeping its elements for append(), at most limit() of them in all (a
+  // caller that fills lists without append() must not make the spares grow for ever).
   void recycle(std::vector<T>& v) {
-    for (auto& e : v) spare_.push_back(std::move(e));
+    for (auto& e : v) {
+      if (spare_.size() >= limit_) break;
+      spare_.push_back(std::move(e));
+    }
     v.clear();
   }
+  std::size_t limit() const { return limit_; }
+  void set_limit(std::size_t n) { limit_ = n; }
   // Appends an element to `v`: a kept one when there is one (its old contents are still
   // there: the caller sets every field), else a new one.
   T& append(std::vector<T>& v) {
@@ -26,16 +32,19 @@ class Recycler {
     spare_.pop_back();
     return v.back();
   }
-  // Makes `n` elements ready up front, each set up by `init` (e.g. buffers reserved).
+  // Makes `n` elements ready up front, each set up by `init` (e.g. buffers reserved), and
+  // keeps at least that many.
   template <class Init>
   void prepare(std::size_t n, Init init) {
-    spare_.reserve(spare_.size() + 2 * n);
+    if (limit_ < spare_.size() + n) limit_ = spare_.size() + n;
+    spare_.reserve(limit_);
     for (std::size_t i = 0; i < n; ++i) init(spare_.emplace_back());
   }
   std::size_t spare() const { return spare_.size(); }
 
  private:
   std::vector<T> spare_;
+  std::size_t limit_ = 256;
 };
 
 // Sets `to` to `from` except its predictions, which keep their storage for the caller to

@@ -192,7 +192,7 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
  public:
   InboundTopic(rt::Context& ctx, DdsSide& dds, const BridgedTopic& spec, dds::InboundLimits limits,
                dds::Precheck precheck, std::size_t inbox)
-      : ctx_(ctx), limits_(limits), capacity_(inbox) {
+      : ctx_(ctx), limits_(limits), inbox_(inbox) {
     spec_ = spec;
     writer_ = ctx.writer<Msg>(spec.topic);
     reader_ = dds.reader(spec.dds_name, new dds::GuardedType<PubSub>(&decode_failures, precheck), spec, this);
@@ -210,11 +210,7 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
         continue;
       }
       std::lock_guard l(m_);
-      if (inbox_.size() >= capacity_) {
-        inbox_.erase(inbox_.begin());
-        overflow.fetch_add(1, std::memory_order_relaxed);
-      }
-      inbox_.push_back(std::move(msg));
+      if (!inbox_.push(std::move(msg))) overflow.fetch_add(1, std::memory_order_relaxed);  // the oldest went
     }
   }
   void publish_pending(rt::Time now) override {
@@ -223,10 +219,10 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
                       decode_failures.last());
       logged_failures_ = n;
     }
-    ready_.clear();  // both vectors keep their capacity: no allocation once warm
+    ready_.clear();  // keeps its capacity: no allocation once warm
     {
       std::lock_guard l(m_);
-      ready_.swap(inbox_);
+      inbox_.drain([this](Msg m) { ready_.push_back(std::move(m)); });
     }
     for (auto& m : ready_) {
       m.stamp = now;  // the pipeline's clock, not the sender's
@@ -239,11 +235,11 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
  private:
   rt::Context& ctx_;
   dds::InboundLimits limits_;
-  std::size_t capacity_;
   rt::Writer<Msg> writer_;
   fdds::DataReader* reader_ = nullptr;
   std::mutex m_;
-  std::vector<Msg> inbox_, ready_;
+  rt::DropOldestRing<Msg> inbox_;  // inbox_depth samples
+  std::vector<Msg> ready_;
   std::uint64_t logged_failures_ = 0;
 };
 

@@ -18,8 +18,7 @@ BridgedTopic parse_bridged_topic(const std::string& entry, const std::string& pa
     t.transient_local = spec->latched;
     t.depth = spec->latched ? 1 : spec->rate_hz == 0 ? 8 : 2;
   }
-  // The map goes out as its metadata (MapInfo): not on rt/map, where ROS expects an OccupancyGrid.
-  t.dds_name = dds::ros_topic(t.topic == topics::kMap ? "map/info" : t.topic);
+  t.dds_name = dds::edge_dds_name(t.topic);  // the map on rt/map/info, diagnostics on rt/diagnostics
   std::string opt;
   while (in >> opt) {
     if (opt == "reliable") t.reliable = true;

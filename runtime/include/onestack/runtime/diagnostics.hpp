@@ -90,7 +90,7 @@ class StatusReporter {
 // Copies `from` into `to` element by element, so that `to` keeps its strings' storage.
 template <class KV>
 void assign_values(std::vector<KeyValue>& to, const KV* from, std::size_t n) {
-  if (to.size() > n) to.resize(n);  // shrinking keeps the capacity
+  if (to.size() > n) to.resize(n);  // the vector keeps its capacity (the dropped strings go)
   for (std::size_t i = 0; i < n; ++i) {
     if (i == to.size()) to.emplace_back();
     to[i].key.assign(from[i].key);

@@ -14,7 +14,9 @@
 
 namespace onestack::runtime {
 
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+// Raised whenever the interface plugins are built against changes (2: StatusReporter reports
+// string_view / KeyValueView lists, MissionStage::update fills MissionOutputs).
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 struct ComponentFactory {
   const char* name;         // unique component name used in pipeline YAML

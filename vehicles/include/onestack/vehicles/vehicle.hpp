@@ -4,7 +4,6 @@
 // (Ackermann cars) and symmetric dual-axle steering about the centre between the axles
 // (shuttles), both with actuator delay, first-order steering dynamics and rate limits.
 #include <array>
-#include <vector>
 #include <filesystem>
 #include <string>
 #include <vector>

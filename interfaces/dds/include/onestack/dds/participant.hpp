@@ -58,7 +58,14 @@ std::string ros_name_problem(std::string_view ros_name);
 inline constexpr std::size_t kMaxRosTopicLength = 255 - 8;  // rmw's limit (room for prefixes)
 // The same for a DDS topic name: "rt/" followed by a valid ROS name without its '/'.
 std::string dds_name_problem(std::string_view dds_name);
-// The onestack name of a DDS topic ("" when it does not start with "rt/").
+// The DDS name the edge gives an in-process topic (bridge and tools alike): ros_topic(),
+// except the map, which goes out as its metadata on rt/map/info (ROS expects an
+// OccupancyGrid on /map), and the diagnostics summary, on rt/diagnostics, where ROS's
+// diagnostic_aggregator listens.
+std::string edge_dds_name(std::string_view onestack_topic);
+// The in-process topic of a DDS name, the inverse of edge_dds_name for the topic table's
+// topics (rt/sensors/lidar_3 -> sensors/lidar/3); other rt/ names lose the prefix; "" when
+// it does not start with "rt/".
 std::string onestack_topic(std::string_view dds_topic);
 // $ROS_DOMAIN_ID when set (throws if it is not a whole number in 0..232), else 0.
 int domain_from_environment();
