@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <string>
 
 #include <execinfo.h>
@@ -149,14 +148,12 @@ std::vector<Row> count_closed_loop(const std::string& scenario, const std::strin
   test::g_attribute_to = nullptr;
   REQUIRE(AllocProbe::have_to);
   std::vector<Row> rows;
-  std::uint64_t seen = 0;
   for (std::size_t i = 0; i < p.slots().size(); ++i) {
     const auto& s = p.slots()[i];
     Row r{s->name(), s->factory_name(), AllocProbe::steps_to[i] - AllocProbe::steps_from[i], 0,
           s->state() == ComponentState::kRunning || s->state() == ComponentState::kStopped};
-    for (std::size_t i = 0; i < test::kMaxKeys; ++i)
-      if (AllocProbe::keys[i] == s.get()) r.allocations = AllocProbe::at_to[i] - AllocProbe::at_from[i];
-    seen += r.allocations;
+    for (std::size_t k = 0; k < test::kMaxKeys; ++k)
+      if (AllocProbe::keys[k] == s.get()) r.allocations = AllocProbe::at_to[k] - AllocProbe::at_from[k];
     rows.push_back(r);
   }
   rows.push_back({"(outside any component)", "runtime", 0, AllocProbe::unattributed_to - AllocProbe::unattributed_from, true});

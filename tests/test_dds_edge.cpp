@@ -297,12 +297,14 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
 TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridge") {
   runtime::PluginRegistry reg;
   test::load_project_plugins(reg);
+  std::vector<std::string> names;
   std::string out;
   for (const auto& t : topics::kTopicTable) {
     if (!t.bridged) continue;
     std::string name(t.name);
     if (name.back() == '*') name = name.substr(0, name.size() - 1) + "0";
     out += (out.empty() ? "" : ", ") + name;
+    names.push_back(name);
   }
   const std::string yaml = "components:\n  - {name: dds, component: dds_bridge, params: {domain: " +
                            std::to_string(90 + getpid() % 50) + ", outbound: [" + out +  // not the two-process range
@@ -311,10 +313,7 @@ TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridg
   // Building the bridge creates every topic, and a DDS topic whose name breaks the rmw rules
   // is refused there (dds::find_or_create_topic): a bad default name turns this red.
   CHECK_NOTHROW(runtime::Pipeline(runtime::PipelineConfig::parse(yaml, "all_bridged.yaml"), reg));
-  for (const auto& t : topics::kTopicTable) {
-    if (!t.bridged) continue;
-    std::string name(t.name);
-    if (name.back() == '*') name = name.substr(0, name.size() - 1) + "0";
+  for (const auto& name : names) {
     INFO(name << " -> " << onestack::dds::edge_dds_name(name));
     CHECK(onestack::dds::dds_name_problem(onestack::dds::edge_dds_name(name)).empty());
   }

@@ -251,9 +251,9 @@ int tool_topics(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   for (auto& [topic, r] : rows) {
     const auto* info = dds::find_type(r.type);
     if (!info) continue;
+    if (!dds::dds_name_problem(topic).empty()) continue;  // listed, not read: not a valid ROS 2 name
     // The writer's reliability; volatile, so a latched sample does not count as traffic.
     Endpoint e{topic, r.type, reliable[topic], false};
-    if (!dds::dds_name_problem(topic).empty()) continue;  // listed, not read: not a valid ROS 2 name
     r.reader = std::make_unique<JsonReader>(s, e, *info, false);
   }
   std::map<std::string, std::uint64_t> at_start;  // samples that arrived while readers were made

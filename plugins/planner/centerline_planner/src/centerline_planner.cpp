@@ -70,7 +70,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
     // Buffers for the longest horizon (top speed), so that planning allocates nothing;
-    // lists that depend on the scene (objects, the area's ring) grow to their high-water mark.
+    // lists that depend on the scene (objects, the area's ring) are reserved to named sizes
+    // and grow beyond them only in a busier scene.
     const auto most = static_cast<std::size_t>(std::ceil(std::max(min_horizon_, v_max_ * horizon_time_) / ds_)) + 4;
     for (auto* b : {&scratch_.pts, &scratch_.path, &scratch_.res}) b->reserve(most);
     for (auto* b : {&scratch_.ss, &scratch_.limit, &scratch_.offset, &scratch_.head, &scratch_.curv, &scratch_.v, &scratch_.trial})

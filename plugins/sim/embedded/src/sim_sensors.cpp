@@ -9,6 +9,13 @@ namespace onestack::sim {
 // Obstacles a scan considers (objects and map features in range) without growing its lists.
 constexpr std::size_t kObstacleReserve = 1024;
 
+template <class T>
+std::vector<T> reserved(std::size_t n) {
+  std::vector<T> v;
+  v.reserve(n);
+  return v;
+}
+
 // ------------------------------------------------------------------ GNSS + IMU
 rt::ParamSchema SimGnssImu::schema() {
   rt::ParamSchema s;
@@ -140,9 +147,8 @@ void SimLidar::step() {
     const double sy = vy + m.x * std::sin(vyaw) + m.y * std::cos(vyaw);
     const double sz = m.z;
     // Obstacles within range, once per scan.
-    thread_local std::vector<Obstacle> obs;
+    thread_local std::vector<Obstacle> obs = reserved<Obstacle>(kObstacleReserve);
     obs.clear();
-    obs.reserve(kObstacleReserve);
     if (objects)
       for (const auto& o : objects->objects) {
         const Obstacle ob = actor_obstacle(o);
@@ -164,9 +170,8 @@ void SimLidar::step() {
       const double ca = std::cos(az), sa = std::sin(az);
       const double wc = std::cos(syaw + az), ws = std::sin(syaw + az);
       // Obstacles this azimuth can reach (a cheap 2-D test, once for every layer).
-      thread_local std::vector<const Obstacle*> near;
+      thread_local std::vector<const Obstacle*> near = reserved<const Obstacle*>(kObstacleReserve);
       near.clear();
-      near.reserve(kObstacleReserve);
       for (const auto& ob : obs) {
         const double rx = ob.cx - sx, ry = ob.cy - sy;
         if (rx * wc + ry * ws < -ob.reach) continue;          // behind the sensor

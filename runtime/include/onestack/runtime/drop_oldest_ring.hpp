@@ -2,7 +2,7 @@
 // The one bounded FIFO of the project: a fixed ring that drops its oldest element when a
 // new one arrives while it is full. No allocation after construction; not thread-safe
 // (its users hold their own lock). Used by topic readers, the DDS bridge's outbound
-// queues and the command-line tools' receive buffers.
+// queues and inbound inboxes, and the command-line tools' receive buffers.
 #include <cstddef>
 #include <utility>
 #include <vector>
