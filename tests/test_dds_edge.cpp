@@ -8,6 +8,9 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <functional>
 #include <thread>
 
@@ -35,6 +38,7 @@ namespace {
 class Child {
  public:
   explicit Child(std::vector<std::string> args, const std::string& out_file = "/dev/null") {
+    std::fflush(stdout);  // else the child would write the parent's unflushed output again
     pid_ = fork();
     if (pid_ == 0) {
       std::freopen(out_file.c_str(), "w", stdout);
@@ -191,6 +195,14 @@ std::size_t send_corpus(int domain, const std::vector<test::CorpusSample>& sampl
   return sent;
 }
 
+std::vector<std::string> read_lines(const std::filesystem::path& file) {
+  std::vector<std::string> lines;
+  std::ifstream in(file);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  return lines;
+}
+
 }  // namespace
 
 TEST_CASE("two processes on loopback: the tools read and command the running stack over DDS") {
@@ -290,6 +302,58 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK_THAT(bad.err, Catch::Contains("--goal"));
   CHECK(run_onestack("echo no/such/topic --timeout 1").exit_code == 1);
 
+  CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
+  unsetenv("ROS_DOMAIN_ID");
+}
+
+TEST_CASE("discovery in any start order: eight tools and a ROS 2 node first, then the stack") {
+  // Fast DDS's default announces to four participant ports per peer address; a stack
+  // started after four tools used to meet only those four.
+  const int domain = 150 + static_cast<int>((getpid() + 40) % 80);
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  const double wait_s = 60 * slowdown();
+  const auto dir = std::filesystem::temp_directory_path() / ("onestack_dds_discovery_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::vector<std::unique_ptr<Child>> tools;
+  for (int i = 0; i < 8; ++i)
+    tools.push_back(std::make_unique<Child>(
+        std::vector<std::string>{ONESTACK_BINARY, "echo", "localization/pose", "--count", "2", "--timeout",
+                                 std::to_string(wait_s)},
+        (dir / ("echo" + std::to_string(i) + ".jsonl")).string()));
+  // ROS 2 nodes on this host in localhost-only mode (docs/dds.md): UDP only, and with shared memory.
+  const std::string dom = std::to_string(domain), secs = std::to_string(wait_s);
+  Child ros_udp({ROS2_NODE_PROBE, dom, "3", secs}, (dir / "ros_udp.txt").string());
+  Child ros_shm({ROS2_NODE_PROBE, dom, "3", secs, "--shm"}, (dir / "ros_shm.txt").string());
+  std::this_thread::sleep_for(std::chrono::duration<double>(3 * slowdown()));  // all of them up and announcing
+  for (auto& t : tools) REQUIRE(t->alive());
+  REQUIRE(ros_udp.alive());
+
+  Child stack({ONESTACK_BINARY, "run", (test::source_dir() / "configs/dds_demo.yaml").string(), "--duration",
+               std::to_string(static_cast<int>(120 * slowdown()))});
+  // ... and one ROS 2 node after the stack.
+  Child ros_late({ROS2_NODE_PROBE, dom, "3", secs}, (dir / "ros_late.txt").string());
+  auto exited_ok = [&](Child& c, const std::string& what) {
+    const bool done = eventually(wait_s, [&] { return !c.alive(); });
+    INFO(what);
+    CHECK(done);
+    return done && c.interrupt_and_wait(1) == 0;
+  };
+  for (std::size_t i = 0; i < tools.size(); ++i) CHECK(exited_ok(*tools[i], "echo " + std::to_string(i)));
+  CHECK(exited_ok(ros_udp, "ROS 2 node, UDP only, started before the stack"));
+  CHECK(exited_ok(ros_shm, "ROS 2 node with shared memory, started before the stack"));
+  CHECK(exited_ok(ros_late, "ROS 2 node, UDP only, started after the stack"));
+  // What they printed is the stack's pose (the vehicle's start, frame map).
+  for (int i = 0; i < 8; ++i) {
+    const auto lines = read_lines(dir / ("echo" + std::to_string(i) + ".jsonl"));
+    REQUIRE(lines.size() == 2);
+    const json pose = json::parse(lines[0], nullptr, false);
+    CHECK(pose["header"]["frame_id"] == "map");
+  }
+  for (const char* f : {"ros_udp.txt", "ros_shm.txt", "ros_late.txt"}) {
+    const auto lines = read_lines(dir / f);
+    REQUIRE(lines.size() == 3);
+    CHECK_THAT(lines[0], Catch::StartsWith("pose map 1.7"));
+  }
   CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
   unsetenv("ROS_DOMAIN_ID");
 }

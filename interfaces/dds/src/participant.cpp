@@ -2,6 +2,8 @@
 #include "onestack/topics.hpp"
 
 #include <cctype>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -37,29 +39,56 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   if (options.domain < 0 || options.domain > kMaxDomain)
     throw std::invalid_argument("DDS domain " + std::to_string(options.domain) + " is outside 0.." +
                                 std::to_string(kMaxDomain));
+  const auto& t = options.transport;
+  if (t.participant_range < 1 || t.participant_range > kMaxParticipantsPerHost)
+    throw std::invalid_argument("DDS discovery range " + std::to_string(t.participant_range) + " is outside 1.." +
+                                std::to_string(kMaxParticipantsPerHost) + " participants per host");
+  unsigned char bytes[4];
+  for (const auto& ip : t.interfaces)
+    if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
+      throw std::invalid_argument("DDS interface '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
+  for (const auto& ip : t.peers)
+    if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
+      throw std::invalid_argument("DDS peer '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
+
   fdds::DomainParticipantQos qos;
   qos.name(options.name);
   qos.transport().use_builtin_transports = false;
-  if (options.transport.shared_memory)
+  if (t.shared_memory)
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  // Every initial peer address without a port stands for this many participant ports.
+  udp->maxInitialPeersRange = static_cast<std::uint32_t>(t.participant_range);
   udp->interfaceWhiteList.push_back("127.0.0.1");
-  for (const auto& ip : options.transport.interfaces) {
-    unsigned char bytes[4];
-    if (!parse_ipv4(ip, bytes))
-      throw std::invalid_argument("DDS interface '" + ip + "' is not an IPv4 address (a.b.c.d)");
-    udp->interfaceWhiteList.push_back(ip);
-  }
+  for (const auto& ip : t.interfaces) udp->interfaceWhiteList.push_back(ip);
   qos.transport().user_transports.push_back(udp);
+
+  // Discovery. The metatraffic locators are given explicitly (port 0: the participant's
+  // well-known port), so Fast DDS creates no default multicast receiver: with multicast off
+  // there is no socket on the multicast port and none is announced. Announcements go by
+  // unicast to every participant port of 127.0.0.1 and of each peer.
   auto& builtin = qos.wire_protocol().builtin;
-  if (options.transport.interfaces.empty()) {
-    // Host-local: unicast discovery to 127.0.0.1 only, no multicast locators at all.
-    builtin.avoid_builtin_multicast = true;
-    builtin.metatrafficMulticastLocatorList.clear();
-    rtps::Locator_t local;
-    rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
-    local.kind = LOCATOR_KIND_UDPv4;
-    builtin.initialPeersList.push_back(local);
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.initialPeersList.clear();
+  auto udp_locator = [](const std::string& ip) {
+    rtps::Locator_t l;
+    l.kind = LOCATOR_KIND_UDPv4;
+    rtps::IPLocator::setIPv4(l, ip);
+    l.port = 0;
+    return l;
+  };
+  builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
+  for (const auto& ip : t.interfaces) builtin.metatrafficUnicastLocatorList.push_back(udp_locator(ip));
+  builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
+  for (const auto& ip : t.peers) builtin.initialPeersList.push_back(udp_locator(ip));
+  builtin.avoid_builtin_multicast = true;
+  if (t.multicast) {
+    // ROS 2's discovery group on the whitelisted interfaces (127.0.0.1 and `interfaces`).
+    auto group = udp_locator(kDiscoveryMulticastGroup);
+    group.port = kDiscoveryPortBase + kDiscoveryDomainGain * static_cast<std::uint32_t>(options.domain);
+    builtin.metatrafficMulticastLocatorList.push_back(group);
+    builtin.initialPeersList.push_back(group);
   }
   auto* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
       options.domain, qos, options.listener,

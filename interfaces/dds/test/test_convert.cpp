@@ -173,5 +173,5 @@ TEST_CASE("names and domains follow the ROS 2 conventions") {
   CHECK_THROWS_WITH(dds::create_participant({.domain = 300}), Catch::Contains("0..232"));
   dds::ParticipantOptions bad;
   bad.transport.interfaces = {"eth0"};
-  CHECK_THROWS_WITH(dds::create_participant(bad), Catch::Contains("not an IPv4 address"));
+  CHECK_THROWS_WITH(dds::create_participant(bad), Catch::Contains("not a unicast IPv4 address"));
 }

@@ -49,13 +49,15 @@ const char* kUsage =
     "  send mission --id ID --goal X,Y[,YAW_DEG] [--goal ...] [--append | --cancel]\n"
     "  send pause|resume|stop [--reason TEXT]      operator commands\n"
     "common: --domain N (default $ROS_DOMAIN_ID or 0)  --interface IPV4 (repeatable; default this host only)\n"
+    "        --peer IPV4 (another host to announce to, repeatable)  --multicast (discovery multicast too)\n"
     "        --timeout SEC (wait for the stack, default 10)  --json (topics)\n";
 
 struct ToolOptions {
   std::string tool;
   std::vector<std::string> args;
   int domain = -1;
-  std::vector<std::string> interfaces;
+  std::vector<std::string> interfaces, peers;
+  bool multicast = false;
   double timeout_s = 10;
   double duration_s = 2;
   bool once = false;
@@ -116,6 +118,8 @@ class Session {
     po.domain = o.domain >= 0 ? o.domain : dds::domain_from_environment();
     po.name = "onestack_" + o.tool;
     po.transport.interfaces = o.interfaces;
+    po.transport.peers = o.peers;
+    po.transport.multicast = o.multicast;
     po.listener = &discovery_;
     domain_ = po.domain;
     participant_ = dds::create_participant(po);
@@ -566,6 +570,8 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       };
       if (a == "--domain") o.domain = static_cast<int>(parse_number(a, value(), 0, dds::kMaxDomain));
       else if (a == "--interface") o.interfaces.push_back(value());
+      else if (a == "--peer") o.peers.push_back(value());
+      else if (a == "--multicast") o.multicast = true;
       else if (a == "--timeout") o.timeout_s = parse_number(a, value(), 0.1, 86400);
       else if (a == "--duration") o.duration_s = parse_number(a, value(), 0.1, 3600);
       else if (a == "--once") o.once = true;

@@ -261,6 +261,13 @@ class DdsBridge final : public rt::Component {
         .add_bool("shared_memory", true, "use the shared-memory transport")
         .add_string_list("interfaces", {},
                          "IPv4 addresses of network interfaces to use besides 127.0.0.1 (empty: this host only)")
+        .add_string_list("peers", {}, "IPv4 addresses of other hosts whose participants discovery announces to")
+        .add_bool("multicast", false,
+                  "discovery multicast (ROS 2's group) on 127.0.0.1 and the interfaces, besides the unicast "
+                  "announcements")
+        .add_int("discovery_range", dds::kMaxParticipantsPerHost, "",
+                 "participants per host and domain announced to (their well-known ports)", 1,
+                 dds::kMaxParticipantsPerHost)
         .add_int("max_goals", 64, "", "mission requests with more goals are rejected", 1, 10000)
         .add_string("participant", "onestack", "DDS participant name");
     return s;
@@ -290,6 +297,9 @@ class DdsBridge final : public rt::Component {
     po.name = p.get_string("participant");
     po.transport.shared_memory = p.get_bool("shared_memory");
     po.transport.interfaces = p.get<std::vector<std::string>>("interfaces");
+    po.transport.peers = p.get<std::vector<std::string>>("peers");
+    po.transport.multicast = p.get_bool("multicast");
+    po.transport.participant_range = static_cast<int>(p.get_int("discovery_range"));
     participant_ = dds::create_participant(po);
     dds_ = std::make_unique<DdsSide>(participant_);
 
@@ -300,8 +310,10 @@ class DdsBridge final : public rt::Component {
     const auto inbox = static_cast<std::size_t>(p.get_int("inbox_depth"));
     for (const auto& spec : in_specs) inbound_.push_back(make_inbound(ctx, spec, limits, inbox));
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
-    ctx.log().info("DDS bridge on domain {} ({}): {} out, {} in", po.domain,
-                   po.transport.interfaces.empty() ? "this host only" : "with network interfaces", outbound_.size(),
+    ctx.log().info("DDS bridge on domain {} ({}{}): {} out, {} in", po.domain,
+                   po.transport.interfaces.empty() && po.transport.peers.empty() ? "this host only"
+                                                                                  : "with network interfaces or peers",
+                   po.transport.multicast ? ", multicast discovery" : ", no multicast", outbound_.size(),
                    inbound_.size());
   }
 

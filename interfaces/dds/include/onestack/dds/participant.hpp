@@ -1,8 +1,11 @@
 #pragma once
 // Fast DDS participants confined to this host unless told otherwise: shared memory plus
-// UDPv4 on 127.0.0.1, no multicast locators, 127.0.0.1 as the only initial peer. Naming
-// network interfaces (their IPv4 addresses) adds them to the UDP whitelist and enables
-// multicast discovery on them.
+// UDPv4 on 127.0.0.1; discovery by unicast announcements to every participant port of
+// 127.0.0.1 (participant_range of them), no multicast socket or locator at all. Naming
+// network interfaces (their IPv4 addresses) adds them to the UDP whitelist; `peers` adds
+// other hosts to announce to; `multicast` adds ROS 2's discovery group on the whitelisted
+// interfaces (127.0.0.1 included).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -19,9 +22,18 @@ class TopicDataType;
 
 namespace onestack::dds {
 
+// Participants per host and domain the well-known ports leave room for (RTPS port mapping:
+// 7400 + 250 * domain + 10 + 2 * participant id stays below the next domain's ports).
+inline constexpr int kMaxParticipantsPerHost = 120;
+inline constexpr const char* kDiscoveryMulticastGroup = "239.255.0.1";
+inline constexpr std::uint32_t kDiscoveryPortBase = 7400, kDiscoveryDomainGain = 250;
+
 struct TransportOptions {
   bool shared_memory = true;
-  std::vector<std::string> interfaces;  // IPv4 addresses; empty = host-local only
+  std::vector<std::string> interfaces;  // IPv4 addresses besides 127.0.0.1; empty = host-local only
+  std::vector<std::string> peers;       // IPv4 addresses of other hosts announced to
+  bool multicast = false;               // discovery multicast on the whitelisted interfaces
+  int participant_range = kMaxParticipantsPerHost;  // participant ports announced to per address
 };
 
 struct ParticipantOptions {
