@@ -27,9 +27,10 @@ components:
   - name: dds
     component: dds_bridge
     params:
+      vehicle: ../vehicles/cocar.yaml    # LiDAR mounts on rt/tf_static (base_link -> lidar_<i>)
       outbound:
         - map                          # onestack_msgs/MapInfo on rt/map/info (latched)
-        - localization/pose            # geometry_msgs/PoseStamped + nav_msgs/Odometry (localization/odometry)
+        - localization/pose            # geometry_msgs/PoseStamped, nav_msgs/Odometry (localization/odometry), tf map -> base_link
         - vehicle/state
         - perception/objects
         - prediction/objects

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -237,6 +238,23 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   CHECK(pose["header"]["frame_id"] == "map");
   CHECK(std::abs(pose["pose"]["position"]["x"].get<double>() - 1.75) < 1.0);
   CHECK(speed() == Approx(0).margin(0.05));
+  // tf: the vehicle in the map at the pose; the LiDAR mounts of the vehicle file, latched.
+  const json tf = echo_once("tf");
+  REQUIRE(tf.is_object());
+  REQUIRE(tf["transforms"].size() == 1);
+  CHECK(tf["transforms"][0]["header"]["frame_id"] == "map");
+  CHECK(tf["transforms"][0]["child_frame_id"] == "base_link");
+  CHECK(std::abs(tf["transforms"][0]["transform"]["translation"]["x"].get<double>() - 1.75) < 1.0);
+  const json tf_static = echo_once("tf_static");
+  REQUIRE(tf_static.is_object());
+  REQUIRE(tf_static["transforms"].size() == 5);  // vehicles/cocar.yaml: five LiDARs
+  for (std::size_t i = 0; i < 5; ++i) {
+    CHECK(tf_static["transforms"][i]["header"]["frame_id"] == "base_link");
+    CHECK(tf_static["transforms"][i]["child_frame_id"] == "lidar_" + std::to_string(i));
+  }
+  CHECK(tf_static["transforms"][0]["transform"]["translation"]["x"] == Approx(3.70));
+  CHECK(tf_static["transforms"][0]["transform"]["translation"]["z"] == Approx(0.45));
+  CHECK(tf_static["transforms"][1]["transform"]["rotation"]["z"] == Approx(std::sin(M_PI / 6)));  // yaw 60 deg
   // The map's metadata is latched (transient-local): a late reader still gets it.
   const json map = echo_once("map/info");
   REQUIRE(map.is_object());

@@ -69,6 +69,44 @@ ros::PoseStamped to_pose_stamped(const msgs::Pose& in) {
   return out;
 }
 
+ros::TFMessage to_tf(const msgs::Pose& in) {
+  ros::TransformStamped t;
+  t.header(header(in.stamp, kWorldFrame));
+  t.child_frame_id(kVehicleFrame);
+  t.transform().translation().x(in.pose.position.x);
+  t.transform().translation().y(in.pose.position.y);
+  t.transform().translation().z(in.pose.position.z);
+  t.transform().rotation().x(in.pose.orientation.x);
+  t.transform().rotation().y(in.pose.orientation.y);
+  t.transform().rotation().z(in.pose.orientation.z);
+  t.transform().rotation().w(in.pose.orientation.w);
+  ros::TFMessage out;
+  out.transforms().push_back(std::move(t));
+  return out;
+}
+
+ros::TFMessage to_tf_static(const std::vector<FrameMount>& mounts, runtime::Time stamp) {
+  ros::TFMessage out;
+  for (const auto& m : mounts) {
+    ros::TransformStamped t;
+    t.header(header(stamp, kVehicleFrame));
+    t.child_frame_id(m.frame);
+    t.transform().translation().x(m.x);
+    t.transform().translation().y(m.y);
+    t.transform().translation().z(m.z);
+    // q = qz(yaw) * qy(pitch) * qx(roll)
+    const double cr = std::cos(m.roll / 2), sr = std::sin(m.roll / 2);
+    const double cp = std::cos(m.pitch / 2), sp = std::sin(m.pitch / 2);
+    const double cy = std::cos(m.yaw / 2), sy = std::sin(m.yaw / 2);
+    t.transform().rotation().w(cy * cp * cr + sy * sp * sr);
+    t.transform().rotation().x(cy * cp * sr - sy * sp * cr);
+    t.transform().rotation().y(cy * sp * cr + sy * cp * sr);
+    t.transform().rotation().z(sy * cp * cr - cy * sp * sr);
+    out.transforms().push_back(std::move(t));
+  }
+  return out;
+}
+
 ros::Odometry to_odometry(const msgs::Pose& in) {
   ros::Odometry out;
   out.header(header(in.stamp, kWorldFrame));

@@ -24,7 +24,15 @@ void to_json(json& j, const PoseStamped_& v) { j = {{"header", v.header()}, {"po
 void to_json(json& j, const PoseWithCovariance_& v) { j = {{"pose", v.pose()}, {"covariance", v.covariance()}}; }
 void to_json(json& j, const Twist_& v) { j = {{"linear", v.linear()}, {"angular", v.angular()}}; }
 void to_json(json& j, const TwistWithCovariance_& v) { j = {{"twist", v.twist()}, {"covariance", v.covariance()}}; }
+void to_json(json& j, const Transform_& v) { j = {{"translation", v.translation()}, {"rotation", v.rotation()}}; }
+void to_json(json& j, const TransformStamped_& v) {
+  j = {{"header", v.header()}, {"child_frame_id", v.child_frame_id()}, {"transform", v.transform()}};
+}
 }  // namespace geometry_msgs::msg::dds_
+
+namespace tf2_msgs::msg::dds_ {
+void to_json(json& j, const TFMessage_& v) { j = {{"transforms", v.transforms()}}; }
+}  // namespace tf2_msgs::msg::dds_
 
 namespace nav_msgs::msg::dds_ {
 void to_json(json& j, const Odometry_& v) {
@@ -145,5 +153,6 @@ ONESTACK_DDS_JSON(ros::OperatorCommand)
 ONESTACK_DDS_JSON(ros::VehicleState)
 ONESTACK_DDS_JSON(ros::ControlCommand)
 ONESTACK_DDS_JSON(ros::MapInfo)
+ONESTACK_DDS_JSON(ros::TFMessage)
 #undef ONESTACK_DDS_JSON
 }  // namespace onestack::dds::detail

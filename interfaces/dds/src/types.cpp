@@ -22,6 +22,8 @@ const std::vector<TypeInfo>& type_registry() {
           "geometry_msgs::msg::dds_::PoseStamped_", "geometry_msgs/msg/PoseStamped"),
       info<ros::Odometry, nav_msgs::msg::dds_::Odometry_PubSubType>("nav_msgs::msg::dds_::Odometry_",
                                                                     "nav_msgs/msg/Odometry"),
+      info<ros::TFMessage, tf2_msgs::msg::dds_::TFMessage_PubSubType>("tf2_msgs::msg::dds_::TFMessage_",
+                                                                      "tf2_msgs/msg/TFMessage"),
       info<ros::OccupancyGrid, nav_msgs::msg::dds_::OccupancyGrid_PubSubType>("nav_msgs::msg::dds_::OccupancyGrid_",
                                                                               "nav_msgs/msg/OccupancyGrid"),
       info<ros::PointCloud2, sensor_msgs::msg::dds_::PointCloud2_PubSubType>("sensor_msgs::msg::dds_::PointCloud2_",

@@ -88,6 +88,50 @@ TEST_CASE("outbound conversions keep ROS 2 semantics") {
     CHECK(dds::from_ros_time(dds::to_ros_time(runtime::Time(1'700'000'000'123'456'789))) ==
           runtime::Time(1'700'000'000'123'456'789));
   }
+  SECTION("tf: the vehicle in the map, the mounts on the vehicle (R = Rz(yaw) Ry(pitch) Rx(roll))") {
+    msgs::Pose p;
+    p.stamp = runtime::Time(2'500'000'000);
+    p.pose.position = {10, -4, 0.5};
+    p.pose.orientation = msgs::Quaternion::from_yaw(0.3);
+    const auto tf = dds::to_tf(p);
+    REQUIRE(tf.transforms().size() == 1);
+    const auto& t = tf.transforms()[0];
+    CHECK(t.header().frame_id() == "map");
+    CHECK(t.child_frame_id() == "base_link");
+    CHECK(t.header().stamp().sec() == 2);
+    CHECK(t.header().stamp().nanosec() == 500'000'000u);
+    CHECK(t.transform().translation().x() == 10);
+    CHECK(t.transform().translation().y() == -4);
+    CHECK(t.transform().rotation().z() == Approx(std::sin(0.15)));
+
+    const double roll = 0.4, pitch = -0.3, yaw = 2.0;
+    const auto st = dds::to_tf_static({{"lidar_0", 3.7, 0, 0.45, 0, 0, M_PI / 3}, {"lidar_1", 1, 2, 3, roll, pitch, yaw}},
+                                      runtime::Time(0));
+    REQUIRE(st.transforms().size() == 2);
+    const auto& a = st.transforms()[0];
+    CHECK(a.header().frame_id() == "base_link");
+    CHECK(a.child_frame_id() == "lidar_0");
+    CHECK(a.transform().translation().x() == 3.7);
+    CHECK(a.transform().translation().z() == 0.45);
+    CHECK(a.transform().rotation().w() == Approx(std::cos(M_PI / 6)));
+    CHECK(a.transform().rotation().z() == Approx(std::sin(M_PI / 6)));
+    CHECK(a.transform().rotation().x() == Approx(0).margin(1e-12));
+    // The quaternion rotates a vector as Rz(yaw) Ry(pitch) Rx(roll) does.
+    const auto& q = st.transforms()[1].transform().rotation();
+    const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+    CHECK(w * w + x * x + y * y + z * z == Approx(1));
+    const double v[3] = {0.3, -1.2, 2.0};
+    const double qm[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                             {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                             {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch),
+                 cy = std::cos(yaw), sy = std::sin(yaw);
+    const double rx[3] = {v[0], cr * v[1] - sr * v[2], sr * v[1] + cr * v[2]};
+    const double ry[3] = {cp * rx[0] + sp * rx[2], rx[1], -sp * rx[0] + cp * rx[2]};
+    const double rz[3] = {cy * ry[0] - sy * ry[1], sy * ry[0] + cy * ry[1], ry[2]};
+    for (int i = 0; i < 3; ++i)
+      CHECK(qm[i][0] * v[0] + qm[i][1] * v[1] + qm[i][2] * v[2] == Approx(rz[i]).margin(1e-12));
+  }
   SECTION("costs become occupancy: free 0, lethal 100, unknown -1") {
     msgs::OccupancyGrid g;
     g.width = 5, g.height = 1;
@@ -170,7 +214,9 @@ TEST_CASE("names and domains follow the ROS 2 conventions") {
   CHECK(t->dds_name == "nav_msgs::msg::dds_::Odometry_");
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(t->make_type());
   CHECK(std::string(type->getName()) == "nav_msgs::msg::dds_::Odometry_");
-  CHECK_THROWS_WITH(dds::create_participant({.domain = 300}), Catch::Contains("0..232"));
+  dds::ParticipantOptions far;
+  far.domain = 300;
+  CHECK_THROWS_WITH(dds::create_participant(far), Catch::Contains("0..232"));
   dds::ParticipantOptions bad;
   bad.transport.interfaces = {"eth0"};
   CHECK_THROWS_WITH(dds::create_participant(bad), Catch::Contains("not a unicast IPv4 address"));

@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
   try {
     emit<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(dir, dds::to_pose_stamped(pose()));
     emit<nav_msgs::msg::dds_::Odometry_PubSubType>(dir, dds::to_odometry(pose()));
+    auto tf = dds::to_tf_static({{"lidar_0", 3.7, 0.25, 0.45, 0.125, -0.0625, 1.0}, {"lidar_1", -0.8, -0.85, 0.5, 0, 0, 2.5}},
+                                runtime::Time(1'234'000'000'567));
+    tf.transforms().push_back(dds::to_tf(pose()).transforms().front());
+    emit<tf2_msgs::msg::dds_::TFMessage_PubSubType>(dir, tf);
 
     runtime::DiagnosticSummary d;
     d.stamp = runtime::Time(5'000'000'001);
@@ -87,7 +91,7 @@ int main(int argc, char** argv) {
     cp.spacing = 0.5;
     cp.car_index = 1;
     cp.reference = {48.1, 11.5, 520};
-    for (int i = 0; i < 3; ++i) cp.push_back({0.5 * i, 0, 0, 0.01 * i, 5 - i, -0.5});
+    for (int i = 0; i < 3; ++i) cp.push_back({0.5 * i, 0, 0, 0.01 * i, 5.0 - i, -0.5});
     emit<onestack_msgs::msg::dds_::Curvepoints_PubSubType>(dir, dds::to_dds(cp));
 
     msgs::ObjectList ol;

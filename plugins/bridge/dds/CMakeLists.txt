@@ -1,4 +1,4 @@
-onestack_add_plugin(dds_bridge SOURCES src/dds_bridge.cpp src/topic_spec.cpp LIBRARIES onestack::dds)
+onestack_add_plugin(dds_bridge SOURCES src/dds_bridge.cpp src/topic_spec.cpp LIBRARIES onestack::dds onestack::vehicles)
 
 if(ONESTACK_BUILD_TESTS)
   add_executable(test_dds_bridge test/test_topic_spec.cpp src/topic_spec.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)

@@ -27,6 +27,7 @@
 #include "onestack/runtime/drop_oldest_ring.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/topics.hpp"
+#include "onestack/vehicles/vehicle.hpp"
 #include "topic_spec.hpp"
 
 namespace onestack::plugins::dds_bridge {
@@ -269,7 +270,9 @@ class DdsBridge final : public rt::Component {
                  "participants per host and domain announced to (their well-known ports)", 1,
                  dds::kMaxParticipantsPerHost)
         .add_int("max_goals", 64, "", "mission requests with more goals are rejected", 1, 10000)
-        .add_string("participant", "onestack", "DDS participant name");
+        .add_string("participant", "onestack", "DDS participant name")
+        .add_string("vehicle", "",
+                    "vehicle file: its LiDAR mounts go out on rt/tf_static (base_link -> lidar_<i>); empty: none");
     return s;
   }
 
@@ -309,6 +312,22 @@ class DdsBridge final : public rt::Component {
     limits.max_goals = static_cast<std::size_t>(p.get_int("max_goals"));
     const auto inbox = static_cast<std::size_t>(p.get_int("inbox_depth"));
     for (const auto& spec : in_specs) inbound_.push_back(make_inbound(ctx, spec, limits, inbox));
+    if (const std::string v = p.get_string("vehicle"); !v.empty()) {
+      // The frames of the clouds (lidar_<i>, the i-th LiDAR of the vehicle file) on the
+      // vehicle, latched for late joiners as tf2's static broadcaster does.
+      const auto vehicle = vehicles::VehicleDescription::load(ctx.resolve_path(v));
+      const auto lidars = vehicle.lidars();
+      for (std::size_t i = 0; i < lidars.size(); ++i) {
+        const auto& m = *lidars[i];
+        mounts_.push_back({"lidar_" + std::to_string(i), m.x, m.y, m.z, m.roll, m.pitch, m.yaw});
+      }
+      BridgedTopic latched;
+      latched.topic = "tf_static";
+      latched.dds_name = "rt/tf_static";
+      latched.reliable = latched.transient_local = true;
+      latched.depth = 1;
+      tf_static_ = dds_->writer(latched.dds_name, new tf2_msgs::msg::dds_::TFMessage_PubSubType(), latched);
+    }
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
     ctx.log().info("DDS bridge on domain {} ({}{}): {} out, {} in", po.domain,
                    po.transport.interfaces.empty() && po.transport.peers.empty() ? "this host only"
@@ -318,6 +337,10 @@ class DdsBridge final : public rt::Component {
   }
 
   void start() override {
+    if (tf_static_) {
+      auto sample = dds::to_tf_static(mounts_, ctx_->now());
+      if (!tf_static_->write(&sample)) ctx_->log().warn("rt/tf_static: the write failed");
+    }
     running_ = true;
     thread_ = std::thread([this] { run(); });
   }
@@ -359,6 +382,8 @@ class DdsBridge final : public rt::Component {
       const auto slash = odom.rfind('/');
       odom = odom.substr(0, slash + 1) + "odometry";
       o->add_output<nav_msgs::msg::dds_::Odometry_PubSubType>(d, odom, [](const msgs::Pose& m) { return dds::to_odometry(m); });
+      // ... and as the transform map -> base_link on ROS's /tf.
+      o->add_output<tf2_msgs::msg::dds_::TFMessage_PubSubType>(d, "rt/tf", [](const msgs::Pose& m) { return dds::to_tf(m); });
       return o;
     }
     auto simple = [&]<class T, class PubSub>() -> std::unique_ptr<Outbound> {
@@ -483,6 +508,8 @@ class DdsBridge final : public rt::Component {
   rt::Context* ctx_ = nullptr;
   fdds::DomainParticipant* participant_ = nullptr;
   std::unique_ptr<DdsSide> dds_;
+  std::vector<dds::FrameMount> mounts_;
+  fdds::DataWriter* tf_static_ = nullptr;  // with `vehicle`: written once at start
   std::vector<std::unique_ptr<Outbound>> outbound_;
   std::vector<std::unique_ptr<Inbound>> inbound_;
   std::thread thread_;

@@ -3,6 +3,7 @@
 // total; inbound ones validate and return "" or the reason a sample is rejected.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "onestack/dds/types.hpp"
 #include "onestack/map/lanelet_map.hpp"
@@ -24,6 +25,18 @@ runtime::Time from_ros_time(const ros::Time& t);
 
 ros::PoseStamped to_pose_stamped(const msgs::Pose& pose);
 ros::Odometry to_odometry(const msgs::Pose& pose);
+// The vehicle in the world for /tf: one transform map -> base_link at the pose's stamp.
+ros::TFMessage to_tf(const msgs::Pose& pose);
+
+// A fixed frame on the vehicle (a sensor mount) for /tf_static: offset and roll, pitch,
+// yaw (rad, applied in that order about the fixed axes: R = Rz(yaw) Ry(pitch) Rx(roll))
+// in the vehicle frame base_link.
+struct FrameMount {
+  std::string frame;  // child frame id, e.g. "lidar_0"
+  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
+};
+// All mounts in one message, as tf2's static broadcaster sends them (base_link -> each).
+ros::TFMessage to_tf_static(const std::vector<FrameMount>& mounts, runtime::Time stamp);
 // Components and topic watches as DiagnosticStatus entries: components by name, topics as
 // "topic <name>" with writer, rate_hz, delay_ms and silent_s values; levels as ROS 2's.
 ros::DiagnosticArray to_dds(const runtime::DiagnosticSummary& summary);

@@ -25,6 +25,7 @@
 #include "onestack_msgs/msg/RoutePubSubTypes.h"
 #include "onestack_msgs/msg/VehicleStatePubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
 
 namespace onestack::dds {
 
@@ -49,6 +50,8 @@ using OperatorCommand = onestack_msgs::msg::dds_::OperatorCommand_;
 using VehicleState = onestack_msgs::msg::dds_::VehicleState_;
 using ControlCommand = onestack_msgs::msg::dds_::ControlCommand_;
 using MapInfo = onestack_msgs::msg::dds_::MapInfo_;
+using TFMessage = tf2_msgs::msg::dds_::TFMessage_;
+using TransformStamped = geometry_msgs::msg::dds_::TransformStamped_;
 }  // namespace ros
 
 // One DDS type: its registered name, its ROS 2 name, a factory for its TopicDataType and
