@@ -28,6 +28,7 @@ components:
     component: dds_bridge
     params:
       vehicle: ../vehicles/cocar.yaml    # LiDAR mounts on rt/tf_static (base_link -> lidar_<i>)
+      command_sources: [onestack-cli]    # whose mission requests and operator commands are obeyed
       outbound:
         - map                          # onestack_msgs/MapInfo on rt/map/info (latched)
         - localization/pose            # geometry_msgs/PoseStamped, nav_msgs/Odometry (localization/odometry), tf map -> base_link

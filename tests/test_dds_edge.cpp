@@ -284,6 +284,31 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   REQUIRE(run_onestack("send resume").exit_code == 0);
   CHECK(eventually(20, [] { return speed() > 1.0; }));
 
+  // Command authority (configs/dds_demo.yaml: command_sources [onestack-cli]).
+  auto intruder = run_onestack("send stop --source intruder");
+  CHECK(intruder.exit_code == 1);
+  CHECK_THAT(intruder.err, Catch::Contains("refused by the stack") && Catch::Contains("not in command_sources"));
+  REQUIRE(eventually(20, [] { return speed() > 1.0; }));  // still driving
+  REQUIRE(run_onestack("send stop --reason authority").exit_code == 0);
+  REQUIRE(eventually(20, [] {
+    const double v = speed();
+    return v >= 0 && v < 0.05;
+  }));
+  // A pause does not soften the latched stop; a resume from a stranger or a replayed old
+  // resume does not lift it.
+  REQUIRE(run_onestack("send pause").exit_code == 0);
+  auto stranger = run_onestack("send resume --source intruder");
+  CHECK(stranger.exit_code == 1);
+  auto replay = run_onestack("send resume --sequence 5");
+  CHECK(replay.exit_code == 1);
+  CHECK_THAT(replay.err, Catch::Contains("stale: sequence_number 5 is not newer"));
+  std::this_thread::sleep_for(std::chrono::duration<double>(2 * slowdown()));
+  CHECK(speed() < 0.05);
+  auto held = run_onestack("monitor --once");
+  CHECK_THAT(held.out, Catch::Contains("operator stop"));
+  REQUIRE(run_onestack("send resume").exit_code == 0);
+  CHECK(eventually(20, [] { return speed() > 1.0; }));
+
   // A stalled external reader (a frozen `onestack echo`) must not hold anything up.
   Child stalled({ONESTACK_BINARY, "echo", "localization/pose", "--timeout", "300"});
   std::this_thread::sleep_for(std::chrono::duration<double>(2 * slowdown()));  // started and matched
@@ -305,8 +330,11 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
   // Malformed samples from a raw writer: every one refused and counted, the stack runs on.
   const auto samples = test::dds_malformed_corpus(test::source_dir());
   REQUIRE(samples.size() >= 19);
+  const auto rejected_before = std::stoull(bridge_values()["rejected_total"]);  // the refusals above
   REQUIRE(send_corpus(domain, samples) == samples.size());
-  CHECK(eventually(10, [&] { return bridge_values()["rejected_total"] == std::to_string(samples.size()); }));
+  CHECK(eventually(10, [&] {
+    return bridge_values()["rejected_total"] == std::to_string(rejected_before + samples.size());
+  }));
   REQUIRE(run_onestack("send mission --id after-corpus --goal 150,118.25").exit_code == 0);
   CHECK(eventually(15, [] {
     const json s = echo_once("mission/status");

@@ -4,6 +4,7 @@
 
 #include "onestack/msgs/curvepoints.hpp"
 #include "onestack/stages/controller_stage.hpp"
+#include "onestack/stages/guard_stage.hpp"
 #include "onestack/msgs/operator.hpp"
 #include "onestack/msgs/planning.hpp"
 #include "onestack/runtime/plugin.hpp"
@@ -211,4 +212,28 @@ components:
   }
   CHECK(held >= 7);
   CHECK(free >= 15);
+}
+
+TEST_CASE("an operator's stop is latched: a pause does not soften it, only a resume lifts it") {
+  using K = msgs::OperatorCommand::Kind;
+  stages::OperatorHold hold;
+  auto cmd = [](K k, const char* who) {
+    msgs::OperatorCommand c;
+    c.command = k;
+    c.source = who;
+    return c;
+  };
+  CHECK(hold.apply(cmd(K::kPause, "a")));
+  CHECK(hold.held);
+  CHECK(hold.decel() == stages::OperatorHold::kPauseDecel);
+  CHECK(hold.apply(cmd(K::kStop, "b")));  // a pause can be hardened to a stop
+  CHECK(hold.decel() == stages::OperatorHold::kStopDecel);
+  CHECK_FALSE(hold.apply(cmd(K::kPause, "a")));
+  CHECK(hold.held);
+  CHECK(hold.decel() == stages::OperatorHold::kStopDecel);
+  CHECK(hold.last.source == "b");
+  CHECK(hold.apply(cmd(K::kResume, "a")));
+  CHECK_FALSE(hold.held);
+  CHECK(hold.apply(cmd(K::kPause, "a")));  // after the resume a pause is a pause again
+  CHECK(hold.decel() == stages::OperatorHold::kPauseDecel);
 }

@@ -361,8 +361,19 @@ ros::OperatorCommand to_dds(const msgs::OperatorCommand& in) {
   return out;
 }
 
+namespace {
+// "" or why a source name is unusable (it is matched against the bridge's allow-list).
+std::string source_problem(const std::string& source, const InboundLimits& limits) {
+  if (source.size() > limits.max_string) return "source is longer than " + std::to_string(limits.max_string) + " bytes";
+  for (unsigned char c : source)
+    if (c < 0x20 || c == 0x7f) return "source contains a control character";
+  return "";
+}
+}  // namespace
+
 std::string from_dds(const ros::MissionRequest& in, msgs::MissionRequest& out, const InboundLimits& limits) {
   if (in.header().stamp().nanosec() >= 1'000'000'000u) return "header.stamp.nanosec must be < 1e9";
+  if (auto why = source_problem(in.source(), limits); !why.empty()) return why;
   if (in.mission_id().empty()) return "mission_id is empty";
   if (in.mission_id().size() > limits.max_string)
     return "mission_id is longer than " + std::to_string(limits.max_string) + " bytes";
@@ -394,8 +405,9 @@ std::string from_dds(const ros::MissionRequest& in, msgs::MissionRequest& out, c
 std::string from_dds(const ros::OperatorCommand& in, msgs::OperatorCommand& out, const InboundLimits& limits) {
   if (in.header().stamp().nanosec() >= 1'000'000'000u) return "header.stamp.nanosec must be < 1e9";
   if (in.command() > 2) return "command " + std::to_string(in.command()) + " is not PAUSE (0), RESUME (1) or STOP (2)";
-  if (in.source().size() > limits.max_string || in.reason().size() > limits.max_string)
-    return "source/reason is longer than " + std::to_string(limits.max_string) + " bytes";
+  if (auto why = source_problem(in.source(), limits); !why.empty()) return why;
+  if (in.reason().size() > limits.max_string)
+    return "reason is longer than " + std::to_string(limits.max_string) + " bytes";
   out = {};
   out.stamp = from_ros_time(in.header().stamp());
   out.command = static_cast<msgs::OperatorCommand::Kind>(in.command());

@@ -102,7 +102,8 @@ void to_json(json& j, const Waypoint_& v) {
        {"lanelet_id", v.lanelet_id()}};
 }
 void to_json(json& j, const MissionRequest_& v) {
-  j = {{"header", v.header()}, {"mission_id", v.mission_id()}, {"kind", v.kind()}, {"goals", v.goals()}};
+  j = {{"header", v.header()}, {"mission_id", v.mission_id()}, {"kind", v.kind()},
+       {"goals", v.goals()},   {"source", v.source()},         {"sequence_number", v.sequence_number()}};
 }
 void to_json(json& j, const MissionStatus_& v) {
   j = {{"header", v.header()}, {"mission_id", v.mission_id()}, {"state", v.state()}, {"reason", v.reason()},
@@ -116,7 +117,12 @@ void to_json(json& j, const Route_& v) {
        {"segments", v.segments()}, {"length", v.length()}, {"has_goal", v.has_goal()}, {"goal", v.goal()}};
 }
 void to_json(json& j, const OperatorCommand_& v) {
-  j = {{"header", v.header()}, {"command", v.command()}, {"source", v.source()}, {"reason", v.reason()}};
+  j = {{"header", v.header()}, {"command", v.command()}, {"source", v.source()}, {"reason", v.reason()},
+       {"sequence_number", v.sequence_number()}};
+}
+void to_json(json& j, const CommandStatus_& v) {
+  j = {{"header", v.header()}, {"topic", v.topic()},       {"source", v.source()},
+       {"sequence_number", v.sequence_number()}, {"accepted", v.accepted()}, {"reason", v.reason()}};
 }
 void to_json(json& j, const VehicleState_& v) {
   j = {{"header", v.header()}, {"speed", v.speed()}, {"acceleration", v.acceleration()}, {"yaw_rate", v.yaw_rate()},
@@ -154,5 +160,6 @@ ONESTACK_DDS_JSON(ros::VehicleState)
 ONESTACK_DDS_JSON(ros::ControlCommand)
 ONESTACK_DDS_JSON(ros::MapInfo)
 ONESTACK_DDS_JSON(ros::TFMessage)
+ONESTACK_DDS_JSON(ros::CommandStatus)
 #undef ONESTACK_DDS_JSON
 }  // namespace onestack::dds::detail

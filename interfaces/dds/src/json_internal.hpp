@@ -20,4 +20,5 @@ nlohmann::json to_json_of(const ros::VehicleState& v);
 nlohmann::json to_json_of(const ros::ControlCommand& v);
 nlohmann::json to_json_of(const ros::MapInfo& v);
 nlohmann::json to_json_of(const ros::TFMessage& v);
+nlohmann::json to_json_of(const ros::CommandStatus& v);
 }  // namespace onestack::dds::detail

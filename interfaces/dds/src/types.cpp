@@ -44,6 +44,8 @@ const std::vector<TypeInfo>& type_registry() {
                                                                    "onestack_msgs/msg/Route"),
       info<ros::OperatorCommand, onestack_msgs::msg::dds_::OperatorCommand_PubSubType>(
           "onestack_msgs::msg::dds_::OperatorCommand_", "onestack_msgs/msg/OperatorCommand"),
+      info<ros::CommandStatus, onestack_msgs::msg::dds_::CommandStatus_PubSubType>(
+          "onestack_msgs::msg::dds_::CommandStatus_", "onestack_msgs/msg/CommandStatus"),
       info<ros::VehicleState, onestack_msgs::msg::dds_::VehicleState_PubSubType>(
           "onestack_msgs::msg::dds_::VehicleState_", "onestack_msgs/msg/VehicleState"),
       info<ros::ControlCommand, onestack_msgs::msg::dds_::ControlCommand_PubSubType>(

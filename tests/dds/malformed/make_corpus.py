@@ -34,6 +34,11 @@ class Cdr:
         self.b += struct.pack('<q', v)
         return self
 
+    def u64(self, v):
+        self.align(8)
+        self.b += struct.pack('<Q', v)
+        return self
+
     def f64(self, v):
         self.align(8)
         self.b += struct.pack('<d', v)
@@ -50,17 +55,18 @@ def header(c, sec=1, nanosec=0, frame='map'):
     return c.i32(sec).u32(nanosec).s(frame)
 
 
-def mission(mission_id='m1', kind=0, goals=((10.0, 0.0, 0.0, 0, 0),), nanosec=0, count=None):
+def mission(mission_id='m1', kind=0, goals=((10.0, 0.0, 0.0, 0, 0),), nanosec=0, count=None,
+            source='test', sequence=1, tail=True):
     c = header(Cdr(), nanosec=nanosec)
     c.s(mission_id).u8(kind).u32(len(goals) if count is None else count)
     for x, y, heading, has_heading, lanelet in goals:
         c.f64(x).f64(y).f64(heading).u8(has_heading).i64(lanelet)
-    return bytes(c.b)
+    return bytes(c.s(source).u64(sequence).b if tail else c.b)
 
 
-def operator(command=0, source='test', reason='', nanosec=0):
+def operator(command=0, source='test', reason='', nanosec=0, sequence=1):
     c = header(Cdr(), nanosec=nanosec, frame='')
-    return bytes(c.u8(command).s(source).s(reason).b)
+    return bytes(c.u8(command).s(source).s(reason).u64(sequence).b)
 
 
 ENC = bytes([0, 1, 0, 0])  # CDR little-endian
@@ -68,7 +74,7 @@ MR, OC = 'mission/request', 'operator/command'
 corpus = {
     'encapsulation_only': (MR, 'CDR', ENC),
     'truncated_header': (MR, 'CDR', ENC + mission()[:6]),
-    'truncated_goal': (MR, 'CDR', ENC + mission()[:-5]),
+    'truncated_goal': (MR, 'CDR', ENC + mission(tail=False)[:-5]),
     'huge_string_length': (MR, 'CDR', ENC + bytes(header(Cdr()).u32(0xFFFFFFF0).b) + b'abc'),
     'goal_count_beyond_payload': (MR, 'goals claims', ENC + mission(count=0x7FFFFFFF)),
     'unknown_encapsulation': (MR, 'CDR', bytes([0x7f, 0x7f, 0, 0]) + mission()),
@@ -85,6 +91,8 @@ corpus = {
     'operator_unknown_command': (OC, 'command', ENC + operator(command=7)),
     'operator_truncated': (OC, 'CDR', ENC + operator()[:9]),
     'operator_long_reason': (OC, 'longer', ENC + operator(reason='x' * 300)),
+    'operator_control_character_source': (OC, 'source contains', ENC + operator(source='op\x1b[2J')),
+    'mission_source_too_long': (MR, 'source is longer', ENC + mission(source='s' * 300)),
 }
 
 for name, (topic, expect, payload) in corpus.items():

@@ -48,9 +48,14 @@ const char* kUsage =
     "  monitor [--once]                            live diagnostics view (q or Ctrl-C quits)\n"
     "  send mission --id ID --goal X,Y[,YAW_DEG] [--goal ...] [--append | --cancel]\n"
     "  send pause|resume|stop [--reason TEXT]      operator commands\n"
+    "  send ... [--source NAME] [--sequence N]     the sender the stack checks (default onestack-cli) and\n"
+    "                                              its number (default: the send time in ns);\n"
+    "                                              exits 0 only when the stack accepted it\n"
     "common: --domain N (default $ROS_DOMAIN_ID or 0)  --interface IPV4 (repeatable; default this host only)\n"
     "        --peer IPV4 (another host to announce to, repeatable)  --multicast (discovery multicast too)\n"
     "        --timeout SEC (wait for the stack, default 10)  --json (topics)\n";
+
+constexpr const char* kStatusTopic = "rt/operator/status";
 
 struct ToolOptions {
   std::string tool;
@@ -65,6 +70,8 @@ struct ToolOptions {
   double rate_hz = 0;
   long count = 0;
   std::string id, reason;
+  std::string source = "onestack-cli";
+  std::uint64_t sequence = 0;  // 0: the send time in ns
   std::vector<std::string> goals;
   bool append = false, cancel = false;
 };
@@ -486,9 +493,10 @@ msgs::Waypoint parse_goal(const std::string& text) {
 }
 
 template <class DdsMsg>
-int publish_once(const ToolOptions& o, const std::string& ros_type, const std::string& topic, DdsMsg& sample,
-                 std::ostream& out, std::ostream& err) {
+int publish_once(const ToolOptions& o, const std::string& ros_type, const std::string& onestack_topic,
+                 DdsMsg& sample, std::ostream& out, std::ostream& err) {
   Session s(o);
+  const std::string topic = dds::ros_topic(onestack_topic);
   const auto* info = dds::find_type(ros_type);
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -496,15 +504,22 @@ int publish_once(const ToolOptions& o, const std::string& ros_type, const std::s
   q.history().depth = 1;
   auto* w = s.publisher()->create_datawriter(s.topic(topic, *info), q);
   if (!w) throw std::runtime_error("cannot create a DDS writer on " + topic);
+  // The stack's decision comes on rt/operator/status: listen before sending.
+  const auto* status_info = dds::find_type("onestack_msgs/msg/CommandStatus");
+  auto* r = s.subscriber()->create_datareader(s.topic(kStatusTopic, *status_info), dds::reader_qos(true, false, 32));
+  if (!r) throw std::runtime_error(std::string("cannot create a DDS reader on ") + kStatusTopic);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   fdds::PublicationMatchedStatus st;
+  fdds::SubscriptionMatchedStatus rs;
   while (!interrupted() && Clock::now() < until) {
     w->get_publication_matched_status(st);
-    if (st.current_count > 0) break;
+    r->get_subscription_matched_status(rs);
+    if (st.current_count > 0 && rs.current_count > 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (st.current_count == 0) {
-    err << "no reader of " << topic << " on DDS domain " << s.domain() << " within " << o.timeout_s
+  if (st.current_count == 0 || rs.current_count == 0) {
+    err << "no " << (st.current_count == 0 ? "reader of " + topic : std::string("writer of ") + kStatusTopic)
+        << " on DDS domain " << s.domain() << " within " << o.timeout_s
         << " s (is a pipeline with dds_bridge taking it in running?)\n";
     return 1;
   }
@@ -512,14 +527,26 @@ int publish_once(const ToolOptions& o, const std::string& ros_type, const std::s
     err << "writing to " << topic << " failed\n";
     return 1;
   }
-  const auto left = std::max(0.1, std::chrono::duration<double>(until - Clock::now()).count());
-  if (w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left)) != ReturnCode_t::RETCODE_OK) {
-    err << topic << ": not acknowledged by the stack\n";
-    return 1;
+  dds::ros::CommandStatus decision;
+  fdds::SampleInfo si;
+  while (!interrupted() && Clock::now() < until) {
+    if (r->take_next_sample(&decision, &si) != ReturnCode_t::RETCODE_OK) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    if (!si.valid_data || decision.topic() != onestack_topic || decision.source() != sample.source() ||
+        decision.sequence_number() != sample.sequence_number())
+      continue;  // another sender's
+    if (!decision.accepted()) {
+      err << topic << ": refused by the stack: " << decision.reason() << "\n";
+      return 1;
+    }
+    out << "accepted by the stack on " << topic << ": " << info->to_json(&sample).dump() << "\n";
+    return 0;
   }
-  out << "sent to " << topic << " (" << st.current_count << " reader" << (st.current_count == 1 ? "" : "s")
-      << "): " << info->to_json(&sample).dump() << "\n";
-  return 0;
+  err << topic << ": no decision from the stack within " << o.timeout_s << " s (sent as " << sample.source()
+      << " #" << sample.sequence_number() << ")\n";
+  return 1;
 }
 
 int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
@@ -527,8 +554,9 @@ int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   const std::string what = o.args[0];
   if (o.args.size() > 1) throw std::invalid_argument("send " + what + ": unexpected argument '" + o.args[1] + "'");
   const auto now = std::chrono::duration_cast<runtime::Time>(std::chrono::system_clock::now().time_since_epoch());
-  char host[128] = "?";
-  gethostname(host, sizeof host - 1);
+  // Numbered by the send time (ns): later invocations from one host count up without state.
+  const auto sequence = o.sequence ? o.sequence : static_cast<std::uint64_t>(now.count());
+  if (o.source.empty() || o.source.size() > 256) throw std::invalid_argument("--source: 1..256 bytes");
   if (what == "mission") {
     msgs::MissionRequest m;
     m.stamp = now;
@@ -542,7 +570,9 @@ int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
     msgs::MissionRequest check;
     // The bridge validates again; refusing here gives the sender the reason at once.
     if (auto why = dds::from_dds(sample, check); !why.empty()) throw std::invalid_argument("mission: " + why);
-    return publish_once(o, "onestack_msgs/msg/MissionRequest", dds::ros_topic("mission/request"), sample, out, err);
+    sample.source(o.source);
+    sample.sequence_number(sequence);
+    return publish_once(o, "onestack_msgs/msg/MissionRequest", "mission/request", sample, out, err);
   }
   msgs::OperatorCommand c;
   if (what == "pause") c.command = msgs::OperatorCommand::Kind::kPause;
@@ -550,10 +580,11 @@ int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   else if (what == "stop") c.command = msgs::OperatorCommand::Kind::kStop;
   else throw std::invalid_argument("send: unknown '" + what + "' (mission, pause, resume, stop)");
   c.stamp = now;
-  c.source = std::string("onestack send@") + host;
+  c.source = o.source;
   c.reason = o.reason;
   auto sample = dds::to_dds(c);
-  return publish_once(o, "onestack_msgs/msg/OperatorCommand", dds::ros_topic("operator/command"), sample, out, err);
+  sample.sequence_number(sequence);
+  return publish_once(o, "onestack_msgs/msg/OperatorCommand", "operator/command", sample, out, err);
 }
 
 }  // namespace
@@ -583,6 +614,8 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--append") o.append = true;
       else if (a == "--cancel") o.cancel = true;
       else if (a == "--reason") o.reason = value();
+      else if (a == "--source") o.source = value();
+      else if (a == "--sequence") o.sequence = static_cast<std::uint64_t>(parse_number(a, value(), 1, 9e18));
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;

@@ -46,15 +46,20 @@ inline bool cap_velocity_profile(msgs::Curvepoints& t, double v0, double a) {
 
 // Operator commands (topic operator/command) hold every guard's output, whatever the
 // guard: pause brakes at kPauseDecel to a standstill and holds, stop at kStopDecel,
-// resume releases. The latest command wins.
+// resume releases. A stop is latched: a pause does not soften it, only a resume lifts it.
+// Who may send them is the DDS bridge's business (its command_sources allow-list).
 struct OperatorHold {
   static constexpr double kPauseDecel = 1.5;  // m/s^2, comfortable
   static constexpr double kStopDecel = 5.0;   // m/s^2, firm but not an emergency stop
   bool held = false;
   msgs::OperatorCommand last;
-  void apply(const msgs::OperatorCommand& c) {
+  // False when the command changes nothing (a pause under a latched stop).
+  bool apply(const msgs::OperatorCommand& c) {
+    using K = msgs::OperatorCommand::Kind;
+    if (held && last.command == K::kStop && c.command == K::kPause) return false;
     last = c;
-    held = c.command != msgs::OperatorCommand::Kind::kResume;
+    held = c.command != K::kResume;
+    return true;
   }
   double decel() const { return last.command == msgs::OperatorCommand::Kind::kStop ? kStopDecel : kPauseDecel; }
 };
@@ -88,9 +93,10 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     GuardInputs in{this->ctx_->now(), in_->latest(), pose_->latest(), vehicle_->latest(), objects_->latest(),
                    costmap_->latest()};
     while (auto c = operator_->take()) {
-      hold_.apply(*c);
-      this->ctx_->log().warn("operator {}{}{}", msgs::to_string(c->command), c->source.empty() ? "" : " from " + c->source,
-                             c->reason.empty() ? "" : ": " + c->reason);
+      const bool changed = hold_.apply(*c);
+      this->ctx_->log().warn("operator {}{}{}{}", msgs::to_string(c->command),
+                             c->source.empty() ? "" : " from " + c->source, c->reason.empty() ? "" : ": " + c->reason,
+                             changed ? "" : " (ignored: the stop stays latched until a resume)");
     }
     if (!this->require(in.trajectory, topics::kPlannedTrajectory)) return;
     auto out = out_.loan();

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -28,6 +29,7 @@
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/topics.hpp"
 #include "onestack/vehicles/vehicle.hpp"
+#include "authority.hpp"
 #include "topic_spec.hpp"
 
 namespace onestack::plugins::dds_bridge {
@@ -188,12 +190,57 @@ class Inbound {
   std::string last_reason_;
 };
 
+// The bridge's decisions on inbound commands, written to rt/operator/status by the bridge
+// thread (from the listener for refusals, from the step for accepted commands).
+class StatusOut {
+ public:
+  explicit StatusOut(fdds::DataWriter* writer) : writer_(writer) {}
+  void post(const std::string& topic, const std::string& source, std::uint64_t sequence, bool accepted,
+            std::string reason) {
+    dds::ros::CommandStatus s;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::system_clock::now().time_since_epoch()).count();
+    s.header().stamp(dds::to_ros_time(rt::Time(ns)));  // wall clock: for the sender to compare
+    s.topic(topic);
+    s.source(source);
+    s.sequence_number(sequence);
+    s.accepted(accepted);
+    s.reason(std::move(reason));
+    std::lock_guard l(m_);
+    if (pending_.size() < kMaxPending) pending_.push_back(std::move(s));
+  }
+  void flush() {
+    {
+      std::lock_guard l(m_);
+      if (pending_.empty()) return;
+      writing_.swap(pending_);
+    }
+    for (auto& s : writing_) writer_->write(&s);
+    writing_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kMaxPending = 256;  // a flood of refusals is not all answered
+  fdds::DataWriter* writer_;
+  std::mutex m_;
+  std::vector<dds::ros::CommandStatus> pending_, writing_;
+};
+
+// Seconds since the sender wrote the sample (its DDS source timestamp, the sender's wall
+// clock); nullopt when the sample carries none.
+std::optional<double> age_of(const fdds::SampleInfo& info) {
+  const auto& t = info.source_timestamp;
+  if (t == eprosima::fastrtps::c_TimeInvalid || (t.seconds() == 0 && t.nanosec() == 0)) return std::nullopt;
+  const double sent = t.seconds() + t.nanosec() * 1e-9;
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() - sent;
+}
+
 template <class Dds, class PubSub, rt::Message Msg>
 class InboundTopic final : public Inbound, public fdds::DataReaderListener {
  public:
   InboundTopic(rt::Context& ctx, DdsSide& dds, const BridgedTopic& spec, dds::InboundLimits limits,
-               dds::Precheck precheck, std::size_t inbox)
-      : ctx_(ctx), limits_(limits), inbox_(inbox) {
+               dds::Precheck precheck, std::size_t inbox, CommandAuthority authority, StatusOut* status)
+      : ctx_(ctx), limits_(limits), authority_(std::move(authority)), status_(status), inbox_(inbox) {
     spec_ = spec;
     writer_ = ctx.writer<Msg>(spec.topic);
     reader_ = dds.reader(spec.dds_name, new dds::GuardedType<PubSub>(&decode_failures, precheck), spec, this);
@@ -203,15 +250,26 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      Msg msg;
-      std::string why = dds::from_dds(sample, msg, limits_);
+      Pending p;
+      std::string why = dds::from_dds(sample, p.msg, limits_);
+      if (why.empty()) why = authority_.admit(sample.source(), sample.sequence_number(), age_of(info));
       if (!why.empty()) {
         reject(why);
         ctx_.log().warn("{}: rejected a sample: {}", spec_.dds_name, why);
+        status_->post(spec_.topic, sample.source(), sample.sequence_number(), false, std::move(why));
         continue;
       }
+      p.source = sample.source();
+      p.sequence = sample.sequence_number();
       std::lock_guard l(m_);
-      if (!inbox_.push(std::move(msg))) overflow.fetch_add(1, std::memory_order_relaxed);  // the oldest went
+      if (inbox_.size() == inbox_.capacity()) {  // the oldest goes, and its sender hears so
+        Pending old;
+        inbox_.pop(old);
+        overflow.fetch_add(1, std::memory_order_relaxed);
+        status_->post(spec_.topic, old.source, old.sequence, false,
+                      "dropped: " + std::to_string(inbox_.capacity()) + " newer commands arrived before the next step");
+      }
+      inbox_.push(std::move(p));
     }
   }
   void publish_pending(rt::Time now) override {
@@ -223,24 +281,32 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
     ready_.clear();  // keeps its capacity: no allocation once warm
     {
       std::lock_guard l(m_);
-      inbox_.drain([this](Msg m) { ready_.push_back(std::move(m)); });
+      inbox_.drain([this](Pending p) { ready_.push_back(std::move(p)); });
     }
-    for (auto& m : ready_) {
-      m.stamp = now;  // the pipeline's clock, not the sender's
-      writer_.publish(std::move(m));
+    for (auto& p : ready_) {
+      p.msg.stamp = now;  // the pipeline's clock, not the sender's
+      writer_.publish(std::move(p.msg));
       accepted.fetch_add(1, std::memory_order_relaxed);
+      status_->post(spec_.topic, p.source, p.sequence, true, "");
     }
   }
   fdds::DataReader* reader() const { return reader_; }
 
  private:
+  struct Pending {
+    Msg msg;
+    std::string source;
+    std::uint64_t sequence = 0;
+  };
   rt::Context& ctx_;
   dds::InboundLimits limits_;
+  CommandAuthority authority_;  // the listener's only
+  StatusOut* status_;
   rt::Writer<Msg> writer_;
   fdds::DataReader* reader_ = nullptr;
   std::mutex m_;
-  rt::DropOldestRing<Msg> inbox_;  // inbox_depth samples
-  std::vector<Msg> ready_;
+  rt::DropOldestRing<Pending> inbox_;  // inbox_depth samples
+  std::vector<Pending> ready_;
   std::uint64_t logged_failures_ = 0;
 };
 
@@ -270,6 +336,9 @@ class DdsBridge final : public rt::Component {
                  "participants per host and domain announced to (their well-known ports)", 1,
                  dds::kMaxParticipantsPerHost)
         .add_int("max_goals", 64, "", "mission requests with more goals are rejected", 1, 10000)
+        .add_string_list("command_sources", {},
+                         "sources whose operator commands and mission requests are obeyed (empty: none)")
+        .add_double("max_command_age", 2.0, "s", "inbound commands sent longer ago than this are stale", 0.01, 3600)
         .add_string("participant", "onestack", "DDS participant name")
         .add_string("vehicle", "",
                     "vehicle file: its LiDAR mounts go out on rt/tf_static (base_link -> lidar_<i>); empty: none");
@@ -311,7 +380,23 @@ class DdsBridge final : public rt::Component {
     dds::InboundLimits limits;
     limits.max_goals = static_cast<std::size_t>(p.get_int("max_goals"));
     const auto inbox = static_cast<std::size_t>(p.get_int("inbox_depth"));
-    for (const auto& spec : in_specs) inbound_.push_back(make_inbound(ctx, spec, limits, inbox));
+    if (!in_specs.empty()) {
+      BridgedTopic status;
+      status.topic = "operator/status";
+      status.dds_name = "rt/operator/status";
+      status.depth = 32;
+      status_out_ = std::make_unique<StatusOut>(
+          dds_->writer(status.dds_name, new onestack_msgs::msg::dds_::CommandStatus_PubSubType(), status));
+      sources_ = p.get<std::vector<std::string>>("command_sources");
+      for (std::size_t i = 0; i < sources_.size(); ++i)
+        if (sources_[i].empty() || sources_[i].size() > limits.max_string)
+          throw std::invalid_argument("command_sources[" + std::to_string(i) + "]: a source is 1.." +
+                                      std::to_string(limits.max_string) + " bytes");
+      if (sources_.empty())
+        ctx.log().warn("command_sources is empty: every inbound command and mission request will be refused");
+    }
+    for (const auto& spec : in_specs)
+      inbound_.push_back(make_inbound(ctx, spec, limits, inbox, CommandAuthority(sources_, p.get_double("max_command_age"))));
     if (const std::string v = p.get_string("vehicle"); !v.empty()) {
       // The frames of the clouds (lidar_<i>, the i-th LiDAR of the vehicle file) on the
       // vehicle, latched for late joiners as tf2's static broadcaster does.
@@ -425,17 +510,18 @@ class DdsBridge final : public rt::Component {
   }
 
   std::unique_ptr<Inbound> make_inbound(rt::Context& ctx, const BridgedTopic& spec, dds::InboundLimits limits,
-                                        std::size_t inbox) {
+                                        std::size_t inbox, CommandAuthority authority) {
     const auto* table = topics::find_topic(spec.topic);
     const std::string_view type = table ? table->type : std::string_view{};
     if (type == msgs::MissionRequest::kTypeName)
       return std::make_unique<InboundTopic<dds::ros::MissionRequest, onestack_msgs::msg::dds_::MissionRequest_PubSubType,
                                            msgs::MissionRequest>>(ctx, *dds_, spec, limits,
-                                                                  &dds::precheck_mission_request, inbox);
+                                                                  &dds::precheck_mission_request, inbox,
+                                                                  std::move(authority), status_out_.get());
     if (type == msgs::OperatorCommand::kTypeName)
       return std::make_unique<InboundTopic<dds::ros::OperatorCommand,
                                            onestack_msgs::msg::dds_::OperatorCommand_PubSubType, msgs::OperatorCommand>>(
-          ctx, *dds_, spec, limits, nullptr, inbox);
+          ctx, *dds_, spec, limits, nullptr, inbox, std::move(authority), status_out_.get());
     throw std::invalid_argument("inbound '" + spec.topic +
                                 "': only mission/request and operator/command are taken in from DDS");
   }
@@ -453,6 +539,7 @@ class DdsBridge final : public rt::Component {
         any = false;
         for (auto& o : outbound_) any |= o->flush_one();
       }
+      if (status_out_) status_out_->flush();
     }
   }
 
@@ -510,6 +597,8 @@ class DdsBridge final : public rt::Component {
   std::unique_ptr<DdsSide> dds_;
   std::vector<dds::FrameMount> mounts_;
   fdds::DataWriter* tf_static_ = nullptr;  // with `vehicle`: written once at start
+  std::unique_ptr<StatusOut> status_out_;   // with inbound topics: rt/operator/status
+  std::vector<std::string> sources_;
   std::vector<std::unique_ptr<Outbound>> outbound_;
   std::vector<std::unique_ptr<Inbound>> inbound_;
   std::thread thread_;

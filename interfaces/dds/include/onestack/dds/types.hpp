@@ -14,6 +14,7 @@
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "nav_msgs/msg/OccupancyGridPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
+#include "onestack_msgs/msg/CommandStatusPubSubTypes.h"
 #include "onestack_msgs/msg/ControlCommandPubSubTypes.h"
 #include "onestack_msgs/msg/CurvepointsPubSubTypes.h"
 #include "onestack_msgs/msg/DrivingAreaPubSubTypes.h"
@@ -51,6 +52,7 @@ using VehicleState = onestack_msgs::msg::dds_::VehicleState_;
 using ControlCommand = onestack_msgs::msg::dds_::ControlCommand_;
 using MapInfo = onestack_msgs::msg::dds_::MapInfo_;
 using TFMessage = tf2_msgs::msg::dds_::TFMessage_;
+using CommandStatus = onestack_msgs::msg::dds_::CommandStatus_;
 using TransformStamped = geometry_msgs::msg::dds_::TransformStamped_;
 }  // namespace ros
 
