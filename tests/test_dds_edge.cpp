@@ -404,6 +404,69 @@ TEST_CASE("discovery in any start order: eight tools and a ROS 2 node first, the
   unsetenv("ROS_DOMAIN_ID");
 }
 
+TEST_CASE("DDS Security across processes: identities read and command as permitted, strangers do neither") {
+  const auto dir = std::filesystem::temp_directory_path() / ("onestack_dds_security_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string tool = (test::source_dir() / "tools/dds-security").string();
+  REQUIRE(test::run_shell(tool + " " + (dir / "ours").string() + " >/dev/null").exit_code == 0);
+  // Another CA's operator: a valid certificate, but not one this stack's CA signed.
+  REQUIRE(test::run_shell(tool + " " + (dir / "foreign").string() + " --operator operator >/dev/null").exit_code == 0);
+  const int domain = 150 + static_cast<int>((getpid() + 20) % 80);
+  const std::string pipeline = (dir / "secure.yaml").string();
+  {
+    std::ofstream f(pipeline);
+    f << "clock: system\nscheduler: {mode: realtime, threads: 2}\ndiagnostics: {rate_hz: 5}\ncomponents:\n"
+      << "  - name: dds\n    component: dds_bridge\n    params:\n      domain: " << domain
+      << "\n      security: ours\n      outbound: [diagnostics/summary]\n      inbound: [operator/command]\n"
+      << "      command_sources: [onestack-cli]\n";
+  }
+  Child stack({ONESTACK_BINARY, "run", pipeline, "--duration", std::to_string(static_cast<int>(120 * slowdown()))});
+  const std::string d = " --domain " + std::to_string(domain) + " ";
+  const std::string ours = "--security " + (dir / "ours").string();
+  const std::string foreign = "--security " + (dir / "foreign").string();
+  auto secs = [](double s) { return " --timeout " + std::to_string(s * slowdown()) + " "; };
+
+  // A viewer reads (the topic is encrypted on the wire; it decrypts with its session keys).
+  test::CommandResult viewed;
+  REQUIRE(eventually(30, [&] {
+    viewed = run_onestack("echo diagnostics/summary --once" + d + ours + " --identity viewer" + secs(5));
+    return viewed.exit_code == 0;
+  }));
+  const json diag = json::parse(viewed.out, nullptr, false);
+  REQUIRE(diag.is_object());
+  CHECK(diag["status"][0]["name"] == "dds");
+  // ... but may not command: access control refuses its writer.
+  auto viewer_cmd = run_onestack("send stop" + d + ours + " --identity viewer" + secs(5));
+  CHECK(viewer_cmd.exit_code != 0);
+  CHECK_THAT(viewer_cmd.err, Catch::Contains("cannot create a DDS writer on rt/operator/command"));
+  // The operator commands, and the stack accepts.
+  auto op = run_onestack("send stop --reason secure" + d + ours + secs(15));
+  INFO(op.err);
+  CHECK(op.exit_code == 0);
+  CHECK_THAT(op.out, Catch::Contains("accepted by the stack"));
+  // Without security, or with another CA's certificate: neither reading nor commanding.
+  for (const std::string& who : {std::string(), foreign}) {
+    INFO("tool options: '" << who << "'");
+    CHECK(run_onestack("echo diagnostics/summary --once" + d + who + secs(4)).exit_code == 1);
+    auto cmd = run_onestack("send stop" + d + who + secs(4));
+    CHECK(cmd.exit_code == 1);
+    CHECK_THAT(cmd.err, Catch::Contains("no reader of rt/operator/command"));
+  }
+  // What the bridge counted: only the operator's command arrived.
+  auto after = run_onestack("echo diagnostics/summary --once" + d + ours + " --identity viewer" + secs(5));
+  REQUIRE(after.exit_code == 0);
+  CHECK_THAT(after.out, Catch::Contains("accepted 1, rejected 0"));
+  CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("DDS Security files that are missing are named") {
+  onestack::dds::ParticipantOptions o;
+  o.security = {"/nonexistent/onestack-dds-security", "stack"};
+  CHECK_THROWS_WITH(onestack::dds::create_participant(o),
+                    Catch::Contains("/nonexistent/onestack-dds-security/ca.pem is missing"));
+}
+
 TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridge") {
   runtime::PluginRegistry reg;
   test::load_project_plugins(reg);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -31,6 +32,30 @@ bool parse_ipv4(const std::string& s, unsigned char out[4]) {
   out[0] = static_cast<unsigned char>(a), out[1] = static_cast<unsigned char>(b);
   out[2] = static_cast<unsigned char>(c), out[3] = static_cast<unsigned char>(d);
   return true;
+}
+
+// The builtin security plugins' properties, every file checked first so a missing one is
+// named (Fast DDS itself only says that the participant could not be created).
+void add_security(fdds::DomainParticipantQos& qos, const SecurityOptions& s) {
+  namespace fs = std::filesystem;
+  if (s.identity.empty()) throw std::invalid_argument("DDS Security: no identity given for " + s.dir);
+  auto file = [&](const std::string& name) {
+    const fs::path p = fs::absolute(fs::path(s.dir) / name);
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+      throw std::invalid_argument("DDS Security: " + p.string() + " is missing (make the files with tools/dds-security)");
+    return "file://" + p.string();
+  };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.identity + ".pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(s.identity + ".key"));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file("permissions.p7s"));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
 }  // namespace
@@ -90,11 +115,16 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
     builtin.metatrafficMulticastLocatorList.push_back(group);
     builtin.initialPeersList.push_back(group);
   }
+  if (!options.security.dir.empty()) add_security(qos, options.security);
   auto* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
       options.domain, qos, options.listener,
       options.listener ? fdds::StatusMask::none() : fdds::StatusMask::all());
   if (!participant)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain));
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain) +
+                             (options.security.dir.empty()
+                                  ? std::string()
+                                  : " with DDS Security identity '" + options.security.identity + "' from " +
+                                        options.security.dir + " (files not signed by its ca.pem, or expired?)"));
   return participant;
 }
 

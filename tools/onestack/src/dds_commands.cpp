@@ -53,6 +53,7 @@ const char* kUsage =
     "                                              exits 0 only when the stack accepted it\n"
     "common: --domain N (default $ROS_DOMAIN_ID or 0)  --interface IPV4 (repeatable; default this host only)\n"
     "        --peer IPV4 (another host to announce to, repeatable)  --multicast (discovery multicast too)\n"
+    "        --security DIR (DDS Security files of tools/dds-security)  --identity NAME (default operator)\n"
     "        --timeout SEC (wait for the stack, default 10)  --json (topics)\n";
 
 constexpr const char* kStatusTopic = "rt/operator/status";
@@ -62,6 +63,7 @@ struct ToolOptions {
   std::vector<std::string> args;
   int domain = -1;
   std::vector<std::string> interfaces, peers;
+  std::string security_dir, identity = "operator";
   bool multicast = false;
   double timeout_s = 10;
   double duration_s = 2;
@@ -127,6 +129,7 @@ class Session {
     po.transport.interfaces = o.interfaces;
     po.transport.peers = o.peers;
     po.transport.multicast = o.multicast;
+    po.security = {o.security_dir, o.identity};
     po.listener = &discovery_;
     domain_ = po.domain;
     participant_ = dds::create_participant(po);
@@ -603,6 +606,8 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--interface") o.interfaces.push_back(value());
       else if (a == "--peer") o.peers.push_back(value());
       else if (a == "--multicast") o.multicast = true;
+      else if (a == "--security") o.security_dir = value();
+      else if (a == "--identity") o.identity = value();
       else if (a == "--timeout") o.timeout_s = parse_number(a, value(), 0.1, 86400);
       else if (a == "--duration") o.duration_s = parse_number(a, value(), 0.1, 3600);
       else if (a == "--once") o.once = true;

@@ -340,6 +340,9 @@ class DdsBridge final : public rt::Component {
                          "sources whose operator commands and mission requests are obeyed (empty: none)")
         .add_double("max_command_age", 2.0, "s", "inbound commands sent longer ago than this are stale", 0.01, 3600)
         .add_string("participant", "onestack", "DDS participant name")
+        .add_string("security", "",
+                    "directory of DDS Security files (tools/dds-security); empty: no authentication or encryption")
+        .add_string("identity", "stack", "with security: the identity (<security>/<identity>.pem, .key)")
         .add_string("vehicle", "",
                     "vehicle file: its LiDAR mounts go out on rt/tf_static (base_link -> lidar_<i>); empty: none");
     return s;
@@ -372,6 +375,8 @@ class DdsBridge final : public rt::Component {
     po.transport.peers = p.get<std::vector<std::string>>("peers");
     po.transport.multicast = p.get_bool("multicast");
     po.transport.participant_range = static_cast<int>(p.get_int("discovery_range"));
+    if (const std::string dir = p.get_string("security"); !dir.empty())
+      po.security = {ctx.resolve_path(dir), p.get_string("identity")};
     participant_ = dds::create_participant(po);
     dds_ = std::make_unique<DdsSide>(participant_);
 
@@ -417,7 +422,9 @@ class DdsBridge final : public rt::Component {
     ctx.log().info("DDS bridge on domain {} ({}{}): {} out, {} in", po.domain,
                    po.transport.interfaces.empty() && po.transport.peers.empty() ? "this host only"
                                                                                   : "with network interfaces or peers",
-                   po.transport.multicast ? ", multicast discovery" : ", no multicast", outbound_.size(),
+                   std::string(po.transport.multicast ? ", multicast discovery" : ", no multicast") +
+                       (po.security.dir.empty() ? ", no DDS Security" : ", DDS Security as " + po.security.identity),
+                   outbound_.size(),
                    inbound_.size());
   }
 

@@ -36,10 +36,19 @@ struct TransportOptions {
   int participant_range = kMaxParticipantsPerHost;  // participant ports announced to per address
 };
 
+// DDS Security (Fast DDS's builtin PKI-DH, Access-Permissions, AES-GCM-GMAC) from the
+// files tools/dds-security makes: <dir>/ca.pem, governance.p7s, permissions.p7s and the
+// identity's <dir>/<identity>.pem and .key. Empty dir: no security.
+struct SecurityOptions {
+  std::string dir;
+  std::string identity;
+};
+
 struct ParticipantOptions {
   int domain = 0;
   std::string name = "onestack";
   TransportOptions transport;
+  SecurityOptions security;
   // Discovery callbacks from the very first announcement on (optional, not owned).
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
