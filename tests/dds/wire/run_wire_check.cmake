@@ -1,13 +1,16 @@
-# Writes the samples, then decodes them with the npm ROS 2 decoder (exit 77 = skipped).
+# Writes the samples, then decodes them with the npm ROS 2 decoder. Fails, with the reason,
+# when the decoder cannot run: a wire check that silently skips checks nothing.
+if(NOT NODE)
+  message(FATAL_ERROR "the DDS wire check needs Node.js, which CMake did not find: run tools/install-deps, then reconfigure")
+endif()
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${SAMPLES} ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "dds_wire_samples failed (${rc})")
 endif()
 execute_process(COMMAND ${NODE} ${SCRIPT} ${OUT} ${MSG_ROOT} RESULT_VARIABLE rc)
-if(rc EQUAL 77)
-  message("SKIP: the npm decoder is not installed")
-  cmake_language(EXIT 77)
+if(rc EQUAL 3)
+  message(FATAL_ERROR "the DDS wire check's npm packages are missing in tests/dds/wire/node_modules: run tools/install-deps")
 elseif(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the ROS 2 decoder disagrees with onestack's samples")
+  message(FATAL_ERROR "the ROS 2 decoder disagrees with onestack's samples (see above)")
 endif()

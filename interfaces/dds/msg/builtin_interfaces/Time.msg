@@ -1,2 +1,0 @@
-int32 sec
-uint32 nanosec

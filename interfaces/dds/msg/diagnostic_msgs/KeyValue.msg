@@ -1,2 +1,0 @@
-string key
-string value

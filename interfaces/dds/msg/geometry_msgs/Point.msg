@@ -1,3 +1,0 @@
-float64 x
-float64 y
-float64 z

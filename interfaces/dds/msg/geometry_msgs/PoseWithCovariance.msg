@@ -1,2 +1,0 @@
-Pose pose
-float64[36] covariance

@@ -1,2 +1,0 @@
-Vector3 translation
-Quaternion rotation

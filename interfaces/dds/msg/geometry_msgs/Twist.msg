@@ -1,2 +1,0 @@
-Vector3 linear
-Vector3 angular

@@ -1,2 +1,0 @@
-Twist twist
-float64[36] covariance

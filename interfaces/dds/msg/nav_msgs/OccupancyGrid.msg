@@ -1,3 +1,0 @@
-std_msgs/Header header
-MapMetaData info
-int8[] data

@@ -1,2 +1,0 @@
-builtin_interfaces/Time stamp
-string frame_id
