@@ -2,7 +2,7 @@
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 add_executable(onestack_bench_hop runtime_hop_bench.cpp)
-target_link_libraries(onestack_bench_hop PRIVATE onestack::runtime fastrtps fastcdr)
+target_link_libraries(onestack_bench_hop PRIVATE onestack::runtime onestack::dds fastrtps fastcdr)
 add_executable(onestack_bench_map map_bench.cpp)
 target_link_libraries(onestack_bench_map PRIVATE onestack::map)
 target_compile_definitions(onestack_bench_map PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 // Publish -> reader latency and throughput: onestack's in-process topics on the realtime
-// scheduler versus Fast DDS intra-process delivery, same payloads, same run. Every hop
+// scheduler versus Fast DDS intra-process delivery (a serialized vector) and Fast DDS
+// zero-copy (data-sharing with loaned samples of a plain type), same payloads, same run. Every hop
 // crosses threads: the publisher is its own thread, the readers run on the scheduler's
 // workers (onestack) or on their own WaitSet threads (Fast DDS).
 //
@@ -8,6 +9,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <new>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -28,7 +31,12 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
+
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include "latency_stats.hpp"
+#include "onestack/dds/participant.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -229,23 +237,13 @@ class PayloadType final : public fdds::TopicDataType {
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
-// A participant confined to this host: shared memory plus UDP on 127.0.0.1, no multicast.
+// A participant confined to this host, as the DDS edge makes them (shared memory plus UDP
+// on 127.0.0.1, unicast discovery, no multicast).
 fdds::DomainParticipant* host_local_participant(int domain) {
-  fdds::DomainParticipantQos qos;
-  qos.name("onestack_bench");
-  qos.transport().use_builtin_transports = false;
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList.push_back("127.0.0.1");
-  qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-  qos.transport().user_transports.push_back(udp);
-  auto& builtin = qos.wire_protocol().builtin;
-  builtin.avoid_builtin_multicast = true;
-  builtin.metatrafficMulticastLocatorList.clear();
-  eprosima::fastrtps::rtps::Locator_t local;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
-  local.kind = LOCATOR_KIND_UDPv4;
-  builtin.initialPeersList.push_back(local);
-  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  onestack::dds::ParticipantOptions o;
+  o.domain = domain;
+  o.name = "onestack_bench";
+  return onestack::dds::create_participant(o);
 }
 
 Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::microseconds gap) {
@@ -362,6 +360,195 @@ Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::mi
   return r;
 }
 
+// ------------------------------------------- Fast DDS zero-copy (data-sharing + loans)
+// Fast DDS's fastest documented mode for a same-host hop: a plain, bounded type, the
+// writer's samples loaned from its data-sharing pool (DataWriter::loan_sample), readers
+// taking loans into that pool (take() into a LoanableSequence, return_loan()); nothing is
+// serialized or copied.
+struct PlainHeader {  // the start of every plain sample; the payload bytes follow
+  std::int64_t t_ns;
+  std::uint64_t seq;
+};
+
+class PlainType final : public fdds::TopicDataType {
+ public:
+  explicit PlainType(std::size_t bytes) {
+    setName("bench::msg::dds_::Plain_");
+    m_typeSize = static_cast<std::uint32_t>(sizeof(PlainHeader) + ((bytes + 7) / 8) * 8);
+    m_isGetKeyDefined = false;
+  }
+  bool is_bounded() const override { return true; }
+  bool is_plain() const override { return true; }
+  // Only used off the data-sharing path (not in this benchmark): the raw bytes.
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    if (payload->max_size < m_typeSize + 4) return false;
+    payload->data[0] = 0, payload->data[1] = 1, payload->data[2] = 0, payload->data[3] = 0;
+    std::memcpy(payload->data + 4, data, m_typeSize - 4);
+    payload->length = m_typeSize;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (payload->length < 4) return false;
+    std::memcpy(data, payload->data + 4, std::min<std::size_t>(payload->length - 4, m_typeSize));
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void*) override {
+    const std::uint32_t n = m_typeSize + 4;
+    return [n]() { return n; };
+  }
+  void* createData() override { return ::operator new(m_typeSize, std::align_val_t(8)); }
+  void deleteData(void* data) override { ::operator delete(data, std::align_val_t(8)); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::chrono::microseconds gap,
+                           bool intraprocess) {
+  Result r{intraprocess ? "fastdds-zc" : "fastdds-ds", bytes, readers};
+  // Fast DDS's intra-process delivery hands the writer's change to the reader inside the
+  // process; with it off, same-process endpoints take the data-sharing path as separate
+  // processes do. Both are measured; the faster is the peer.
+  eprosima::fastrtps::LibrarySettingsAttributes lib;
+  lib.intraprocess_delivery = intraprocess ? eprosima::fastrtps::INTRAPROCESS_FULL : eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  struct Restore {
+    ~Restore() {
+      eprosima::fastrtps::LibrarySettingsAttributes full;
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(full);
+    }
+  } restore;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* part = host_local_participant(78);
+  if (!part) {
+    std::fprintf(stderr, "fastdds-zc: cannot create participant\n");
+    return r;
+  }
+  fdds::TypeSupport type(new PlainType(bytes));
+  type.register_type(part);
+  fdds::Topic* topic = part->create_topic("rt/bench_plain", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Publisher* pub = part->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* sub = part->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+  wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  wq.history().depth = 4;
+  wq.data_sharing().automatic();  // on for a plain type between endpoints on one host
+  fdds::DataWriter* writer = pub->create_datawriter(topic, wq);
+  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  rq.history().depth = 4;
+  rq.data_sharing().automatic();
+  std::vector<fdds::DataReader*> dreaders;
+  for (int i = 0; i < readers; ++i) dreaders.push_back(sub->create_datareader(topic, rq));
+  if (!writer || std::find(dreaders.begin(), dreaders.end(), nullptr) != dreaders.end()) {
+    std::fprintf(stderr, "fastdds-zc: cannot create endpoints for %zu bytes\n", bytes);
+    return r;
+  }
+  if (writer->get_qos().data_sharing().kind() == fdds::OFF) std::fprintf(stderr, "fastdds-zc: data sharing is off\n");
+  const auto until = SteadyClock::now() + std::chrono::seconds(10);
+  fdds::PublicationMatchedStatus st;
+  while (SteadyClock::now() < until) {
+    writer->get_publication_matched_status(st);
+    if (st.current_count >= readers) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  {  // fill the pool's samples once: payload contents are the application's work, not the hop's
+    std::vector<void*> held;
+    for (int k = 0; k < 16; ++k) {
+      void* s = nullptr;
+      if (writer->loan_sample(s) != ReturnCode_t::RETCODE_OK) break;
+      std::memset(s, 0x5a, type->m_typeSize);
+      held.push_back(s);
+    }
+    for (void* s : held) writer->discard_loan(s);
+  }
+  std::vector<std::vector<double>> lat(readers);
+  for (auto& l : lat) l.reserve(iterations);
+  std::vector<std::atomic<std::uint64_t>> seen(readers);
+  std::atomic<bool> stop{false};
+  std::atomic<bool> measuring{true};
+  std::atomic<int> not_loaned{0};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < readers; ++i)
+    threads.emplace_back([&, i] {
+      fdds::WaitSet ws;
+      fdds::StatusCondition& cond = dreaders[i]->get_statuscondition();
+      cond.set_enabled_statuses(fdds::StatusMask::data_available());
+      ws.attach_condition(cond);
+      fdds::ConditionSeq active;
+      fdds::LoanableSequence<PlainHeader> samples;
+      fdds::SampleInfoSeq infos;
+      while (!stop.load()) {
+        ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+        while (dreaders[i]->take(samples, infos) == ReturnCode_t::RETCODE_OK) {
+          if (samples.has_ownership()) not_loaned.fetch_add(1);  // a loan points into the writer's pool
+          for (fdds::LoanableCollection::size_type k = 0; k < infos.length(); ++k) {
+            if (!infos[k].valid_data) continue;
+            const std::int64_t t = now_ns();
+            const PlainHeader& h = samples[k];
+            if (measuring.load() && lat[i].size() < lat[i].capacity())
+              lat[i].push_back(static_cast<double>(t - h.t_ns) * 1e-3);
+            seen[i].store(h.seq + 1, std::memory_order_release);
+          }
+          dreaders[i]->return_loan(samples, infos);
+        }
+      }
+    });
+  auto send = [&](std::uint64_t seq) {
+    void* s = nullptr;
+    if (writer->loan_sample(s) != ReturnCode_t::RETCODE_OK) return false;
+    auto* h = static_cast<PlainHeader*>(s);
+    h->seq = seq;
+    h->t_ns = now_ns();
+    return writer->write(s);
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < iterations; ++i) {
+    if (!send(static_cast<std::uint64_t>(i))) {
+      std::fprintf(stderr, "fastdds-zc: message %d not sent\n", i);
+      break;
+    }
+    if (!wait_all(seen, static_cast<std::uint64_t>(i) + 1, 5.0)) {
+      std::fprintf(stderr, "fastdds-zc: message %d not delivered\n", i);
+      break;
+    }
+    std::this_thread::sleep_for(gap);
+  }
+  std::vector<double> all;
+  for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
+  summarize(std::move(all), r);
+  measuring = false;
+  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
+  std::uint64_t sent = 0;
+  const auto t0 = SteadyClock::now();
+  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500))
+    if (send(base + sent)) ++sent;
+  std::uint64_t last = 0;
+  const auto settle = SteadyClock::now() + std::chrono::seconds(2);
+  while (SteadyClock::now() < settle) {
+    std::uint64_t m = UINT64_MAX;
+    for (auto& s : seen) m = std::min<std::uint64_t>(m, s.load());
+    if (m >= base + sent || m == last) break;
+    last = m;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::uint64_t delivered = UINT64_MAX;
+  for (int i = 0; i < readers; ++i) delivered = std::min<std::uint64_t>(delivered, seen[i].load() - base);
+  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stop = true;
+  for (auto& t : threads) t.join();
+  if (not_loaned.load() > 0) std::fprintf(stderr, "fastdds-zc: %d takes were copies, not loans\n", not_loaned.load());
+  for (auto* d : dreaders) sub->delete_datareader(d);
+  pub->delete_datawriter(writer);
+  part->delete_publisher(pub);
+  part->delete_subscriber(sub);
+  part->delete_topic(topic);
+  factory->delete_participant(part);
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -381,13 +568,15 @@ int main(int argc, char** argv) {
   const int iterations = quick ? 200 : 2000;
   const auto gap = std::chrono::microseconds(200);
   std::vector<Result> results;
-  std::printf("%-9s %9s %7s %11s %11s %14s\n", "system", "payload", "readers", "median_us", "p99_us", "throughput/s");
+  std::printf("%-10s %9s %7s %11s %11s %14s\n", "system", "payload", "readers", "median_us", "p99_us", "throughput/s");
   for (std::size_t bytes : {std::size_t{64}, std::size_t{64} << 10, std::size_t{4} << 20})
     for (int readers : {1, 8}) {
-      for (int sys = 0; sys < 2; ++sys) {
-        Result r = sys == 0 ? bench_onestack(bytes, readers, iterations, spin_us, gap)
-                            : bench_dds(bytes, readers, quick ? 100 : std::min(iterations, bytes > 1'000'000 ? 300 : 2000), gap);
-        std::printf("%-9s %9zu %7d %11.2f %11.2f %14.0f\n", r.system.c_str(), r.bytes, r.readers, r.median_us, r.p99_us,
+      for (int sys = 0; sys < 4; ++sys) {
+        const int dds_iterations = quick ? 100 : std::min(iterations, bytes > 1'000'000 ? 300 : 2000);
+        Result r = sys == 0   ? bench_onestack(bytes, readers, iterations, spin_us, gap)
+                   : sys == 1 ? bench_dds(bytes, readers, dds_iterations, gap)
+                              : bench_dds_zero_copy(bytes, readers, iterations, gap, sys == 2);
+        std::printf("%-10s %9zu %7d %11.2f %11.2f %14.0f\n", r.system.c_str(), r.bytes, r.readers, r.median_us, r.p99_us,
                     r.throughput_hz);
         std::fflush(stdout);
         results.push_back(r);
