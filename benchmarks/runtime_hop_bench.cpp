@@ -249,7 +249,7 @@ fdds::DomainParticipant* host_local_participant(int domain) {
 Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::microseconds gap) {
   Result r{"fastdds", bytes, readers};
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* part = host_local_participant(77);
+  fdds::DomainParticipant* part = host_local_participant(100);
   if (!part) {
     std::fprintf(stderr, "fastdds: cannot create participant\n");
     return r;
@@ -275,6 +275,8 @@ Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::mi
   for (int i = 0; i < readers; ++i) dreaders.push_back(sub->create_datareader(topic, rq));
   if (!writer || std::find(dreaders.begin(), dreaders.end(), nullptr) != dreaders.end()) {
     std::fprintf(stderr, "fastdds: cannot create endpoints for %zu bytes\n", bytes);
+    part->delete_contained_entities();
+    factory->delete_participant(part);
     return r;
   }
   // Wait for matching.
@@ -374,14 +376,16 @@ class PlainType final : public fdds::TopicDataType {
  public:
   explicit PlainType(std::size_t bytes) {
     setName("bench::msg::dds_::Plain_");
-    m_typeSize = static_cast<std::uint32_t>(sizeof(PlainHeader) + ((bytes + 7) / 8) * 8);
+    // Fast DDS counts the 4-byte representation header in a plain type's size: a loaned
+    // sample is m_typeSize - 4 bytes after it.
+    m_typeSize = static_cast<std::uint32_t>(4 + sizeof(PlainHeader) + ((bytes + 7) / 8) * 8);
     m_isGetKeyDefined = false;
   }
   bool is_bounded() const override { return true; }
   bool is_plain() const override { return true; }
   // Only used off the data-sharing path (not in this benchmark): the raw bytes.
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
-    if (payload->max_size < m_typeSize + 4) return false;
+    if (payload->max_size < m_typeSize) return false;
     payload->data[0] = 0, payload->data[1] = 1, payload->data[2] = 0, payload->data[3] = 0;
     std::memcpy(payload->data + 4, data, m_typeSize - 4);
     payload->length = m_typeSize;
@@ -389,14 +393,14 @@ class PlainType final : public fdds::TopicDataType {
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     if (payload->length < 4) return false;
-    std::memcpy(data, payload->data + 4, std::min<std::size_t>(payload->length - 4, m_typeSize));
+    std::memcpy(data, payload->data + 4, std::min<std::size_t>(payload->length - 4, m_typeSize - 4));
     return true;
   }
   std::function<std::uint32_t()> getSerializedSizeProvider(void*) override {
-    const std::uint32_t n = m_typeSize + 4;
+    const std::uint32_t n = m_typeSize;
     return [n]() { return n; };
   }
-  void* createData() override { return ::operator new(m_typeSize, std::align_val_t(8)); }
+  void* createData() override { return ::operator new(m_typeSize - 4, std::align_val_t(8)); }
   void deleteData(void* data) override { ::operator delete(data, std::align_val_t(8)); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
@@ -417,7 +421,7 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
     }
   } restore;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* part = host_local_participant(78);
+  fdds::DomainParticipant* part = host_local_participant(101);
   if (!part) {
     std::fprintf(stderr, "fastdds-zc: cannot create participant\n");
     return r;
@@ -443,10 +447,11 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
   std::vector<fdds::DataReader*> dreaders;
   for (int i = 0; i < readers; ++i) dreaders.push_back(sub->create_datareader(topic, rq));
   if (!writer || std::find(dreaders.begin(), dreaders.end(), nullptr) != dreaders.end()) {
-    std::fprintf(stderr, "fastdds-zc: cannot create endpoints for %zu bytes\n", bytes);
+    std::fprintf(stderr, "%s: cannot create endpoints for %zu bytes\n", r.system.c_str(), bytes);
+    part->delete_contained_entities();
+    factory->delete_participant(part);
     return r;
   }
-  if (writer->get_qos().data_sharing().kind() == fdds::OFF) std::fprintf(stderr, "fastdds-zc: data sharing is off\n");
   const auto until = SteadyClock::now() + std::chrono::seconds(10);
   fdds::PublicationMatchedStatus st;
   while (SteadyClock::now() < until) {
@@ -459,7 +464,7 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
     for (int k = 0; k < 16; ++k) {
       void* s = nullptr;
       if (writer->loan_sample(s) != ReturnCode_t::RETCODE_OK) break;
-      std::memset(s, 0x5a, type->m_typeSize);
+      std::memset(s, 0x5a, type->m_typeSize - 4);
       held.push_back(s);
     }
     for (void* s : held) writer->discard_loan(s);
@@ -539,7 +544,7 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
   r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
   stop = true;
   for (auto& t : threads) t.join();
-  if (not_loaned.load() > 0) std::fprintf(stderr, "fastdds-zc: %d takes were copies, not loans\n", not_loaned.load());
+  if (not_loaned.load() > 0) std::fprintf(stderr, "%s: %d takes were copies, not loans\n", r.system.c_str(), not_loaned.load());
   for (auto* d : dreaders) sub->delete_datareader(d);
   pub->delete_datawriter(writer);
   part->delete_publisher(pub);

@@ -206,8 +206,11 @@ std::vector<std::string> read_lines(const std::filesystem::path& file) {
 
 }  // namespace
 
+// Each test case runs in its own process (catch_discover_tests) on a domain range of its
+// own, all at or below 101: 60-69 the bridged-name check, 70-79 this one, 80-89 discovery,
+// 90-99 security (test_discovery.cpp uses 20-59).
 TEST_CASE("two processes on loopback: the tools read and command the running stack over DDS") {
-  const int domain = 150 + static_cast<int>(getpid() % 80);
+  const int domain = 70 + static_cast<int>(getpid() % 10);
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   Child stack({ONESTACK_BINARY, "run", (test::source_dir() / "configs/dds_demo.yaml").string(), "--duration",
                std::to_string(static_cast<int>(300 * slowdown()))});
@@ -355,7 +358,7 @@ TEST_CASE("two processes on loopback: the tools read and command the running sta
 TEST_CASE("discovery in any start order: eight tools and a ROS 2 node first, then the stack") {
   // Fast DDS's default announces to four participant ports per peer address; a stack
   // started after four tools used to meet only those four.
-  const int domain = 150 + static_cast<int>((getpid() + 40) % 80);
+  const int domain = 80 + static_cast<int>(getpid() % 10);
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   const double wait_s = 60 * slowdown();
   const auto dir = std::filesystem::temp_directory_path() / ("onestack_dds_discovery_" + std::to_string(getpid()));
@@ -402,6 +405,7 @@ TEST_CASE("discovery in any start order: eight tools and a ROS 2 node first, the
   }
   CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
   unsetenv("ROS_DOMAIN_ID");
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("DDS Security across processes: identities read and command as permitted, strangers do neither") {
@@ -411,34 +415,39 @@ TEST_CASE("DDS Security across processes: identities read and command as permitt
   REQUIRE(test::run_shell(tool + " " + (dir / "ours").string() + " >/dev/null").exit_code == 0);
   // Another CA's operator: a valid certificate, but not one this stack's CA signed.
   REQUIRE(test::run_shell(tool + " " + (dir / "foreign").string() + " --operator operator >/dev/null").exit_code == 0);
-  const int domain = 150 + static_cast<int>((getpid() + 20) % 80);
+  const int domain = 90 + static_cast<int>(getpid() % 10);
   const std::string pipeline = (dir / "secure.yaml").string();
   {
     std::ofstream f(pipeline);
     f << "clock: system\nscheduler: {mode: realtime, threads: 2}\ndiagnostics: {rate_hz: 5}\ncomponents:\n"
       << "  - name: dds\n    component: dds_bridge\n    params:\n      domain: " << domain
-      << "\n      security: ours\n      outbound: [diagnostics/summary]\n      inbound: [operator/command]\n"
+      << "\n      security: ours/stack\n      outbound: [diagnostics/summary]\n      inbound: [operator/command]\n"
       << "      command_sources: [onestack-cli]\n";
   }
   Child stack({ONESTACK_BINARY, "run", pipeline, "--duration", std::to_string(static_cast<int>(120 * slowdown()))});
   const std::string d = " --domain " + std::to_string(domain) + " ";
-  const std::string ours = "--security " + (dir / "ours").string();
-  const std::string foreign = "--security " + (dir / "foreign").string();
+  const std::string viewer = "--security " + (dir / "ours" / "viewer").string();
+  const std::string ours = "--security " + (dir / "ours" / "operator").string();
+  const std::string foreign = "--security " + (dir / "foreign" / "operator").string();
   auto secs = [](double s) { return " --timeout " + std::to_string(s * slowdown()) + " "; };
 
   // A viewer reads (the topic is encrypted on the wire; it decrypts with its session keys).
   test::CommandResult viewed;
   REQUIRE(eventually(30, [&] {
-    viewed = run_onestack("echo diagnostics/summary --once" + d + ours + " --identity viewer" + secs(5));
+    viewed = run_onestack("echo diagnostics/summary --once" + d + viewer + secs(5));
     return viewed.exit_code == 0;
   }));
   const json diag = json::parse(viewed.out, nullptr, false);
   REQUIRE(diag.is_object());
   CHECK(diag["status"][0]["name"] == "dds");
   // ... but may not command: access control refuses its writer.
-  auto viewer_cmd = run_onestack("send stop" + d + ours + " --identity viewer" + secs(5));
+  auto viewer_cmd = run_onestack("send stop" + d + viewer + secs(5));
   CHECK(viewer_cmd.exit_code != 0);
   CHECK_THAT(viewer_cmd.err, Catch::Contains("cannot create a DDS writer on rt/operator/command"));
+  // Nor may the stack's own identity (a stolen one must not command other vehicles).
+  auto stack_cmd = run_onestack("send stop" + d + "--security " + (dir / "ours" / "stack").string() + secs(5));
+  CHECK(stack_cmd.exit_code != 0);
+  CHECK_THAT(stack_cmd.err, Catch::Contains("cannot create a DDS writer on rt/operator/command"));
   // The operator commands, and the stack accepts.
   auto op = run_onestack("send stop --reason secure" + d + ours + secs(15));
   INFO(op.err);
@@ -453,7 +462,7 @@ TEST_CASE("DDS Security across processes: identities read and command as permitt
     CHECK_THAT(cmd.err, Catch::Contains("no reader of rt/operator/command"));
   }
   // What the bridge counted: only the operator's command arrived.
-  auto after = run_onestack("echo diagnostics/summary --once" + d + ours + " --identity viewer" + secs(5));
+  auto after = run_onestack("echo diagnostics/summary --once" + d + viewer + secs(5));
   REQUIRE(after.exit_code == 0);
   CHECK_THAT(after.out, Catch::Contains("accepted 1, rejected 0"));
   CHECK(stack.interrupt_and_wait(15 * slowdown()) == 0);
@@ -462,9 +471,18 @@ TEST_CASE("DDS Security across processes: identities read and command as permitt
 
 TEST_CASE("DDS Security files that are missing are named") {
   onestack::dds::ParticipantOptions o;
-  o.security = {"/nonexistent/onestack-dds-security", "stack"};
+  o.security = {"/nonexistent/onestack-dds-security/stack", ""};
   CHECK_THROWS_WITH(onestack::dds::create_participant(o),
-                    Catch::Contains("/nonexistent/onestack-dds-security/ca.pem is missing"));
+                    Catch::Contains("/nonexistent/onestack-dds-security/stack/ca.pem is missing"));
+  // The identity is the bundle's folder name unless given: its files are named after it.
+  const auto dir = std::filesystem::temp_directory_path() / ("onestack_dds_sec_files_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "stack");
+  for (const char* f : {"ca.pem", "governance.p7s", "permissions.p7s"}) std::ofstream(dir / "stack" / f) << "x";
+  o.security = {(dir / "stack").string() + "/", ""};
+  CHECK_THROWS_WITH(onestack::dds::create_participant(o), Catch::Contains("stack/stack.pem is missing"));
+  o.security.identity = "other";
+  CHECK_THROWS_WITH(onestack::dds::create_participant(o), Catch::Contains("stack/other.pem is missing"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridge") {
@@ -480,7 +498,7 @@ TEST_CASE("every topic the table marks as bridged has a DDS mapping in the bridg
     names.push_back(name);
   }
   const std::string yaml = "components:\n  - {name: dds, component: dds_bridge, params: {domain: " +
-                           std::to_string(90 + getpid() % 50) + ", outbound: [" + out +  // not the two-process range
+                           std::to_string(60 + getpid() % 10) + ", outbound: [" + out +  // not the other tests' domains
                            "], inbound: [mission/request, operator/command]}}\n";
   INFO(yaml);
   // Building the bridge creates every topic, and a DDS topic whose name breaks the rmw rules

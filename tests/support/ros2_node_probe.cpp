@@ -1,8 +1,9 @@
-// A stand-in for a ROS 2 node on this host, configured the way rmw_fastrtps (Humble)
-// configures a node's participant under ROS_LOCALHOST_ONLY=1: the UDPv4 transport only
-// (no shared memory), whitelisted to 127.0.0.1, Fast DDS's default SIMPLE discovery (its
-// multicast group, on loopback because of the whitelist, plus Fast DDS's default initial
-// peers). With --shm the shared-memory transport is added, as a default Humble node has it.
+// A stand-in for a ROS 2 node on this host confined to it, set up the way rmw_fastrtps sets
+// up localhost-only mode (ROS_LOCALHOST_ONLY=1): the UDPv4 transport whitelisted to
+// 127.0.0.1 and Fast DDS's default SIMPLE discovery (its multicast group, on loopback
+// because of the whitelist). Without --shm it has no shared memory (a node with
+// FASTDDS_BUILTIN_TRANSPORTS=UDPv4); --shm adds the shared-memory transport, as some
+// rmw_fastrtps releases do in that mode.
 //
 //   onestack_ros2_node_probe DOMAIN COUNT TIMEOUT_S [--shm]
 //

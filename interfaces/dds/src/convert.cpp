@@ -70,6 +70,7 @@ ros::PoseStamped to_pose_stamped(const msgs::Pose& in) {
 }
 
 ros::TFMessage to_tf(const msgs::Pose& in) {
+  if (!in.valid) return {};  // no transform rather than a wrong one
   ros::TransformStamped t;
   t.header(header(in.stamp, kWorldFrame));
   t.child_frame_id(kVehicleFrame);

@@ -1,6 +1,7 @@
 #include "onestack/dds/participant.hpp"
 #include "onestack/topics.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
@@ -38,7 +39,10 @@ bool parse_ipv4(const std::string& s, unsigned char out[4]) {
 // named (Fast DDS itself only says that the participant could not be created).
 void add_security(fdds::DomainParticipantQos& qos, const SecurityOptions& s) {
   namespace fs = std::filesystem;
-  if (s.identity.empty()) throw std::invalid_argument("DDS Security: no identity given for " + s.dir);
+  fs::path folder = fs::path(s.dir).lexically_normal();
+  if (!folder.has_filename()) folder = folder.parent_path();  // "dir/"
+  const std::string identity = s.identity.empty() ? folder.filename().string() : s.identity;
+  if (identity.empty()) throw std::invalid_argument("DDS Security: no identity for " + s.dir);
   auto file = [&](const std::string& name) {
     const fs::path p = fs::absolute(fs::path(s.dir) / name);
     std::error_code ec;
@@ -49,8 +53,8 @@ void add_security(fdds::DomainParticipantQos& qos, const SecurityOptions& s) {
   auto& props = qos.properties().properties();
   props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
-  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.identity + ".pem"));
-  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(s.identity + ".key"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(identity + ".pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(identity + ".key"));
   props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
@@ -59,6 +63,12 @@ void add_security(fdds::DomainParticipantQos& qos, const SecurityOptions& s) {
 }
 
 }  // namespace
+
+int participants_per_host(int domain) {
+  // Participant id i listens on 7400 + 250 d + 10 + 2 i (and + 11 for user data).
+  const int first = static_cast<int>(kDiscoveryPortBase + kDiscoveryDomainGain * domain) + 11;
+  return std::clamp((65535 - first) / 2 + 1, 0, kMaxParticipantsPerHost);
+}
 
 fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   if (options.domain < 0 || options.domain > kMaxDomain)
@@ -75,6 +85,9 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   for (const auto& ip : t.peers)
     if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
       throw std::invalid_argument("DDS peer '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
+  if (!t.peers.empty() && t.interfaces.empty())
+    throw std::invalid_argument("DDS peers need a network interface to reach them: name this host's address in "
+                                "interfaces (with 127.0.0.1 alone nothing leaves the host)");
 
   fdds::DomainParticipantQos qos;
   qos.name(options.name);
@@ -82,8 +95,10 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   if (t.shared_memory)
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  // Every initial peer address without a port stands for this many participant ports.
-  udp->maxInitialPeersRange = static_cast<std::uint32_t>(t.participant_range);
+  // Every initial peer address without a port stands for this many participant ports, as
+  // many as the domain's port range holds.
+  const int range = std::min(t.participant_range, participants_per_host(options.domain));
+  udp->maxInitialPeersRange = static_cast<std::uint32_t>(range);
   udp->interfaceWhiteList.push_back("127.0.0.1");
   for (const auto& ip : t.interfaces) udp->interfaceWhiteList.push_back(ip);
   qos.transport().user_transports.push_back(udp);
@@ -108,6 +123,9 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
   for (const auto& ip : t.peers) builtin.initialPeersList.push_back(udp_locator(ip));
   builtin.avoid_builtin_multicast = true;
+  // A process's participant ids start at 0; on a taken port Fast DDS tries the next one, as
+  // often as this says (its default, 100, would stop short of the range).
+  builtin.mutation_tries = static_cast<std::uint32_t>(range);
   if (t.multicast) {
     // ROS 2's discovery group on the whitelisted interfaces (127.0.0.1 and `interfaces`).
     auto group = udp_locator(kDiscoveryMulticastGroup);
@@ -123,8 +141,8 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain) +
                              (options.security.dir.empty()
                                   ? std::string()
-                                  : " with DDS Security identity '" + options.security.identity + "' from " +
-                                        options.security.dir + " (files not signed by its ca.pem, or expired?)"));
+                                  : " with DDS Security from " + options.security.dir +
+                                        " (files not signed by its ca.pem, not yet or no longer valid?)"));
   return participant;
 }
 

@@ -93,6 +93,8 @@ TEST_CASE("outbound conversions keep ROS 2 semantics") {
     p.stamp = runtime::Time(2'500'000'000);
     p.pose.position = {10, -4, 0.5};
     p.pose.orientation = msgs::Quaternion::from_yaw(0.3);
+    CHECK(dds::to_tf(p).transforms().empty());  // not valid (yet): no transform
+    p.valid = true;
     const auto tf = dds::to_tf(p);
     REQUIRE(tf.transforms().size() == 1);
     const auto& t = tf.transforms()[0];

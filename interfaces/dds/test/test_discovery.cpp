@@ -34,7 +34,9 @@ namespace rtps_t = eprosima::fastrtps::rtps;
 namespace discovery_test {
 
 // A domain of its own per test process, so parallel test runs do not meet.
-int test_domain(int offset) { return 20 + static_cast<int>((getpid() * 7 + offset) % 120); }
+// Domains 20..59 (the DDS edge tests use 60..99; above 101 the ports reach into Linux's
+// ephemeral range).
+int test_domain(int offset) { return 20 + static_cast<int>((getpid() * 7 + offset) % 40); }
 
 // UDP ports this process has sockets bound to (from /proc: its socket inodes in /proc/net/udp).
 std::multiset<unsigned> own_udp_ports() {
@@ -229,4 +231,11 @@ TEST_CASE("discovery options are checked") {
   o = {};
   o.transport.interfaces = {"10.0.0"};
   CHECK_THROWS_WITH(onestack::dds::create_participant(o), Catch::Contains("interface '10.0.0'"));
+  o = {};
+  o.transport.peers = {"192.0.2.7"};  // reachable only through an interface of this host's
+  CHECK_THROWS_WITH(onestack::dds::create_participant(o), Catch::Contains("need a network interface"));
+  // The port range ends at 65535: fewer participant ids on the highest domains.
+  CHECK(onestack::dds::participants_per_host(0) == 120);
+  CHECK(onestack::dds::participants_per_host(101) == 120);
+  CHECK(onestack::dds::participants_per_host(232) == (65535 - (7400 + 250 * 232 + 11)) / 2 + 1);
 }

@@ -110,12 +110,18 @@ function leaves(v, where, out) {
   return out;
 }
 
-function repeatedValues(expected, type) {
-  const first = new Map(), errors = [];
+// Values that two or more fields share, except where all but one of them are fields the
+// sample allows to repeat (the conversion fixes them).
+function repeatedValues(expected, type, allowed) {
+  const byValue = new Map(), errors = [];
   for (const [where, value] of leaves(expected, "", [])) {
-    if (first.has(value))
-      errors.push([[where, first.get(value)], `${type}${where} repeats ${value} of ${type}${first.get(value)} (a swap would pass)`]);
-    else first.set(value, where);
+    if (!byValue.has(value)) byValue.set(value, []);
+    byValue.get(value).push(where);
+  }
+  for (const [value, paths] of byValue) {
+    const strict = paths.filter((p) => !allowed.some((r) => r.test(p)));
+    if (strict.length >= 2)
+      errors.push(`${type}: ${strict.join(", ")} all carry ${value} (a swap would pass)`);
   }
   return errors;
 }
@@ -170,9 +176,7 @@ for (const f of files) {
   const { type, expected, repeats_allowed = [] } = JSON.parse(fs.readFileSync(path.join(samplesDir, f), "utf8"));
   const bytes = fs.readFileSync(path.join(samplesDir, f.replace(/\.json$/, ".cdr")));
   const allowed = repeats_allowed.map((r) => new RegExp("^" + r + "$"));
-  // A repeat is allowed when either of its two fields is one the sample names.
-  const errors = repeatedValues(expected, type).filter(([paths]) => !paths.some((p) => allowed.some((r) => r.test(p))))
-                   .map(([, message]) => message);
+  const errors = repeatedValues(expected, type, allowed);
   try {
     const mr = new MessageReader(definitions(type));
     // MessageReader.readMessage, with the reader kept to see where decoding stopped.

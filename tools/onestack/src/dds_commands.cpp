@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -53,7 +55,7 @@ const char* kUsage =
     "                                              exits 0 only when the stack accepted it\n"
     "common: --domain N (default $ROS_DOMAIN_ID or 0)  --interface IPV4 (repeatable; default this host only)\n"
     "        --peer IPV4 (another host to announce to, repeatable)  --multicast (discovery multicast too)\n"
-    "        --security DIR (DDS Security files of tools/dds-security)  --identity NAME (default operator)\n"
+    "        --security DIR (a bundle of tools/dds-security)  --identity NAME (default: DIR's name)\n"
     "        --timeout SEC (wait for the stack, default 10)  --json (topics)\n";
 
 constexpr const char* kStatusTopic = "rt/operator/status";
@@ -63,7 +65,8 @@ struct ToolOptions {
   std::vector<std::string> args;
   int domain = -1;
   std::vector<std::string> interfaces, peers;
-  std::string security_dir, identity = "operator";
+  std::string security_dir, identity;  // identity "": the bundle's folder name
+  bool identity_given = false;
   bool multicast = false;
   double timeout_s = 10;
   double duration_s = 2;
@@ -509,7 +512,7 @@ int publish_once(const ToolOptions& o, const std::string& ros_type, const std::s
   if (!w) throw std::runtime_error("cannot create a DDS writer on " + topic);
   // The stack's decision comes on rt/operator/status: listen before sending.
   const auto* status_info = dds::find_type("onestack_msgs/msg/CommandStatus");
-  auto* r = s.subscriber()->create_datareader(s.topic(kStatusTopic, *status_info), dds::reader_qos(true, false, 32));
+  auto* r = s.subscriber()->create_datareader(s.topic(kStatusTopic, *status_info), dds::reader_qos(true, true, 32));
   if (!r) throw std::runtime_error(std::string("cannot create a DDS reader on ") + kStatusTopic);
   const auto until = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   fdds::PublicationMatchedStatus st;
@@ -607,7 +610,7 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--peer") o.peers.push_back(value());
       else if (a == "--multicast") o.multicast = true;
       else if (a == "--security") o.security_dir = value();
-      else if (a == "--identity") o.identity = value();
+      else if (a == "--identity") o.identity = value(), o.identity_given = true;
       else if (a == "--timeout") o.timeout_s = parse_number(a, value(), 0.1, 86400);
       else if (a == "--duration") o.duration_s = parse_number(a, value(), 0.1, 3600);
       else if (a == "--once") o.once = true;
@@ -620,7 +623,15 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--cancel") o.cancel = true;
       else if (a == "--reason") o.reason = value();
       else if (a == "--source") o.source = value();
-      else if (a == "--sequence") o.sequence = static_cast<std::uint64_t>(parse_number(a, value(), 1, 9e18));
+      else if (a == "--sequence") {
+        const std::string v = value();
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+        if (v.empty() || v[0] == '-' || *end != '\0' || errno == ERANGE || n == 0)
+          throw std::invalid_argument("--sequence: '" + v + "' is not a whole number >= 1");
+        o.sequence = n;
+      }
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
@@ -631,6 +642,8 @@ int dds_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     err << "error: " << e.what() << "\n" << kUsage;
     return 2;
   }
+  if (o.security_dir.empty() && o.identity_given)
+    return err << "error: --identity needs --security DIR\n" << kUsage, 2;
   InterruptScope signals;
   try {
     if (o.tool == "topics") return tool_topics(o, out, err);

@@ -235,6 +235,17 @@ std::optional<double> age_of(const fdds::SampleInfo& info) {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() - sent;
 }
 
+// A stop is obeyed from an allowed source even when stale (CommandAuthority).
+bool is_stop(const dds::ros::OperatorCommand& c) {
+  return c.command() == static_cast<std::uint8_t>(msgs::OperatorCommand::Kind::kStop);
+}
+bool is_stop(const dds::ros::MissionRequest&) { return false; }
+
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
 template <class Dds, class PubSub, rt::Message Msg>
 class InboundTopic final : public Inbound, public fdds::DataReaderListener {
  public:
@@ -252,10 +263,20 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
       if (!info.valid_data) continue;
       Pending p;
       std::string why = dds::from_dds(sample, p.msg, limits_);
-      if (why.empty()) why = authority_.admit(sample.source(), sample.sequence_number(), age_of(info));
+      if (why.empty())
+        why = authority_.admit(sample.source(), sample.sequence_number(), age_of(info), is_stop(sample), wall_ns());
       if (!why.empty()) {
         reject(why);
-        ctx_.log().warn("{}: rejected a sample: {}", spec_.dds_name, why);
+        // At most one line per second: a flood of refused samples must not flood the log.
+        const auto t = std::chrono::steady_clock::now();
+        if (t - last_log_ >= std::chrono::seconds(1)) {
+          ctx_.log().warn("{}: rejected a sample{}: {}", spec_.dds_name,
+                          unlogged_ ? " (and " + std::to_string(unlogged_) + " more since the last line)" : "", why);
+          last_log_ = t;
+          unlogged_ = 0;
+        } else {
+          ++unlogged_;
+        }
         status_->post(spec_.topic, sample.source(), sample.sequence_number(), false, std::move(why));
         continue;
       }
@@ -301,6 +322,8 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
   rt::Context& ctx_;
   dds::InboundLimits limits_;
   CommandAuthority authority_;  // the listener's only
+  std::chrono::steady_clock::time_point last_log_{};  // listener thread only
+  std::uint64_t unlogged_ = 0;
   StatusOut* status_;
   rt::Writer<Msg> writer_;
   fdds::DataReader* reader_ = nullptr;
@@ -341,8 +364,9 @@ class DdsBridge final : public rt::Component {
         .add_double("max_command_age", 2.0, "s", "inbound commands sent longer ago than this are stale", 0.01, 3600)
         .add_string("participant", "onestack", "DDS participant name")
         .add_string("security", "",
-                    "directory of DDS Security files (tools/dds-security); empty: no authentication or encryption")
-        .add_string("identity", "stack", "with security: the identity (<security>/<identity>.pem, .key)")
+                    "a bundle of tools/dds-security (relative to the pipeline file): DDS Security; empty: none")
+        .add_string("identity", "",
+                    "with security: the identity (<security>/<identity>.pem, .key); empty: the bundle's folder name")
         .add_string("vehicle", "",
                     "vehicle file: its LiDAR mounts go out on rt/tf_static (base_link -> lidar_<i>); empty: none");
     return s;
@@ -377,6 +401,9 @@ class DdsBridge final : public rt::Component {
     po.transport.participant_range = static_cast<int>(p.get_int("discovery_range"));
     if (const std::string dir = p.get_string("security"); !dir.empty())
       po.security = {ctx.resolve_path(dir), p.get_string("identity")};
+    if (!po.transport.interfaces.empty() && po.transport.peers.empty() && !po.transport.multicast)
+      ctx.log().warn("interfaces are named but neither peers nor multicast: no participant on another host is "
+                     "announced to (name them in peers, or set multicast: true)");
     participant_ = dds::create_participant(po);
     dds_ = std::make_unique<DdsSide>(participant_);
 
@@ -389,6 +416,9 @@ class DdsBridge final : public rt::Component {
       BridgedTopic status;
       status.topic = "operator/status";
       status.dds_name = "rt/operator/status";
+      // Transient-local: a sender's reader that matched the bridge before the bridge matched
+      // it still gets the decision on its command.
+      status.transient_local = true;
       status.depth = 32;
       status_out_ = std::make_unique<StatusOut>(
           dds_->writer(status.dds_name, new onestack_msgs::msg::dds_::CommandStatus_PubSubType(), status));
@@ -423,7 +453,7 @@ class DdsBridge final : public rt::Component {
                    po.transport.interfaces.empty() && po.transport.peers.empty() ? "this host only"
                                                                                   : "with network interfaces or peers",
                    std::string(po.transport.multicast ? ", multicast discovery" : ", no multicast") +
-                       (po.security.dir.empty() ? ", no DDS Security" : ", DDS Security as " + po.security.identity),
+                       (po.security.dir.empty() ? ", no DDS Security" : ", DDS Security from " + po.security.dir),
                    outbound_.size(),
                    inbound_.size());
   }

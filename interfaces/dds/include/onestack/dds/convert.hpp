@@ -25,7 +25,8 @@ runtime::Time from_ros_time(const ros::Time& t);
 
 ros::PoseStamped to_pose_stamped(const msgs::Pose& pose);
 ros::Odometry to_odometry(const msgs::Pose& pose);
-// The vehicle in the world for /tf: one transform map -> base_link at the pose's stamp.
+// The vehicle in the world for /tf: one transform map -> base_link at the pose's stamp;
+// none while the pose is not valid.
 ros::TFMessage to_tf(const msgs::Pose& pose);
 
 // A fixed frame on the vehicle (a sensor mount) for /tf_static: offset and roll, pitch,

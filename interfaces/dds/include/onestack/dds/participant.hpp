@@ -23,7 +23,8 @@ class TopicDataType;
 namespace onestack::dds {
 
 // Participants per host and domain the well-known ports leave room for (RTPS port mapping:
-// 7400 + 250 * domain + 10 + 2 * participant id stays below the next domain's ports).
+// 7400 + 250 * domain + 10 + 2 * participant id stays below the next domain's ports); on
+// the highest domains fewer, as the ports end at 65535 (participants_per_host).
 inline constexpr int kMaxParticipantsPerHost = 120;
 inline constexpr const char* kDiscoveryMulticastGroup = "239.255.0.1";
 inline constexpr std::uint32_t kDiscoveryPortBase = 7400, kDiscoveryDomainGain = 250;
@@ -36,12 +37,12 @@ struct TransportOptions {
   int participant_range = kMaxParticipantsPerHost;  // participant ports announced to per address
 };
 
-// DDS Security (Fast DDS's builtin PKI-DH, Access-Permissions, AES-GCM-GMAC) from the
-// files tools/dds-security makes: <dir>/ca.pem, governance.p7s, permissions.p7s and the
-// identity's <dir>/<identity>.pem and .key. Empty dir: no security.
+// DDS Security (Fast DDS's builtin PKI-DH, Access-Permissions, AES-GCM-GMAC) from one of
+// the bundles tools/dds-security makes: <dir>/ca.pem, governance.p7s, permissions.p7s and
+// the identity's <dir>/<identity>.pem and .key. Empty dir: no security.
 struct SecurityOptions {
   std::string dir;
-  std::string identity;
+  std::string identity;  // empty: the folder's name (tools/dds-security names bundles so)
 };
 
 struct ParticipantOptions {
@@ -52,6 +53,9 @@ struct ParticipantOptions {
   // Discovery callbacks from the very first announcement on (optional, not owned).
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
+
+// Participant ids whose discovery port exists on `domain`: 120, down to 63 on domain 232.
+int participants_per_host(int domain);
 
 // The participant, or throws runtime::Error naming the domain and the reason.
 eprosima::fastdds::dds::DomainParticipant* create_participant(const ParticipantOptions& options);
