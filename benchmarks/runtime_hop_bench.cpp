@@ -246,6 +246,90 @@ fdds::DomainParticipant* host_local_participant(int domain) {
   return onestack::dds::create_participant(o);
 }
 
+// The measurement both Fast DDS variants share: wait for the readers to match, one WaitSet
+// thread per reader (`drain(i, seen_fn)` takes what reader i has and calls
+// seen_fn(t_ns, seq) per sample), latency one message at a time, then throughput back to
+// back for 0.5 s; deletes the endpoints and the participant.
+template <class Drain, class Send>
+Result run_dds_hop(Result r, fdds::DomainParticipant* part, fdds::Publisher* pub, fdds::Subscriber* sub,
+                   fdds::Topic* topic, fdds::DataWriter* writer, const std::vector<fdds::DataReader*>& dreaders,
+                   int iterations, std::chrono::microseconds gap, Drain drain, Send send) {
+  const int readers = static_cast<int>(dreaders.size());
+  const auto until = SteadyClock::now() + std::chrono::seconds(10);
+  fdds::PublicationMatchedStatus st;
+  while (SteadyClock::now() < until) {
+    writer->get_publication_matched_status(st);
+    if (st.current_count >= readers) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::vector<std::vector<double>> lat(readers);
+  for (auto& l : lat) l.reserve(iterations);
+  std::vector<std::atomic<std::uint64_t>> seen(readers);
+  std::atomic<bool> stop{false};
+  std::atomic<bool> measuring{true};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < readers; ++i)
+    threads.emplace_back([&, i] {
+      fdds::WaitSet ws;
+      fdds::StatusCondition& cond = dreaders[i]->get_statuscondition();
+      cond.set_enabled_statuses(fdds::StatusMask::data_available());
+      ws.attach_condition(cond);
+      fdds::ConditionSeq active;
+      auto on_sample = [&](std::int64_t t_ns, std::uint64_t seq) {
+        const std::int64_t t = now_ns();
+        if (measuring.load() && lat[i].size() < lat[i].capacity()) lat[i].push_back(static_cast<double>(t - t_ns) * 1e-3);
+        seen[i].store(seq + 1, std::memory_order_release);
+      };
+      while (!stop.load()) {
+        ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
+        drain(i, on_sample);
+      }
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < iterations; ++i) {
+    if (!send(static_cast<std::uint64_t>(i))) {
+      std::fprintf(stderr, "%s: message %d not sent\n", r.system.c_str(), i);
+      break;
+    }
+    if (!wait_all(seen, static_cast<std::uint64_t>(i) + 1, 5.0)) {
+      std::fprintf(stderr, "%s: message %d not delivered\n", r.system.c_str(), i);
+      break;
+    }
+    std::this_thread::sleep_for(gap);
+  }
+  std::vector<double> all;
+  for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
+  summarize(std::move(all), r);
+  measuring = false;
+  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
+  std::uint64_t sent = 0;
+  const auto t0 = SteadyClock::now();
+  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500))
+    if (send(base + sent)) ++sent;
+  std::uint64_t last = 0;
+  const auto settle = SteadyClock::now() + std::chrono::seconds(2);
+  while (SteadyClock::now() < settle) {  // keep-last: readers may skip some; wait until they go quiet
+    std::uint64_t m = UINT64_MAX;
+    for (auto& sn : seen) m = std::min<std::uint64_t>(m, sn.load());
+    if (m >= base + sent || m == last) break;
+    last = m;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Delivered = messages every reader took (keep-last may drop under overload, like latest readers).
+  std::uint64_t delivered = UINT64_MAX;
+  for (int i = 0; i < readers; ++i) delivered = std::min<std::uint64_t>(delivered, seen[i].load() - base);
+  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stop = true;
+  for (auto& t : threads) t.join();
+  for (auto* d : dreaders) sub->delete_datareader(d);
+  pub->delete_datawriter(writer);
+  part->delete_publisher(pub);
+  part->delete_subscriber(sub);
+  part->delete_topic(topic);
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(part);
+  return r;
+}
+
 Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::microseconds gap) {
   Result r{"fastdds", bytes, readers};
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -279,87 +363,20 @@ Result bench_dds(std::size_t bytes, int readers, int iterations, std::chrono::mi
     factory->delete_participant(part);
     return r;
   }
-  // Wait for matching.
-  const auto until = SteadyClock::now() + std::chrono::seconds(10);
-  fdds::PublicationMatchedStatus st;
-  while (SteadyClock::now() < until) {
-    writer->get_publication_matched_status(st);
-    if (st.current_count >= readers) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  std::vector<std::vector<double>> lat(readers);
-  for (auto& l : lat) l.reserve(iterations);
-  std::vector<std::atomic<std::uint64_t>> seen(readers);
-  std::atomic<bool> stop{false};
-  std::atomic<bool> measuring{true};
-  std::vector<std::thread> threads;
-  for (int i = 0; i < readers; ++i)
-    threads.emplace_back([&, i] {
-      fdds::WaitSet ws;
-      fdds::StatusCondition& cond = dreaders[i]->get_statuscondition();
-      cond.set_enabled_statuses(fdds::StatusMask::data_available());
-      ws.attach_condition(cond);
-      Payload sample;
-      fdds::SampleInfo info;
-      fdds::ConditionSeq active;
-      while (!stop.load()) {
-        ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
-        while (dreaders[i]->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-          if (!info.valid_data) continue;
-          const std::int64_t t = now_ns();
-          if (measuring.load() && lat[i].size() < lat[i].capacity())
-            lat[i].push_back(static_cast<double>(t - sample.t_ns) * 1e-3);
-          seen[i].store(sample.seq + 1, std::memory_order_release);
-        }
-      }
-    });
   Payload msg;
   msg.data.assign(bytes, 0x5a);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  for (int i = 0; i < iterations; ++i) {
-    msg.seq = static_cast<std::uint64_t>(i);
-    msg.t_ns = now_ns();
-    writer->write(&msg);
-    if (!wait_all(seen, static_cast<std::uint64_t>(i) + 1, 5.0)) {
-      std::fprintf(stderr, "fastdds: message %d not delivered\n", i);
-      break;
-    }
-    std::this_thread::sleep_for(gap);
-  }
-  std::vector<double> all;
-  for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
-  summarize(std::move(all), r);
-  measuring = false;
-  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
-  std::uint64_t sent = 0;
-  const auto t0 = SteadyClock::now();
-  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500)) {
-    msg.seq = base + sent;
-    msg.t_ns = now_ns();
-    if (writer->write(&msg)) ++sent;
-  }
-  std::uint64_t last = 0;
-  const auto settle = SteadyClock::now() + std::chrono::seconds(2);
-  while (SteadyClock::now() < settle) {  // keep-last: readers may skip some; wait until they go quiet
-    std::uint64_t m = UINT64_MAX;
-    for (auto& s : seen) m = std::min<std::uint64_t>(m, s.load());
-    if (m >= base + sent || m == last) break;
-    last = m;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  // Delivered = messages every reader took (keep-last may drop under overload, like latest readers).
-  std::uint64_t delivered = UINT64_MAX;
-  for (int i = 0; i < readers; ++i) delivered = std::min<std::uint64_t>(delivered, seen[i].load() - base);
-  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
-  stop = true;
-  for (auto& t : threads) t.join();
-  for (auto* d : dreaders) sub->delete_datareader(d);
-  pub->delete_datawriter(writer);
-  part->delete_publisher(pub);
-  part->delete_subscriber(sub);
-  part->delete_topic(topic);
-  factory->delete_participant(part);
-  return r;
+  return run_dds_hop(
+      r, part, pub, sub, topic, writer, dreaders, iterations, gap,
+      [&, sample = std::vector<Payload>(dreaders.size())](int i, auto& on_sample) mutable {
+        fdds::SampleInfo info;
+        while (dreaders[i]->take_next_sample(&sample[i], &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) on_sample(sample[i].t_ns, sample[i].seq);
+      },
+      [&](std::uint64_t seq) {
+        msg.seq = seq;
+        msg.t_ns = now_ns();
+        return writer->write(&msg);
+      });
 }
 
 // ------------------------------------------- Fast DDS zero-copy (data-sharing + loans)
@@ -452,13 +469,6 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
     factory->delete_participant(part);
     return r;
   }
-  const auto until = SteadyClock::now() + std::chrono::seconds(10);
-  fdds::PublicationMatchedStatus st;
-  while (SteadyClock::now() < until) {
-    writer->get_publication_matched_status(st);
-    if (st.current_count >= readers) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
   {  // fill the pool's samples once: payload contents are the application's work, not the hop's
     std::vector<void*> held;
     for (int k = 0; k < 16; ++k) {
@@ -469,38 +479,7 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
     }
     for (void* s : held) writer->discard_loan(s);
   }
-  std::vector<std::vector<double>> lat(readers);
-  for (auto& l : lat) l.reserve(iterations);
-  std::vector<std::atomic<std::uint64_t>> seen(readers);
-  std::atomic<bool> stop{false};
-  std::atomic<bool> measuring{true};
   std::atomic<int> not_loaned{0};
-  std::vector<std::thread> threads;
-  for (int i = 0; i < readers; ++i)
-    threads.emplace_back([&, i] {
-      fdds::WaitSet ws;
-      fdds::StatusCondition& cond = dreaders[i]->get_statuscondition();
-      cond.set_enabled_statuses(fdds::StatusMask::data_available());
-      ws.attach_condition(cond);
-      fdds::ConditionSeq active;
-      fdds::LoanableSequence<PlainHeader> samples;
-      fdds::SampleInfoSeq infos;
-      while (!stop.load()) {
-        ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
-        while (dreaders[i]->take(samples, infos) == ReturnCode_t::RETCODE_OK) {
-          if (samples.has_ownership()) not_loaned.fetch_add(1);  // a loan points into the writer's pool
-          for (fdds::LoanableCollection::size_type k = 0; k < infos.length(); ++k) {
-            if (!infos[k].valid_data) continue;
-            const std::int64_t t = now_ns();
-            const PlainHeader& h = samples[k];
-            if (measuring.load() && lat[i].size() < lat[i].capacity())
-              lat[i].push_back(static_cast<double>(t - h.t_ns) * 1e-3);
-            seen[i].store(h.seq + 1, std::memory_order_release);
-          }
-          dreaders[i]->return_loan(samples, infos);
-        }
-      }
-    });
   auto send = [&](std::uint64_t seq) {
     void* s = nullptr;
     if (writer->loan_sample(s) != ReturnCode_t::RETCODE_OK) return false;
@@ -509,48 +488,19 @@ Result bench_dds_zero_copy(std::size_t bytes, int readers, int iterations, std::
     h->t_ns = now_ns();
     return writer->write(s);
   };
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  for (int i = 0; i < iterations; ++i) {
-    if (!send(static_cast<std::uint64_t>(i))) {
-      std::fprintf(stderr, "fastdds-zc: message %d not sent\n", i);
-      break;
+  // One sequence pair per reader thread.
+  std::vector<fdds::LoanableSequence<PlainHeader>> samples(dreaders.size());
+  std::vector<fdds::SampleInfoSeq> infos(dreaders.size());
+  auto drain = [&](int i, auto& on_sample) {
+    while (dreaders[i]->take(samples[i], infos[i]) == ReturnCode_t::RETCODE_OK) {
+      if (samples[i].has_ownership()) not_loaned.fetch_add(1);  // a loan points into the writer's pool
+      for (fdds::LoanableCollection::size_type k = 0; k < infos[i].length(); ++k)
+        if (infos[i][k].valid_data) on_sample(samples[i][k].t_ns, samples[i][k].seq);
+      dreaders[i]->return_loan(samples[i], infos[i]);
     }
-    if (!wait_all(seen, static_cast<std::uint64_t>(i) + 1, 5.0)) {
-      std::fprintf(stderr, "fastdds-zc: message %d not delivered\n", i);
-      break;
-    }
-    std::this_thread::sleep_for(gap);
-  }
-  std::vector<double> all;
-  for (auto& l : lat) all.insert(all.end(), l.begin(), l.end());
-  summarize(std::move(all), r);
-  measuring = false;
-  const std::uint64_t base = static_cast<std::uint64_t>(iterations);
-  std::uint64_t sent = 0;
-  const auto t0 = SteadyClock::now();
-  while (SteadyClock::now() - t0 < std::chrono::milliseconds(500))
-    if (send(base + sent)) ++sent;
-  std::uint64_t last = 0;
-  const auto settle = SteadyClock::now() + std::chrono::seconds(2);
-  while (SteadyClock::now() < settle) {
-    std::uint64_t m = UINT64_MAX;
-    for (auto& s : seen) m = std::min<std::uint64_t>(m, s.load());
-    if (m >= base + sent || m == last) break;
-    last = m;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  std::uint64_t delivered = UINT64_MAX;
-  for (int i = 0; i < readers; ++i) delivered = std::min<std::uint64_t>(delivered, seen[i].load() - base);
-  r.throughput_hz = static_cast<double>(delivered) / std::chrono::duration<double>(SteadyClock::now() - t0).count();
-  stop = true;
-  for (auto& t : threads) t.join();
+  };
+  r = run_dds_hop(r, part, pub, sub, topic, writer, dreaders, iterations, gap, drain, send);
   if (not_loaned.load() > 0) std::fprintf(stderr, "%s: %d takes were copies, not loans\n", r.system.c_str(), not_loaned.load());
-  for (auto* d : dreaders) sub->delete_datareader(d);
-  pub->delete_datawriter(writer);
-  part->delete_publisher(pub);
-  part->delete_subscriber(sub);
-  part->delete_topic(topic);
-  factory->delete_participant(part);
   return r;
 }
 
