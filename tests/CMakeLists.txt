@@ -36,7 +36,7 @@ target_link_libraries(onestack_ros2_node_probe PRIVATE onestack::dds)
 add_executable(onestack_dds_edge_tests support/catch_main.cpp test_dds_edge.cpp)
 target_link_libraries(onestack_dds_edge_tests PRIVATE onestack_test_support onestack::dds)
 target_compile_definitions(onestack_dds_edge_tests PRIVATE ROS2_NODE_PROBE="$<TARGET_FILE:onestack_ros2_node_probe>")
-add_dependencies(onestack_dds_edge_tests onestack onestack_ros2_node_probe dds_bridge sim_embedded lanelet2_loader ekf_gnss_odom
+add_dependencies(onestack_dds_edge_tests onestack onestack_ros2_node_probe dds_bridge sim_embedded lanelet2_loader ekf_gnss_odom lidar_perception
   constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit trajectory_controller)
 catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 900)
 
