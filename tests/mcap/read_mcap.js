@@ -27,6 +27,16 @@ const decompressHandlers = {
   },
 };
 const dir = process.argv[2];
+const crcTable = Array.from({ length: 256 }, (_, i) => {
+  let c = i;
+  for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+  return c >>> 0;
+});
+function crc32(u8) {
+  let c = 0xffffffff;
+  for (const b of u8) c = crcTable[(c ^ b) & 0xff] ^ (c >>> 8);
+  return (c ^ 0xffffffff) >>> 0;
+}
 const hex = (u8) => Buffer.from(u8.buffer, u8.byteOffset, u8.byteLength).toString("hex");
 let failed = 0;
 function fail(what) {
@@ -38,7 +48,7 @@ function compare(name, got, expected) {
   if (got.length !== expected.length) return fail(`${name}: ${got.length} messages read, ${expected.length} written`);
   for (let i = 0; i < expected.length; i++) {
     const g = got[i], e = expected[i];
-    for (const k of ["topic", "schema", "log_time", "publish_time", "data"])
+    for (const k of ["topic", "schema", "sequence", "log_time", "publish_time", "data"])
       if (String(g[k]) !== String(e[k])) return fail(`${name}: message ${i}: ${k} read ${g[k]}, written ${e[k]}`);
   }
   console.log(`ok   ${name}: ${got.length} messages`);
@@ -62,7 +72,7 @@ function streamMessages(bytes) {
     else if (rec.type === "Channel") channels.set(rec.id, rec);
     else if (rec.type === "Message") {
       const ch = channels.get(rec.channelId);
-      out.push({ topic: ch.topic, schema: schemas.get(ch.schemaId).name, log_time: rec.logTime,
+      out.push({ topic: ch.topic, schema: schemas.get(ch.schemaId).name, sequence: rec.sequence, log_time: rec.logTime,
                  publish_time: rec.publishTime, data: hex(rec.data) });
     }
   }
@@ -79,12 +89,39 @@ function streamMessages(bytes) {
       const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
       if (reader.chunkIndexes.length < 3) fail(`${name}: ${reader.chunkIndexes.length} chunks, expected several`);
       const stats = reader.statistics;
+      const want = JSON.parse(fs.readFileSync(path.join(dir, name + ".json"), "utf8")).stats;
       if (!stats || Number(stats.messageCount) !== expected.length)
         fail(`${name}: statistics count ${stats && stats.messageCount}, written ${expected.length}`);
+      else {
+        const perTopic = {};
+        for (const [id, n] of stats.channelMessageCounts) perTopic[reader.channelsById.get(id).topic] = Number(n);
+        const got = { schemas: stats.schemaCount, channels: stats.channelCount, chunks: stats.chunkCount,
+                      first: Number(stats.messageStartTime), last: Number(stats.messageEndTime), per_channel: perTopic };
+        const canon = (o) => o && typeof o === "object"
+          ? "{" + Object.keys(o).sort().map((k) => JSON.stringify(k) + ":" + canon(o[k])).join(",") + "}"
+          : JSON.stringify(o);
+        if (canon(got) !== canon(want))
+          fail(`${name}: statistics ${JSON.stringify(got)}, expected ${JSON.stringify(want)}`);
+        if (reader.chunkIndexes.length !== want.chunks) fail(`${name}: ${reader.chunkIndexes.length} chunk indexes`);
+      }
+      // The data section's CRC (DataEnd, 13 bytes before the summary), which @mcap/core skips.
+      const summaryStart = Number(reader.footer.summaryStart);
+      const dataEnd = summaryStart - 13;
+      const stored = bytes.readUInt32LE(dataEnd + 9);
+      if (bytes[dataEnd] !== 0x0f || stored !== crc32(bytes.subarray(0, dataEnd)))
+        fail(`${name}: DataEnd CRC ${stored} does not match the data section`);
+      // Every summary offset points at a run of records of its opcode, exactly.
+      if (reader.summaryOffsetsByOpcode.size < 3) fail(`${name}: ${reader.summaryOffsetsByOpcode.size} summary offsets`);
+      for (const [op, so] of reader.summaryOffsetsByOpcode) {
+        let at = Number(so.groupStart);
+        const end = at + Number(so.groupLength);
+        while (at < end && bytes[at] === op) at += 9 + Number(bytes.readBigUInt64LE(at + 1));
+        if (at !== end) fail(`${name}: summary offset of opcode ${op} does not cover its records`);
+      }
       const got = [];
       for await (const m of reader.readMessages({ validateCrcs: true })) {
         const ch = reader.channelsById.get(m.channelId);
-        got.push({ topic: ch.topic, schema: reader.schemasById.get(ch.schemaId).name, log_time: m.logTime,
+        got.push({ topic: ch.topic, schema: reader.schemasById.get(ch.schemaId).name, sequence: m.sequence, log_time: m.logTime,
                    publish_time: m.publishTime, data: hex(m.data) });
       }
       compare(`${name} (indexed)`, got, expected);
@@ -99,6 +136,7 @@ function streamMessages(bytes) {
   const cut = streamMessages(fs.readFileSync(path.join(dir, "cut.mcap")));
   const kept = JSON.parse(fs.readFileSync(path.join(dir, "cut.json"), "utf8")).messages;
   if (cut.done) fail("cut: the reader claims a complete file");
+  if (cut.error) fail(`cut: ${cut.error.message} (expected to stop at the cut, not to fail)`);
   compare("cut (stream, complete chunks)", cut.messages, kept);
   process.exit(failed ? 1 : 0);
 })();

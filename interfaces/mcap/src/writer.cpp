@@ -68,7 +68,7 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
 
 Writer::Writer(const std::filesystem::path& file, WriterOptions options) : path_(file.string()), opt_(std::move(options)) {
   if (opt_.chunk_size == 0) throw std::invalid_argument("MCAP chunk size must be > 0");
-  f_ = std::fopen(path_.c_str(), "wb");
+  f_.reset(std::fopen(path_.c_str(), "wb"));
   if (!f_) throw std::runtime_error("cannot open " + path_ + " for writing: " + std::strerror(errno));
   out(std::string(kMagic, 8));
   std::string h;
@@ -125,6 +125,7 @@ std::string channel_record(std::uint16_t id, std::uint16_t schema, const std::st
 
 void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, const void* data,
                    std::size_t size) {
+  if (failed_) throw std::runtime_error("MCAP writer for " + path_ + " failed earlier");
   if (closed_) throw std::logic_error("MCAP writer for " + path_ + " is closed");
   if (channel_id == 0 || channel_id > channels_.size())
     throw std::invalid_argument("MCAP: unknown channel " + std::to_string(channel_id));
@@ -199,22 +200,29 @@ void Writer::flush_chunk() {
   }
   idx.index_length = offset_ - index_start;
   chunk_indexes_.push_back(std::move(idx));
-  std::fflush(f_);  // a cut after this keeps the whole chunk
+  if (std::fflush(f_.get()) != 0) fail("flushing");  // a cut after this keeps the whole chunk
   chunk_.clear();
   chunk_index_.clear();
   std::fill(schema_in_chunk_.begin(), schema_in_chunk_.end(), false);
   std::fill(channel_in_chunk_.begin(), channel_in_chunk_.end(), false);
 }
 
+void Writer::fail(const std::string& what) {
+  const std::string why = std::strerror(errno);
+  failed_ = true;
+  f_.reset();  // closed now: what was flushed (the complete chunks) stays
+  throw std::runtime_error(what + " " + path_ + " failed: " + why);
+}
+
 void Writer::out(const std::string& bytes) {
-  if (std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size())
-    throw std::runtime_error("writing " + path_ + " failed: " + std::strerror(errno));
+  if (failed_) throw std::runtime_error("MCAP writer for " + path_ + " failed earlier");
+  if (std::fwrite(bytes.data(), 1, bytes.size(), f_.get()) != bytes.size()) fail("writing");
   data_crc_ = crc32(bytes.data(), bytes.size(), data_crc_);
   offset_ += bytes.size();
 }
 
 void Writer::close() {
-  if (closed_ || !f_) return;
+  if (closed_ || failed_ || !f_) return;
   closed_ = true;
   flush_chunk();
   {
@@ -285,17 +293,17 @@ void Writer::close() {
   u8(footer, kFooter);
   le<std::uint64_t>(footer, 8 + 8 + 4);
   le<std::uint64_t>(footer, summary_start);
-  le<std::uint64_t>(footer, groups.empty() ? 0 : summary_offset_start);
+  le<std::uint64_t>(footer, summary_offset_start);  // Statistics is always there: never empty
   const std::uint32_t crc = crc32(footer.data(), footer.size(), crc32(summary.data(), summary.size()));
   le<std::uint32_t>(footer, crc);
   out(summary);
   out(footer);
   out(std::string(kMagic, 8));
-  if (std::fclose(f_) != 0) {
-    f_ = nullptr;
-    throw std::runtime_error("closing " + path_ + " failed");
+  if (std::fflush(f_.get()) != 0) fail("flushing");
+  if (std::fclose(f_.release()) != 0) {
+    failed_ = true;
+    throw std::runtime_error("closing " + path_ + " failed: " + std::strerror(errno));
   }
-  f_ = nullptr;
 }
 
 }  // namespace onestack::mcap

@@ -1,7 +1,7 @@
 // Writes MCAP files for an independent reader to check (tests/mcap/read_mcap.js):
 //   <dir>/<name>.mcap   zstd, lz4 and stored chunks, small chunks so there are several
 //   <dir>/<name>.json   every message written: topic, schema, log/publish time, data (hex)
-//   <dir>/cut.mcap      the stored file cut in the middle of its last chunk (a power cut)
+//   <dir>/cut.mcap      the stored file cut in the middle of its last chunk (as a crash leaves it)
 //   <dir>/cut.json      the messages of the chunks before the cut
 #include <filesystem>
 #include <fstream>
@@ -30,6 +30,7 @@ struct Written {
   json messages = json::array();
   std::vector<std::uint64_t> chunk_ends;     // file size after each flushed chunk
   std::vector<std::size_t> chunk_last;       // index of the last message in that chunk
+  json stats;
 };
 
 Written write(const fs::path& file, mcap::Compression compression) {
@@ -42,6 +43,7 @@ Written write(const fs::path& file, mcap::Compression compression) {
   const auto c1 = w.add_channel(pose, "/point", "cdr", {{"offered_qos_profiles", ""}});
   const auto c2 = w.add_channel(text, "/text", "cdr");
   Written out;
+  std::uint32_t sequence[2] = {0, 0};
   for (int i = 0; i < 60; ++i) {
     const bool point = i % 3 != 0;
     std::string data(4, '\0');
@@ -65,10 +67,14 @@ Written write(const fs::path& file, mcap::Compression compression) {
     out.messages.push_back({{"topic", point ? "/point" : "/text"},
                             {"schema", point ? "geometry_msgs/msg/Point" : "std_msgs/msg/String"},
                             {"log_time", t},
+                            {"sequence", sequence[point ? 0 : 1]++},
                             {"publish_time", t + 7},
                             {"data", hex(data)}});
   }
   w.close();
+  out.stats = {{"schemas", 2}, {"channels", 2}, {"chunks", out.chunk_ends.size() + (out.chunk_last.empty() || out.chunk_last.back() != 59 ? 1 : 0)},
+               {"first", 1'000'000'000ULL}, {"last", 1'000'000'000ULL + 59 * 10'000'000ULL},
+               {"per_channel", {{"/point", 40}, {"/text", 20}}}};
   return out;
 }
 
@@ -85,7 +91,7 @@ int main(int argc, char** argv) {
     for (auto [name, c] : {std::pair{"zstd", mcap::Compression::kZstd}, std::pair{"lz4", mcap::Compression::kLz4},
                            std::pair{"none", mcap::Compression::kNone}}) {
       const Written wr = write(dir / (std::string(name) + ".mcap"), c);
-      std::ofstream(dir / (std::string(name) + ".json")) << json{{"messages", wr.messages}}.dump(1);
+      std::ofstream(dir / (std::string(name) + ".json")) << json{{"messages", wr.messages}, {"stats", wr.stats}}.dump(1);
       if (c != mcap::Compression::kNone) continue;
       // Cut in the middle of the last chunk: the messages of the earlier chunks survive.
       if (wr.chunk_ends.size() < 3) throw std::runtime_error("expected several chunks");

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "onestack/mcap/writer.hpp"
 
@@ -34,4 +35,34 @@ TEST_CASE("an MCAP file starts and ends with the magic, bad use is refused") {
   CHECK(static_cast<unsigned char>(bytes[bytes.size() - 37]) == 0x02);  // the footer's opcode
   std::filesystem::remove(file);
   CHECK_THROWS_WITH(mcap::Writer("/nonexistent-dir/x.mcap", {}), Catch::Contains("/nonexistent-dir/x.mcap"));
+}
+
+TEST_CASE("after an I/O error the writer is failed: it closes the file and refuses more") {
+  if (!std::filesystem::exists("/dev/full")) return;  // Linux: every write fails with ENOSPC
+  mcap::WriterOptions o;
+  o.chunk_size = 100;
+  o.compression = mcap::Compression::kNone;
+  std::unique_ptr<mcap::Writer> w;
+  try {
+    w = std::make_unique<mcap::Writer>("/dev/full", o);
+  } catch (const std::runtime_error&) {
+    SUCCEED("the header could not be written");
+    return;
+  }
+  const auto s = w->add_schema("std_msgs/msg/String", "ros2msg", "string data\n");
+  const auto c = w->add_channel(s, "/x", "cdr");
+  const std::string payload(64, 'x');
+  bool threw = false;
+  for (int i = 0; i < 10 && !threw; ++i) {
+    try {
+      w->write(c, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(i), payload.data(), payload.size());
+    } catch (const std::runtime_error& e) {
+      threw = true;
+      CHECK_THAT(e.what(), Catch::Contains("/dev/full"));
+    }
+  }
+  REQUIRE(threw);
+  CHECK(w->failed());
+  CHECK_THROWS_WITH(w->write(c, 99, 99, payload.data(), payload.size()), Catch::Contains("failed earlier"));
+  CHECK_NOTHROW(w->close());
 }

@@ -1,12 +1,15 @@
 #pragma once
 // A small MCAP writer of our own (no C++ MCAP package is in Debian): chunked, indexed,
 // with a summary (schemas, channels, statistics, chunk indexes, summary offsets), CRC-32
-// on chunks and summary, chunks compressed with zstd or lz4 (frame format) or stored.
-// docs/recording.md. Not thread-safe: one writer thread owns it.
+// on chunks, the data section and the summary, chunks compressed with zstd or lz4 (frame
+// format) or stored. docs/recording.md. Not thread-safe: one writer thread owns it.
+// After an I/O error the writer is failed: the file is closed at once (keeping the chunks
+// written before) and every later call throws.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,8 +44,11 @@ class Writer {
   // One message; throws std::invalid_argument for an unknown channel, runtime_error on I/O.
   void write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
              const void* data, std::size_t size);
-  // Flushes the open chunk, writes DataEnd, the summary and the footer; idempotent.
+  // Flushes the open chunk, writes DataEnd, the summary and the footer; idempotent. Throws
+  // on an I/O error (the file is closed either way). The destructor closes too but cannot
+  // report errors: call close() to see them.
   void close();
+  bool failed() const { return failed_; }
 
   std::uint64_t messages() const { return message_count_; }
   std::uint64_t bytes() const { return offset_; }
@@ -63,8 +69,12 @@ class Writer {
   };
   void flush_chunk();
   void out(const std::string& bytes);  // to the file, counting offset and the data CRC
+  [[noreturn]] void fail(const std::string& what);  // closes the file, marks the writer failed, throws
 
-  std::FILE* f_ = nullptr;
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, FileCloser> f_;
   std::string path_;
   WriterOptions opt_;
   std::vector<Schema> schemas_;
@@ -79,7 +89,7 @@ class Writer {
   std::uint64_t message_count_ = 0, first_time_ = 0, last_time_ = 0;
   std::uint64_t offset_ = 0;
   std::uint32_t data_crc_ = 0;
-  bool closed_ = false;
+  bool closed_ = false, failed_ = false;
 };
 
 }  // namespace onestack::mcap
