@@ -36,6 +36,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(OnestackPlugin)
 include(OnestackLibrary)
+include(OnestackNodeCheck)
 
 if(ONESTACK_BUILD_TESTS)
   enable_testing()

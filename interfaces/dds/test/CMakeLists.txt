@@ -6,15 +6,8 @@ catch_discover_tests(test_dds)
 
 # Wire check by an independent ROS 2 CDR decoder (npm packages installed by tools/install-deps
 # into tests/dds/wire/node_modules). Where Node.js or the packages are missing the test fails
-# and says so (run_wire_check.cmake).
+# and says so (cmake/OnestackNodeCheck.cmake).
 add_executable(dds_wire_samples wire_samples.cpp)
 target_link_libraries(dds_wire_samples PRIVATE onestack::dds)
-find_program(NODE_EXECUTABLE NAMES node nodejs)
-set(node "${NODE_EXECUTABLE}")
-if(NOT NODE_EXECUTABLE)
-  set(node "")
-endif()
-add_test(NAME dds_wire_check_ros2_decoder
-  COMMAND ${CMAKE_COMMAND} -DSAMPLES=$<TARGET_FILE:dds_wire_samples> -DNODE=${node}
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/wire_samples -DSCRIPT=${CMAKE_SOURCE_DIR}/tests/dds/wire/wire_check.js
-          -DMSG_ROOT=${CMAKE_SOURCE_DIR}/interfaces/dds/msg -P ${CMAKE_SOURCE_DIR}/tests/dds/wire/run_wire_check.cmake)
+onestack_add_node_check(dds_wire_check_ros2_decoder SAMPLES $<TARGET_FILE:dds_wire_samples>
+  SCRIPT ${CMAKE_SOURCE_DIR}/tests/dds/wire/wire_check.js ARGS ${CMAKE_SOURCE_DIR}/interfaces/dds/msg)

@@ -7,12 +7,5 @@ catch_discover_tests(test_mcap)
 # where Node.js or the packages are missing.
 add_executable(mcap_samples mcap_samples.cpp)
 target_link_libraries(mcap_samples PRIVATE onestack::mcap nlohmann_json::nlohmann_json)
-find_program(NODE_EXECUTABLE NAMES node nodejs)
-set(node "${NODE_EXECUTABLE}")
-if(NOT NODE_EXECUTABLE)
-  set(node "")
-endif()
-add_test(NAME mcap_read_back_by_mcap_core
-  COMMAND ${CMAKE_COMMAND} -DSAMPLES=$<TARGET_FILE:mcap_samples> -DNODE=${node}
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mcap_samples -DSCRIPT=${CMAKE_SOURCE_DIR}/tests/mcap/read_mcap.js
-          -DMODULES=${CMAKE_SOURCE_DIR}/tests/dds/wire/node_modules -P ${CMAKE_SOURCE_DIR}/tests/mcap/run_read_mcap.cmake)
+onestack_add_node_check(mcap_read_back_by_mcap_core SAMPLES $<TARGET_FILE:mcap_samples>
+  SCRIPT ${CMAKE_SOURCE_DIR}/tests/mcap/read_mcap.js)
