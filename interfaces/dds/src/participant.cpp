@@ -78,13 +78,14 @@ fdds::DomainParticipant* create_participant(const ParticipantOptions& options) {
   if (t.participant_range < 1 || t.participant_range > kMaxParticipantsPerHost)
     throw std::invalid_argument("DDS discovery range " + std::to_string(t.participant_range) + " is outside 1.." +
                                 std::to_string(kMaxParticipantsPerHost) + " participants per host");
-  unsigned char bytes[4];
-  for (const auto& ip : t.interfaces)
-    if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
-      throw std::invalid_argument("DDS interface '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
-  for (const auto& ip : t.peers)
-    if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
-      throw std::invalid_argument("DDS peer '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
+  auto require_unicast = [](const std::vector<std::string>& ips, const char* what) {
+    unsigned char bytes[4];
+    for (const auto& ip : ips)
+      if (!parse_ipv4(ip, bytes) || bytes[0] == 0 || bytes[0] >= 224)
+        throw std::invalid_argument(std::string("DDS ") + what + " '" + ip + "' is not a unicast IPv4 address (a.b.c.d)");
+  };
+  require_unicast(t.interfaces, "interface");
+  require_unicast(t.peers, "peer");
   if (!t.peers.empty() && t.interfaces.empty())
     throw std::invalid_argument("DDS peers need a network interface to reach them: name this host's address in "
                                 "interfaces (with 127.0.0.1 alone nothing leaves the host)");

@@ -192,15 +192,19 @@ class Inbound {
 
 // The bridge's decisions on inbound commands, written to rt/operator/status by the bridge
 // thread (from the listener for refusals, from the step for accepted commands).
+// This host's wall clock in ns since the epoch: what senders stamp and number commands by.
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
 class StatusOut {
  public:
   explicit StatusOut(fdds::DataWriter* writer) : writer_(writer) {}
   void post(const std::string& topic, const std::string& source, std::uint64_t sequence, bool accepted,
             std::string reason) {
     dds::ros::CommandStatus s;
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::system_clock::now().time_since_epoch()).count();
-    s.header().stamp(dds::to_ros_time(rt::Time(ns)));  // wall clock: for the sender to compare
+    s.header().stamp(dds::to_ros_time(rt::Time(static_cast<std::int64_t>(wall_ns()))));  // for the sender to compare
     s.topic(topic);
     s.source(source);
     s.sequence_number(sequence);
@@ -226,13 +230,12 @@ class StatusOut {
   std::vector<dds::ros::CommandStatus> pending_, writing_;
 };
 
-// Seconds since the sender wrote the sample (its DDS source timestamp, the sender's wall
-// clock); nullopt when the sample carries none.
-std::optional<double> age_of(const fdds::SampleInfo& info) {
+// Seconds from the sender's write (its DDS source timestamp, the sender's wall clock) to
+// `now_ns`; nullopt when the sample carries none.
+std::optional<double> age_of(const fdds::SampleInfo& info, std::uint64_t now_ns) {
   const auto& t = info.source_timestamp;
   if (t == eprosima::fastrtps::c_TimeInvalid || (t.seconds() == 0 && t.nanosec() == 0)) return std::nullopt;
-  const double sent = t.seconds() + t.nanosec() * 1e-9;
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() - sent;
+  return static_cast<double>(now_ns) * 1e-9 - (t.seconds() + t.nanosec() * 1e-9);
 }
 
 // A stop is obeyed from an allowed source even when stale (CommandAuthority).
@@ -240,11 +243,6 @@ bool is_stop(const dds::ros::OperatorCommand& c) {
   return c.command() == static_cast<std::uint8_t>(msgs::OperatorCommand::Kind::kStop);
 }
 bool is_stop(const dds::ros::MissionRequest&) { return false; }
-
-std::uint64_t wall_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
 
 template <class Dds, class PubSub, rt::Message Msg>
 class InboundTopic final : public Inbound, public fdds::DataReaderListener {
@@ -263,8 +261,10 @@ class InboundTopic final : public Inbound, public fdds::DataReaderListener {
       if (!info.valid_data) continue;
       Pending p;
       std::string why = dds::from_dds(sample, p.msg, limits_);
-      if (why.empty())
-        why = authority_.admit(sample.source(), sample.sequence_number(), age_of(info), is_stop(sample), wall_ns());
+      if (why.empty()) {
+        const std::uint64_t now = wall_ns();  // one reading for the age and the sequence bound
+        why = authority_.admit(sample.source(), sample.sequence_number(), age_of(info, now), is_stop(sample), now);
+      }
       if (!why.empty()) {
         reject(why);
         // At most one line per second: a flood of refused samples must not flood the log.
