@@ -236,4 +236,10 @@ TEST_CASE("an operator's stop is latched: a pause does not soften it, only a res
   CHECK_FALSE(hold.held);
   CHECK(hold.apply(cmd(K::kPause, "a")));  // after the resume a pause is a pause again
   CHECK(hold.decel() == stages::OperatorHold::kPauseDecel);
+  // Recorder commands neither hold nor release the vehicle.
+  CHECK_FALSE(hold.apply(cmd(K::kRecordStop, "a")));
+  CHECK(hold.held);
+  CHECK(hold.apply(cmd(K::kResume, "a")));
+  CHECK_FALSE(hold.apply(cmd(K::kRecordStart, "a")));
+  CHECK_FALSE(hold.held);
 }

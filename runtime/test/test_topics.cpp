@@ -35,6 +35,39 @@ TEST_CASE("queue reader is FIFO, bounded, drops the oldest and counts drops") {
   CHECK(q->take() == nullptr);
 }
 
+TEST_CASE("a reader hands out each message's publication time and sequence number") {
+  Topic<Tick> topic("t");
+  auto* q = topic.add_reader("q", ReaderOptions::queue(2));
+  auto* l = topic.add_reader("l", ReaderOptions::latest());
+  // The stamp (1, 2, 3) is not the publication time (10, 20, 30).
+  for (int i = 1; i <= 3; ++i) topic.publish(std::make_shared<const Tick>(Tick{Time{i}, i}), Time{10 * i});
+  auto d = q->take_delivery();  // the first was dropped
+  REQUIRE(d);
+  CHECK(d.msg->n == 2);
+  CHECK(d.published == Time{20});
+  CHECK(d.sequence == 1);
+  d = q->take_delivery();
+  CHECK(d.published == Time{30});
+  CHECK(d.sequence == 2);
+  CHECK_FALSE(q->take_delivery());
+  auto n = l->take_delivery();
+  REQUIRE(n);
+  CHECK(n.published == Time{30});
+  CHECK(n.sequence == 2);
+  CHECK_FALSE(l->take_delivery());
+
+  Topic<Tick> latched("m");
+  latched.set_latched(true);
+  latched.publish(std::make_shared<const Tick>(Tick{Time{1}, 7}), Time{5});
+  latched.publish(std::make_shared<const Tick>(Tick{Time{2}, 8}), Time{6});
+  auto* late = latched.add_reader("late", ReaderOptions::queue(4));
+  auto m = late->take_delivery();
+  REQUIRE(m);
+  CHECK(m.msg->n == 8);
+  CHECK(m.published == Time{6});
+  CHECK(m.sequence == 1);
+}
+
 TEST_CASE("fan-out to N readers shares one payload") {
   Topic<Tick> topic("t");
   std::vector<Reader<Tick>*> readers;

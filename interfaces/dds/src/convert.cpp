@@ -1,5 +1,7 @@
 #include "onestack/dds/convert.hpp"
 
+#include "onestack/runtime/numbers.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -405,7 +407,9 @@ std::string from_dds(const ros::MissionRequest& in, msgs::MissionRequest& out, c
 
 std::string from_dds(const ros::OperatorCommand& in, msgs::OperatorCommand& out, const InboundLimits& limits) {
   if (in.header().stamp().nanosec() >= 1'000'000'000u) return "header.stamp.nanosec must be < 1e9";
-  if (in.command() > 2) return "command " + std::to_string(in.command()) + " is not PAUSE (0), RESUME (1) or STOP (2)";
+  if (in.command() > 4)
+    return "command " + std::to_string(in.command()) +
+           " is not PAUSE (0), RESUME (1), STOP (2), RECORD_START (3) or RECORD_STOP (4)";
   if (auto why = source_problem(in.source(), limits); !why.empty()) return why;
   if (in.reason().size() > limits.max_string)
     return "reason is longer than " + std::to_string(limits.max_string) + " bytes";
@@ -414,6 +418,70 @@ std::string from_dds(const ros::OperatorCommand& in, msgs::OperatorCommand& out,
   out.command = static_cast<msgs::OperatorCommand::Kind>(in.command());
   out.source = in.source();
   out.reason = in.reason();
+  return "";
+}
+
+}  // namespace onestack::dds
+
+// ---- recorded samples back into onestack messages (replay) ----
+
+namespace onestack::dds {
+
+namespace {
+msgs::Pose3 from_pose(const geometry_msgs::msg::dds_::Pose_& p) {
+  msgs::Pose3 out;
+  out.position = {p.position().x(), p.position().y(), p.position().z()};
+  out.orientation.x = p.orientation().x();
+  out.orientation.y = p.orientation().y();
+  out.orientation.z = p.orientation().z();
+  out.orientation.w = p.orientation().w();
+  return out;
+}
+msgs::Vector3 from_vector(const geometry_msgs::msg::dds_::Vector3_& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+std::string from_dds(const ros::PointCloud2& in, msgs::PointCloud& out) {
+  const std::string& frame = in.header().frame_id();
+  const auto sensor = frame.rfind("lidar_", 0) == 0 ? runtime::parse_int(std::string_view(frame).substr(6))
+                                                    : std::optional<std::int64_t>{};
+  if (!sensor || *sensor < 0 || *sensor > 0xFFFFFFFF) return "header.frame_id '" + frame + "' is not lidar_<index>";
+  const char* names[] = {"x", "y", "z", "intensity", "ring", "flags"};
+  const std::uint32_t offsets[] = {0, 4, 8, 12, 16, 18};
+  const std::uint8_t types[] = {7, 7, 7, 7, 4, 4};
+  if (in.fields().size() != 6) return "fields: " + std::to_string(in.fields().size()) + " fields, not onestack's 6";
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& f = in.fields()[i];
+    if (f.name() != names[i] || f.offset() != offsets[i] || f.datatype() != types[i] || f.count() != 1)
+      return "fields[" + std::to_string(i) + "] is not onestack's " + names[i];
+  }
+  if (in.is_bigendian() || in.point_step() != 20 || in.height() != 1 ||
+      in.data().size() != std::size_t{20} * in.width() || in.row_step() != 20 * in.width())
+    return "layout: not onestack's little-endian 20-byte points in one row";
+  out.stamp = from_ros_time(in.header().stamp());
+  out.sensor_id = static_cast<std::uint32_t>(*sensor);
+  out.points.resize(in.width());
+  if (!out.points.empty()) std::memcpy(out.points.data(), in.data().data(), in.data().size());
+  return "";
+}
+
+std::string from_dds(const ros::Odometry& in, msgs::Pose& out) {
+  if (in.header().frame_id() != kWorldFrame || in.child_frame_id() != kVehicleFrame)
+    return "frames '" + in.header().frame_id() + "' -> '" + in.child_frame_id() + "' are not " + kWorldFrame +
+           " -> " + kVehicleFrame;
+  out.stamp = from_ros_time(in.header().stamp());
+  out.pose = from_pose(in.pose().pose());
+  out.covariance = in.pose().covariance();
+  out.linear_velocity = from_vector(in.twist().twist().linear());
+  out.angular_velocity = from_vector(in.twist().twist().angular());
+  out.valid = true;
+  return "";
+}
+
+std::string from_dds(const ros::VehicleState& in, msgs::VehicleState& out) {
+  out.stamp = from_ros_time(in.header().stamp());
+  out.speed = in.speed(), out.acceleration = in.acceleration(), out.yaw_rate = in.yaw_rate();
+  out.front_steering = in.front_steering(), out.rear_steering = in.rear_steering(), out.odometer = in.odometer();
+  out.autonomous = in.autonomous();
   return "";
 }
 

@@ -155,7 +155,14 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
   last_time_ = message_count_ == 0 ? log_time : std::max(last_time_, log_time);
   ++message_count_;
   ++per_channel_[channel_id];
-  if (chunk_.size() >= opt_.chunk_size) flush_chunk();
+  if (chunk_.size() >= opt_.chunk_size ||
+      (opt_.chunk_duration_ns > 0 && chunk_end_ - chunk_start_ >= opt_.chunk_duration_ns))
+    flush_chunk();
+}
+
+void Writer::flush() {
+  if (failed_) throw std::runtime_error("MCAP writer for " + path_ + " failed earlier");
+  if (!closed_) flush_chunk();
 }
 
 void Writer::flush_chunk() {

@@ -10,6 +10,7 @@
 #include "dds_commands.hpp"
 #include "json_report.hpp"
 #include "map_commands.hpp"
+#include "bag_commands.hpp"
 #include "lidar_commands.hpp"
 #include "scenario_commands.hpp"
 #include "onestack/runtime/numbers.hpp"
@@ -43,6 +44,8 @@ const char* kUsage =
     "  map info|route|render MAP ...        HD map: counts and issues, routes, SVG (onestack map for usage)\n"
     "  scenario run FILE...|DIR [--jobs N]  closed-loop scenarios on the simulator, scores and reports\n"
     "  lidar segment|bench SCAN.bin ...     ground and clusters of KITTI-format scans (onestack lidar for usage)\n"
+    "  bag info|echo FILE.mcap ...          recordings: channels, counts, rates; messages as JSON\n"
+    "  replay FILE.mcap --pipeline P ...    re-run components on a recording and compare (onestack replay for usage)\n"
     "  topics | echo TOPIC | monitor | send external tools over DDS (onestack topics --help)\n"
     "options: --json  --plugin-path DIR (repeatable)  --duration SEC\n";
 
@@ -265,6 +268,8 @@ int main_entry(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (cmd == "map") return map_main(argc, argv, out, err);
   if (cmd == "lidar") return lidar_main(argc, argv, out, err);
   if (cmd == "scenario") return scenario_main(argc, argv, out, err);
+  if (cmd == "bag") return bag_main(argc, argv, out, err);
+  if (cmd == "replay") return replay_main(argc, argv, out, err);
   if (cmd == "topics" || cmd == "echo" || cmd == "monitor" || cmd == "send") return dds_main(argc, argv, out, err);
   if (cmd == "--version") {
     out << "onestack " << ONESTACK_VERSION << "\n";

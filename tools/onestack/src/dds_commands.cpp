@@ -50,6 +50,7 @@ const char* kUsage =
     "  monitor [--once]                            live diagnostics view (q or Ctrl-C quits)\n"
     "  send mission --id ID --goal X,Y[,YAW_DEG] [--goal ...] [--append | --cancel]\n"
     "  send pause|resume|stop [--reason TEXT]      operator commands\n"
+    "  send record start|stop                      start / stop the trip recorder (mcap_recorder)\n"
     "  send ... [--source NAME] [--sequence N]     the sender the stack checks (default onestack-cli) and\n"
     "                                              its number (default: the send time in ns);\n"
     "                                              exits 0 only when the stack accepted it\n"
@@ -556,9 +557,10 @@ int publish_once(const ToolOptions& o, const std::string& ros_type, const std::s
 }
 
 int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
-  if (o.args.empty()) throw std::invalid_argument("send needs what to send: mission, pause, resume or stop");
+  if (o.args.empty()) throw std::invalid_argument("send needs what to send: mission, pause, resume, stop or record");
   const std::string what = o.args[0];
-  if (o.args.size() > 1) throw std::invalid_argument("send " + what + ": unexpected argument '" + o.args[1] + "'");
+  const std::size_t words = what == "record" ? 2 : 1;  // record start|stop
+  if (o.args.size() > words) throw std::invalid_argument("send " + what + ": unexpected argument '" + o.args[words] + "'");
   const auto now = std::chrono::duration_cast<runtime::Time>(std::chrono::system_clock::now().time_since_epoch());
   // Numbered by the send time (ns): later invocations from one host count up without state.
   const auto sequence = o.sequence ? o.sequence : static_cast<std::uint64_t>(now.count());
@@ -584,7 +586,13 @@ int tool_send(const ToolOptions& o, std::ostream& out, std::ostream& err) {
   if (what == "pause") c.command = msgs::OperatorCommand::Kind::kPause;
   else if (what == "resume") c.command = msgs::OperatorCommand::Kind::kResume;
   else if (what == "stop") c.command = msgs::OperatorCommand::Kind::kStop;
-  else throw std::invalid_argument("send: unknown '" + what + "' (mission, pause, resume, stop)");
+  else if (what == "record") {
+    const std::string how = o.args.size() > 1 ? o.args[1] : "";
+    if (how == "start") c.command = msgs::OperatorCommand::Kind::kRecordStart;
+    else if (how == "stop") c.command = msgs::OperatorCommand::Kind::kRecordStop;
+    else throw std::invalid_argument("send record: say start or stop");
+  }
+  else throw std::invalid_argument("send: unknown '" + what + "' (mission, pause, resume, stop, record start|stop)");
   c.stamp = now;
   c.source = o.source;
   c.reason = o.reason;

@@ -33,9 +33,10 @@ namespace {
 
 const char* kUsage =
     "usage: onestack scenario run FILE.yaml|FILE.xml... | DIR [--jobs N] [--out DIR] [--pipeline PIPELINE.yaml]\n"
-    "                             [--vehicle NAME] [--json] [--plugin-path DIR]\n"
+    "                             [--vehicle NAME] [--json] [--plugin-path DIR] [--record]\n"
     "  runs each scenario once per vehicle it lists, on the deterministic scheduler; writes\n"
     "  DIR/<scenario>/<vehicle>/{result.json,report.html} and DIR/index.html (default DIR: scenario-reports)\n"
+    "  --record: also DIR/<scenario>/<vehicle>/trip.mcap (onestack bag info, onestack replay)\n"
     "  FILE.xml: a CommonRoad scenario (2018b or 2020a), imported to DIR/commonroad/<benchmark>/{map.osm,scenario.yaml}\n";
 
 struct Job {
@@ -79,24 +80,64 @@ void set_param(rt::ComponentConfig& c, const std::string& key, const std::string
   c.params[key] = value;
 }
 
-void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg) {
+}  // namespace
+
+void fill_scenario_run(rt::PipelineConfig& cfg, rt::PluginRegistry& reg, const fs::path& scenario_file,
+                       const scenario::Scenario& s, const fs::path& vehicle_file, const fs::path& report_dir) {
+  // A LiDAR stage reads as many scans as the run's vehicle has LiDARs.
+  std::size_t lidars = 0;
+  for (const auto& m : onestack::vehicles::VehicleDescription::load(vehicle_file).sensors) lidars += m.type == "lidar";
+  for (auto& c : cfg.components) {
+    const rt::ComponentFactory* f = reg.try_find(c.component);
+    if (!f) continue;  // Pipeline reports it with its place
+    const rt::ParamSchema schema = f->schema();
+    if (schema.find("scenario")) set_param(c, "scenario", fs::absolute(scenario_file).string());
+    if (schema.find("vehicle")) set_param(c, "vehicle", vehicle_file.string());
+    if (schema.find("rules")) set_param(c, "rules", s.rules);
+    if (schema.find("lidar_count")) set_param(c, "lidar_count", std::to_string(lidars));
+    if (schema.find("report_dir")) set_param(c, "report_dir", fs::absolute(report_dir).string());
+    if (c.component == "lanelet2_map_loader") set_param(c, "file", fs::absolute(s.map).string());
+  }
+}
+
+std::vector<fs::path> vehicle_search_dirs(const fs::path& pipeline) {
+  // Vehicle names also resolve next to the pipeline and in the install tree.
+  std::vector<fs::path> dirs;
+  if (!pipeline.empty()) dirs.push_back(fs::absolute(pipeline).parent_path().parent_path() / "vehicles");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back((exe.parent_path() / ".." / "share" / "onestack" / "vehicles").lexically_normal());
+    dirs.push_back((exe.parent_path() / ".." / ".." / ".." / "vehicles").lexically_normal());  // build tree
+  }
+  return dirs;
+}
+
+std::vector<std::string> trip_topics() {
+  return {"sensors/lidar/*",    "localization/pose",    "vehicle/state",      "mission/request",
+          "operator/command",   "map",                  "perception/objects", "perception/costmap",
+          "prediction/objects", "mission/route",        "mission/status",     "maneuver/driving_area",
+          "planning/trajectory", "guards/trajectory",   "control/command"};
+}
+
+namespace {
+
+void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg, bool record) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     rt::PipelineConfig cfg = rt::PipelineConfig::load(pipeline_file);
-    // A LiDAR stage reads as many scans as the run's vehicle has LiDARs.
-    std::size_t lidars = 0;
-    for (const auto& m : onestack::vehicles::VehicleDescription::load(job.vehicle_file).sensors) lidars += m.type == "lidar";
-    for (auto& c : cfg.components) {
-      const rt::ComponentFactory* f = reg.try_find(c.component);
-      if (!f) continue;  // Pipeline reports it with its place
-      const rt::ParamSchema schema = f->schema();
-      if (schema.find("scenario")) set_param(c, "scenario", fs::absolute(job.scenario_file).string());
-      if (schema.find("vehicle")) set_param(c, "vehicle", job.vehicle_file.string());
-      if (schema.find("rules")) set_param(c, "rules", job.scenario.rules);
-      if (schema.find("lidar_count")) set_param(c, "lidar_count", std::to_string(lidars));
-      if (schema.find("report_dir")) set_param(c, "report_dir", fs::absolute(job.report_dir).string());
-      if (c.component == "lanelet2_map_loader") set_param(c, "file", fs::absolute(job.scenario.map).string());
+    if (record) {  // the trip recorder, last: docs/recording.md
+      rt::ComponentConfig c;
+      c.name = "trip_recorder";
+      c.component = "mcap_recorder";
+      c.where = cfg.components.empty() ? rt::SourceLocation{} : cfg.components.back().where;
+      set_param(c, "file", fs::absolute(job.report_dir / "trip.mcap").string());
+      set_param(c, "on_full", "wait");  // simulated time: never drop
+      c.params["topics"] = YAML::Node(YAML::NodeType::Sequence);
+      for (const auto& t : trip_topics()) c.params["topics"].push_back(t);
+      cfg.components.push_back(std::move(c));
     }
+    fill_scenario_run(cfg, reg, job.scenario_file, job.scenario, job.vehicle_file, job.report_dir);
     fs::remove(job.report_dir / "result.json");
     rt::Pipeline p(std::move(cfg), reg);
     topics::apply_topic_table(p);
@@ -133,7 +174,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   fs::path out_dir = "scenario-reports", pipeline;
   std::string only_vehicle;
   int jobs = 1;
-  bool as_json = false;
+  bool as_json = false, record = false;
   try {
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
@@ -151,6 +192,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (a == "--vehicle") only_vehicle = value();
       else if (a == "--plugin-path") plugin_path.emplace_back(value());
       else if (a == "--json") as_json = true;
+      else if (a == "--record") record = true;
       else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
       else inputs.emplace_back(a);
     }
@@ -183,15 +225,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       for (const auto& w : imported.warnings) err << "warning: " << w << "\n";
       f = dir / "scenario.yaml";
     }
-    // Vehicle names also resolve next to the pipeline and in the install tree.
-    std::vector<fs::path> vehicle_dirs;
-    if (!pipeline.empty()) vehicle_dirs.push_back(fs::absolute(pipeline).parent_path().parent_path() / "vehicles");
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-      vehicle_dirs.push_back((exe.parent_path() / ".." / "share" / "onestack" / "vehicles").lexically_normal());
-      vehicle_dirs.push_back((exe.parent_path() / ".." / ".." / ".." / "vehicles").lexically_normal());  // build tree
-    }
+    const std::vector<fs::path> vehicle_dirs = vehicle_search_dirs(pipeline);
     for (const auto& f : files) {
       scenario::Scenario s = scenario::Scenario::load(f);
       for (const auto& v : s.vehicles) {
@@ -217,7 +251,7 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   std::mutex m;
   auto worker = [&] {
     for (std::size_t k = next++; k < work.size(); k = next++) {
-      run_job(work[k], pipeline, reg);
+      run_job(work[k], pipeline, reg, record);
       std::lock_guard lock(m);
       ++done;
       const auto& j = work[k];

@@ -11,7 +11,9 @@ namespace onestack::msgs {
 
 struct OperatorCommand {
   static constexpr std::string_view kTypeName = "onestack.msgs.OperatorCommand";
-  enum class Kind : std::uint8_t { kPause = 0, kResume = 1, kStop = 2 };
+  // Pause / resume / stop drive the guards; record_start / record_stop only the trip
+  // recorder (docs/recording.md).
+  enum class Kind : std::uint8_t { kPause = 0, kResume = 1, kStop = 2, kRecordStart = 3, kRecordStop = 4 };
   runtime::Time stamp{0};
   Kind command = Kind::kPause;
   std::string source;  // who sent it
@@ -23,6 +25,8 @@ inline const char* to_string(OperatorCommand::Kind k) {
     case OperatorCommand::Kind::kPause: return "pause";
     case OperatorCommand::Kind::kResume: return "resume";
     case OperatorCommand::Kind::kStop: return "stop";
+    case OperatorCommand::Kind::kRecordStart: return "record_start";
+    case OperatorCommand::Kind::kRecordStop: return "record_stop";
   }
   return "?";
 }

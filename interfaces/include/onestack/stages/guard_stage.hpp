@@ -53,9 +53,10 @@ struct OperatorHold {
   static constexpr double kStopDecel = 5.0;   // m/s^2, firm but not an emergency stop
   bool held = false;
   msgs::OperatorCommand last;
-  // False when the command changes nothing (a pause under a latched stop).
+  // False when the command changes nothing (a pause under a latched stop, a recorder command).
   bool apply(const msgs::OperatorCommand& c) {
     using K = msgs::OperatorCommand::Kind;
+    if (c.command == K::kRecordStart || c.command == K::kRecordStop) return false;
     if (held && last.command == K::kStop && c.command == K::kPause) return false;
     last = c;
     held = c.command != K::kResume;

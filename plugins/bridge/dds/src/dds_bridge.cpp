@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "onestack/dds/convert.hpp"
+#include "onestack/dds/edge.hpp"
 #include "onestack/dds/guarded_type.hpp"
 #include "onestack/dds/participant.hpp"
 #include "onestack/runtime/drop_oldest_ring.hpp"
@@ -493,57 +494,18 @@ class DdsBridge final : public rt::Component {
     if (!table->bridged)
       throw std::invalid_argument("outbound '" + spec.topic + "': the topic table does not export " +
                                   std::string(table->type) + " over DDS (no DDS type for it)");
-    const std::string_view type = table->type;
-    auto& d = *dds_;
-    const std::string& name = spec.dds_name;
-    if (type == msgs::Pose::kTypeName) {
-      auto o = std::make_unique<OutboundTopic<msgs::Pose>>(ctx, spec, depth);
-      o->add_output<geometry_msgs::msg::dds_::PoseStamped_PubSubType>(d, name, [](const msgs::Pose& m) { return dds::to_pose_stamped(m); });
-      // The same pose as nav_msgs/Odometry on a sibling topic: ".../pose" -> ".../odometry".
-      std::string odom = name;
-      const auto slash = odom.rfind('/');
-      odom = odom.substr(0, slash + 1) + "odometry";
-      o->add_output<nav_msgs::msg::dds_::Odometry_PubSubType>(d, odom, [](const msgs::Pose& m) { return dds::to_odometry(m); });
-      // ... and as the transform map -> base_link on ROS's /tf.
-      o->add_output<tf2_msgs::msg::dds_::TFMessage_PubSubType>(d, "rt/tf", [](const msgs::Pose& m) { return dds::to_tf(m); });
-      return o;
-    }
-    auto simple = [&]<class T, class PubSub>() -> std::unique_ptr<Outbound> {
-      auto o = std::make_unique<OutboundTopic<T>>(ctx, spec, depth);
-      o->template add_output<PubSub>(d, name, [](const T& m) { return dds::to_dds(m); });
-      return o;
-    };
-    if (type == map::LaneletMap::kTypeName) {  // metadata only (rt/map/info by default)
-      auto o = std::make_unique<OutboundTopic<map::LaneletMap>>(ctx, spec, depth);
-      o->add_output<onestack_msgs::msg::dds_::MapInfo_PubSubType>(d, name, [](const map::LaneletMap& m) { return dds::to_dds(m); });
-      return o;
-    }
-    if (type == rt::DiagnosticSummary::kTypeName)
-      return simple.template operator()<rt::DiagnosticSummary, diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>();
-    if (type == msgs::PointCloud::kTypeName)
-      return simple.template operator()<msgs::PointCloud, sensor_msgs::msg::dds_::PointCloud2_PubSubType>();
-    if (type == msgs::OccupancyGrid::kTypeName)
-      return simple.template operator()<msgs::OccupancyGrid, nav_msgs::msg::dds_::OccupancyGrid_PubSubType>();
-    if (type == msgs::Curvepoints::kTypeName)
-      return simple.template operator()<msgs::Curvepoints, onestack_msgs::msg::dds_::Curvepoints_PubSubType>();
-    if (type == msgs::ObjectList::kTypeName)
-      return simple.template operator()<msgs::ObjectList, onestack_msgs::msg::dds_::ObjectList_PubSubType>();
-    if (type == msgs::DrivingArea::kTypeName)
-      return simple.template operator()<msgs::DrivingArea, onestack_msgs::msg::dds_::DrivingArea_PubSubType>();
-    if (type == msgs::MissionStatus::kTypeName)
-      return simple.template operator()<msgs::MissionStatus, onestack_msgs::msg::dds_::MissionStatus_PubSubType>();
-    if (type == msgs::Route::kTypeName)
-      return simple.template operator()<msgs::Route, onestack_msgs::msg::dds_::Route_PubSubType>();
-    if (type == msgs::VehicleState::kTypeName)
-      return simple.template operator()<msgs::VehicleState, onestack_msgs::msg::dds_::VehicleState_PubSubType>();
-    if (type == msgs::ControlCommand::kTypeName)
-      return simple.template operator()<msgs::ControlCommand, onestack_msgs::msg::dds_::ControlCommand_PubSubType>();
-    if (type == msgs::MissionRequest::kTypeName)
-      return simple.template operator()<msgs::MissionRequest, onestack_msgs::msg::dds_::MissionRequest_PubSubType>();
-    if (type == msgs::OperatorCommand::kTypeName)
-      return simple.template operator()<msgs::OperatorCommand, onestack_msgs::msg::dds_::OperatorCommand_PubSubType>();
-    throw std::invalid_argument("outbound '" + spec.topic + "': no DDS mapping for " + std::string(type) +
-                                " (see plugins/bridge/dds/README.md)");
+    std::unique_ptr<Outbound> out;
+    const bool known = dds::with_edge_message(table->type, [&]<class Msg>() {
+      auto o = std::make_unique<OutboundTopic<Msg>>(ctx, spec, depth);
+      dds::for_each_edge_form<Msg>(spec.dds_name, [&]<class PubSub>(const std::string& name, auto convert) {
+        o->template add_output<PubSub>(*dds_, name, convert);
+      });
+      out = std::move(o);
+    });
+    if (!known)
+      throw std::invalid_argument("outbound '" + spec.topic + "': no DDS mapping for " + std::string(table->type) +
+                                  " (see plugins/bridge/dds/README.md)");
+    return out;
   }
 
   std::unique_ptr<Inbound> make_inbound(rt::Context& ctx, const BridgedTopic& spec, dds::InboundLimits limits,

@@ -112,6 +112,16 @@ class TopicBase {
 template <Message T>
 class Topic;
 
+// A message as a reader received it: with the clock time of its publication and the
+// topic's sequence number (0 for the first message on the topic).
+template <class Ptr>
+struct Delivery {
+  Ptr msg;
+  Time published{0};
+  std::uint64_t sequence = 0;
+  explicit operator bool() const { return static_cast<bool>(msg); }
+};
+
 template <Message T>
 class Reader final : public ReaderBase {
  public:
@@ -123,24 +133,26 @@ class Reader final : public ReaderBase {
   // Newest message, or null before the first one. Does not consume.
   Ptr latest() const {
     std::lock_guard lock(mutex_);
-    return newest_;
+    return newest_.msg;
   }
   // True once per new message since the last take()/latest_if_new().
   Ptr latest_if_new() {
     std::lock_guard lock(mutex_);
     if (!fresh_) return nullptr;
     fresh_ = false;
-    return newest_;
+    return newest_.msg;
   }
   // Queue: oldest unread message (null if empty). Latest: same as latest_if_new().
-  Ptr take() {
+  Ptr take() { return take_delivery().msg; }
+  // The same with the message's publication time and sequence number (recorders).
+  Delivery<Ptr> take_delivery() {
     std::lock_guard lock(mutex_);
     if (options_.kind == ReaderKind::kLatest) {
-      if (!fresh_) return nullptr;
+      if (!fresh_) return {};
       fresh_ = false;
       return newest_;
     }
-    Ptr out;
+    Delivery<Ptr> out;
     ring_.pop(out);
     return out;
   }
@@ -151,22 +163,22 @@ class Reader final : public ReaderBase {
 
  private:
   friend class Topic<T>;
-  void deliver(const Ptr& msg) {
+  void deliver(const Ptr& msg, Time published, std::uint64_t sequence) {
     std::lock_guard lock(mutex_);
     received_.fetch_add(1, std::memory_order_relaxed);
-    newest_ = msg;
+    newest_ = {msg, published, sequence};
     if (options_.kind == ReaderKind::kLatest) {
       if (fresh_) dropped_.fetch_add(1, std::memory_order_relaxed);
       fresh_ = true;
       return;
     }
-    if (!ring_.push(msg)) dropped_.fetch_add(1, std::memory_order_relaxed);  // the oldest went
+    if (!ring_.push(newest_)) dropped_.fetch_add(1, std::memory_order_relaxed);  // the oldest went
   }
 
   mutable std::mutex mutex_;
-  Ptr newest_;
+  Delivery<Ptr> newest_;
   bool fresh_ = false;
-  DropOldestRing<Ptr> ring_;
+  DropOldestRing<Delivery<Ptr>> ring_;
 };
 
 template <Message T>
@@ -179,7 +191,7 @@ class Topic final : public TopicBase {
     auto reader = std::make_unique<Reader<T>>(this, owner, options);
     Reader<T>* raw = reader.get();
     readers_.push_back(std::move(reader));
-    if (latched_ && last_) raw->deliver(last_);
+    if (latched_ && last_) raw->deliver(last_, last_time_, sequence_ - 1);
     return raw;
   }
 
@@ -188,8 +200,11 @@ class Topic final : public TopicBase {
     Duration delay{-1};
     if constexpr (Stamped<T>) delay = now - Time(msg->stamp);
     note_publish(now, delay);
-    if (latched_) last_ = msg;
-    for (auto& r : readers_) static_cast<Reader<T>*>(r.get())->deliver(msg);
+    if (latched_) {
+      last_ = msg;
+      last_time_ = now;
+    }
+    for (auto& r : readers_) static_cast<Reader<T>*>(r.get())->deliver(msg, now, sequence_);
     if (observer_) {
       observer_buffer_.clear();
       const bool has_bytes = append_message_bytes(*msg, observer_buffer_);
@@ -209,6 +224,7 @@ class Topic final : public TopicBase {
 
  private:
   Ptr last_;
+  Time last_time_{0};
   std::unique_ptr<LoanPool<T>> pool_;
 };
 

@@ -69,4 +69,12 @@ struct InboundLimits {
 std::string from_dds(const ros::MissionRequest& in, msgs::MissionRequest& out, const InboundLimits& limits = {});
 std::string from_dds(const ros::OperatorCommand& in, msgs::OperatorCommand& out, const InboundLimits& limits = {});
 
+// Recorded samples back into messages (replay): each the inverse of its to_dds on every
+// field the DDS form carries; "" or the reason the sample is not onestack's layout.
+// Not carried, so left as they are in `out`: a cloud's sensor_pose, a pose's reference;
+// a pose from Odometry is valid (the shipped localization publishes only valid poses).
+std::string from_dds(const ros::PointCloud2& in, msgs::PointCloud& out);
+std::string from_dds(const ros::Odometry& in, msgs::Pose& out);
+std::string from_dds(const ros::VehicleState& in, msgs::VehicleState& out);
+
 }  // namespace onestack::dds

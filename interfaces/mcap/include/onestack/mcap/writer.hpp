@@ -22,6 +22,9 @@ struct WriterOptions {
   std::string profile = "ros2";
   std::string library = "onestack";
   std::size_t chunk_size = 1 << 20;  // uncompressed bytes of records per chunk
+  // A chunk also closes once it spans this much log time (0: by size only), so a cut file
+  // loses at most that much.
+  std::uint64_t chunk_duration_ns = 0;
   Compression compression = Compression::kZstd;
 };
 
@@ -44,6 +47,8 @@ class Writer {
   // One message; throws std::invalid_argument for an unknown channel, runtime_error on I/O.
   void write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
              const void* data, std::size_t size);
+  // Writes the open chunk (if any) to the file now.
+  void flush();
   // Flushes the open chunk, writes DataEnd, the summary and the footer; idempotent. Throws
   // on an I/O error (the file is closed either way). The destructor closes too but cannot
   // report errors: call close() to see them.

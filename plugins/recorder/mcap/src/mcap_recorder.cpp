@@ -1,0 +1,443 @@
+// The trip recorder (docs/recording.md): chosen in-process topics to MCAP in the DDS edge's
+// ROS 2 forms (CDR payloads, ros2msg schemas). The step only moves shared pointers into one
+// bounded queue; conversion, CDR, compression and writes run on the recorder's thread.
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "onestack/dds/edge.hpp"
+#include "onestack/dds/participant.hpp"
+#include "onestack/dds/schema.hpp"
+#include "onestack/mcap/writer.hpp"
+#include "onestack/runtime/drop_oldest_ring.hpp"
+#include "onestack/runtime/plugin.hpp"
+#include "onestack/topics.hpp"
+
+namespace onestack::plugins::mcap_recorder {
+namespace rt = onestack::runtime;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string exact(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+// The ROS 2 name of a DDS topic, as rosbag2 names channels: rt/a/b -> /a/b.
+std::string ros_topic(const std::string& dds_name) { return dds_name.rfind("rt/", 0) == 0 ? dds_name.substr(2) : dds_name; }
+
+// The open file and the ids its schemas and channels have in it.
+class Sink {
+ public:
+  Sink(fs::path base, mcap::WriterOptions opt, std::uint64_t max_bytes, rt::Duration max_span)
+      : base_(std::move(base)), opt_(opt), max_bytes_(max_bytes), max_span_(max_span) {}
+  // The file for the next message at `t`: opened on the first, rotated when over a limit.
+  // The first file is `base`, each later one (rotation, or a start after a stop)
+  // <stem>_001.mcap, <stem>_002.mcap, ...
+  mcap::Writer& at(rt::Time t) {
+    if (w_ && ((max_bytes_ > 0 && w_->bytes() >= max_bytes_) || (max_span_.count() > 0 && t - first_ >= max_span_)))
+      close();
+    if (!w_) {
+      fs::path file = base_;
+      if (index_ > 0) {
+        char n[16];
+        std::snprintf(n, sizeof n, "_%03u", index_);
+        file = base_.parent_path() / (base_.stem().string() + n + base_.extension().string());
+      }
+      ++index_;
+      w_ = std::make_unique<mcap::Writer>(file, opt_);
+      files_.push_back(file.string());
+      first_ = t;
+      ++generation_;
+      schemas_.clear();
+    }
+    return *w_;
+  }
+  std::uint16_t schema(const dds::TypeInfo& type) {
+    const std::string name(type.ros_name);
+    auto it = schemas_.find(name);
+    if (it == schemas_.end()) it = schemas_.emplace(name, w_->add_schema(name, "ros2msg", dds::ros2msg_schema(name))).first;
+    return it->second;
+  }
+  void flush() {
+    if (w_) w_->flush();
+  }
+  void close() {
+    if (!w_) return;
+    auto w = std::move(w_);
+    w->close();
+  }
+  std::uint64_t generation() const { return generation_; }
+  std::uint64_t bytes() const { return w_ ? w_->bytes() : 0; }
+  const std::vector<std::string>& files() const { return files_; }
+
+ private:
+  fs::path base_;
+  mcap::WriterOptions opt_;
+  std::uint64_t max_bytes_;
+  rt::Duration max_span_;
+  std::unique_ptr<mcap::Writer> w_;
+  std::map<std::string, std::uint16_t> schemas_;
+  std::vector<std::string> files_;
+  rt::Time first_{0};
+  unsigned index_ = 0;
+  std::uint64_t generation_ = 0;
+};
+
+struct Item {
+  std::size_t topic = 0;
+  std::shared_ptr<const void> msg;
+  rt::Time published{0};
+};
+
+class RecordedTopic {
+ public:
+  virtual ~RecordedTopic() = default;
+  virtual std::shared_ptr<const void> take(rt::Time& published) = 0;  // pipeline strand
+  virtual void write(const void* msg, rt::Time published, Sink& sink) = 0;  // recorder thread
+  virtual std::uint64_t reader_dropped() const = 0;
+  virtual void note_writer() = 0;  // at start: who writes the topic
+  std::string topic;
+  std::atomic<std::uint64_t> recorded{0}, failed{0};
+  std::size_t held = 0;         // under the recorder's lock: taken, not yet written
+  std::uint64_t held_drops = 0;  // under the recorder's lock
+};
+
+template <class Msg>
+class TypedTopic final : public RecordedTopic {
+ public:
+  TypedTopic(rt::Context& ctx, const std::string& name, std::size_t depth) {
+    topic = name;
+    reader_ = ctx.reader<Msg>(name, rt::ReaderOptions::queue(depth).as_optional());
+    dds::for_each_edge_form<Msg>(dds::edge_dds_name(name), [&]<class PubSub>(const std::string& dds_name, auto convert) {
+      const dds::TypeInfo* type = dds::find_type(PubSub().getName());
+      if (!type) throw std::logic_error("no registered DDS type " + std::string(PubSub().getName()));
+      Form f;
+      f.channel_topic = ros_topic(dds_name);
+      f.codec = std::make_unique<dds::CdrCodec>(*type);
+      f.encode = [convert](const Msg& m, dds::CdrCodec& codec, std::vector<std::uint8_t>& out) {
+        auto sample = convert(m);
+        return codec.encode(&sample, out);
+      };
+      forms_.push_back(std::move(f));
+    });
+  }
+  std::shared_ptr<const void> take(rt::Time& published) override {
+    auto d = reader_->take_delivery();
+    published = d.published;
+    return d.msg;
+  }
+  void note_writer() override { writer_ = reader_->topic().writer(); }
+  std::uint64_t reader_dropped() const override { return reader_->dropped(); }
+
+  void write(const void* msg, rt::Time published, Sink& sink) override {
+    const Msg& m = *static_cast<const Msg*>(msg);
+    const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(published.count(), 0));
+    mcap::Writer& w = sink.at(published);
+    bool ok = true;
+    for (auto& f : forms_) {
+      if (f.generation != sink.generation()) {  // a new file: the channel again
+        std::map<std::string, std::string> meta{{"onestack_topic", topic}, {"writer", writer_}};
+        add_metadata(m, meta);
+        f.channel = w.add_channel(sink.schema(f.codec->type()), f.channel_topic, "cdr", std::move(meta));
+        f.generation = sink.generation();
+      }
+      if (!f.encode(m, *f.codec, buffer_)) {
+        ok = false;
+        continue;
+      }
+      w.write(f.channel, t, t, buffer_.data(), buffer_.size());
+    }
+    (ok ? recorded : failed).fetch_add(1, std::memory_order_relaxed);
+  }
+
+ private:
+  struct Form {
+    std::string channel_topic;
+    std::unique_ptr<dds::CdrCodec> codec;
+    std::function<bool(const Msg&, dds::CdrCodec&, std::vector<std::uint8_t>&)> encode;
+    std::uint16_t channel = 0;
+    std::uint64_t generation = 0;
+  };
+  // What the DDS form does not carry, from the first message of each file (docs/recording.md).
+  static void add_metadata(const Msg& m, std::map<std::string, std::string>& meta) {
+    if constexpr (std::is_same_v<Msg, msgs::Pose>) {
+      meta["reference"] = exact(m.reference.latitude) + " " + exact(m.reference.longitude) + " " + exact(m.reference.altitude);
+    } else if constexpr (std::is_same_v<Msg, msgs::PointCloud>) {
+      const auto& p = m.sensor_pose;
+      meta["sensor_pose"] = exact(p.position.x) + " " + exact(p.position.y) + " " + exact(p.position.z) + " " +
+                            exact(p.orientation.x) + " " + exact(p.orientation.y) + " " + exact(p.orientation.z) + " " +
+                            exact(p.orientation.w);
+    }
+  }
+  rt::Reader<Msg>* reader_ = nullptr;
+  std::vector<Form> forms_;
+  std::vector<std::uint8_t> buffer_;
+  std::string writer_;
+};
+
+mcap::Compression compression(const std::string& c) {
+  if (c == "zstd") return mcap::Compression::kZstd;
+  if (c == "lz4") return mcap::Compression::kLz4;
+  return mcap::Compression::kNone;
+}
+
+}  // namespace
+
+class McapRecorder final : public rt::Component {
+ public:
+  static rt::ParamSchema schema() {
+    rt::ParamSchema s;
+    s.add_string("file", "trip.mcap", "the recording, relative to the pipeline file; with rotation <stem>_NNN.mcap")
+        .add_string_list("topics", {}, "in-process topics recorded; sensors/lidar/* stands for the lidar_count scans")
+        .add_int("lidar_count", 1, "", "how many scans sensors/lidar/* stands for", 0, 64)
+        .add_string("compression", "zstd", "chunk compression", {"zstd", "lz4", "none"})
+        .add_int("chunk_size", 1024, "KiB", "a chunk closes at this much uncompressed data", 1, 1 << 20)
+        .add_double("chunk_duration", 1.0, "s", "... or once it spans this much log time (0: by size only)", 0, 3600)
+        .add_int("max_file_size", 0, "MiB", "rotate to a new file at this size (0: never)", 0, 1 << 20)
+        .add_double("max_file_duration", 0, "s", "rotate to a new file after this much log time (0: never)", 0, 1e6)
+        .add_int("queue_depth", 256, "", "messages held for the recorder thread, all topics", 1, 1 << 20)
+        .add_int("max_held", 2, "", "per topic: messages held for the recorder thread (each holds a slot of its writer's "
+                 "loan pool); one more is dropped, or waited for", 1, 1024)
+        .add_int("reader_depth", 16, "", "per topic: messages held between two steps", 1, 4096)
+        .add_string("on_full", "drop", "a full queue drops its oldest message (drop) or holds the step (wait: simulation only)",
+                    {"drop", "wait"})
+        .add_bool("recording", true, "record from the start; false: wait for a record_start operator command")
+        .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000);
+    return s;
+  }
+
+  ~McapRecorder() override { stop_thread(); }
+
+  void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
+    const auto& p = ctx.params();
+    auto names = p.get<std::vector<std::string>>("topics");
+    if (names.empty()) throw std::invalid_argument("topics: nothing to record");
+    std::vector<std::string> expanded;
+    for (const auto& n : names) {
+      if (n == std::string(topics::kLidarPrefix) + "*") {
+        for (std::int64_t i = 0; i < p.get_int("lidar_count"); ++i) expanded.push_back(topics::kLidarPrefix + std::to_string(i));
+      } else {
+        expanded.push_back(n);
+      }
+    }
+    const auto depth = static_cast<std::size_t>(p.get_int("reader_depth"));
+    for (std::size_t i = 0; i < expanded.size(); ++i) {
+      const std::string& n = expanded[i];
+      if (std::count(expanded.begin(), expanded.end(), n) > 1)
+        throw std::invalid_argument("topics: '" + n + "' is named twice");
+      const auto* table = topics::find_topic(n);
+      if (!table) throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' is not a topic of the topic table (interfaces/topics.hpp)");
+      const bool known = dds::with_edge_message(table->type, [&]<class Msg>() {
+        topics_.push_back(std::make_unique<TypedTopic<Msg>>(ctx, n, depth));
+      });
+      if (!known || !table->bridged)
+        throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' (" + std::string(table->type) +
+                                    ") has no DDS form to record (docs/recording.md)");
+    }
+    mcap::WriterOptions opt;
+    opt.compression = compression(p.get_string("compression"));
+    opt.chunk_size = static_cast<std::size_t>(p.get_int("chunk_size")) * 1024;
+    opt.chunk_duration_ns = static_cast<std::uint64_t>(p.get_double("chunk_duration") * 1e9);
+    file_ = ctx.resolve_path(p.get_string("file"));
+    if (fs::path(file_).extension() != ".mcap") throw std::invalid_argument("file: '" + file_ + "' does not end in .mcap");
+    sink_ = std::make_unique<Sink>(file_, opt, static_cast<std::uint64_t>(p.get_int("max_file_size")) << 20,
+                                   rt::from_seconds(p.get_double("max_file_duration")));
+    queue_ = std::make_unique<rt::DropOldestRing<Item>>(static_cast<std::size_t>(p.get_int("queue_depth")));
+    wait_ = p.get_string("on_full") == "wait";
+    max_held_ = static_cast<std::size_t>(p.get_int("max_held"));
+    recording_ = p.get_bool("recording");
+    commands_ = ctx.reader<msgs::OperatorCommand>(topics::kOperatorCommand, rt::ReaderOptions::queue(8).as_optional());
+    ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
+  }
+
+  void start() override {
+    if (wait_ && !ctx_->clock().is_simulated())
+      throw std::runtime_error("on_full: wait holds the step and is for simulated time only; use drop");
+    std::error_code ec;
+    fs::create_directories(fs::path(file_).parent_path(), ec);
+    for (auto& t : topics_) t->note_writer();
+    running_ = true;
+    thread_ = std::thread([this] { run(); });
+  }
+
+  void step() override {
+    while (auto c = commands_->take()) {
+      if (c->command == msgs::OperatorCommand::Kind::kRecordStart) recording_ = true;
+      if (c->command == msgs::OperatorCommand::Kind::kRecordStop) {
+        recording_ = false;
+        std::lock_guard l(m_);
+        stop_file_ = true;  // the file is closed (summary written) once the queue is written
+        wake_.notify_one();
+      }
+    }
+    for (std::size_t i = 0; i < topics_.size(); ++i) {
+      rt::Time published{0};
+      while (auto m = topics_[i]->take(published)) {
+        if (!recording_) continue;
+        RecordedTopic& t = *topics_[i];
+        std::unique_lock l(m_);
+        auto room = [&] { return (t.held < max_held_ && queue_->size() < queue_->capacity()) || !running_; };
+        if (wait_) space_.wait(l, room);
+        if (t.held >= max_held_) {  // never hold more of a writer's slots than that
+          ++t.held_drops;
+          continue;
+        }
+        if (queue_->size() == queue_->capacity()) {  // the new one goes: every held one is counted
+          ++queue_dropped_;
+          continue;
+        }
+        ++t.held;
+        queue_->push(Item{i, std::move(m), published});
+        wake_.notify_one();
+      }
+    }
+    const rt::Time now = ctx_->now();
+    if (now - last_report_ >= kReportPeriod) report(now);
+  }
+
+  void stop() override {
+    stop_thread();
+    report(ctx_->now());
+  }
+
+ private:
+  void run() {
+    while (true) {
+      Item item;
+      bool close_file = false;
+      {
+        std::unique_lock l(m_);
+        wake_.wait(l, [this] { return !queue_->empty() || stop_file_ || !running_; });
+        if (!queue_->pop(item)) {
+          if (stop_file_) {
+            stop_file_ = false;
+            close_file = true;
+          } else if (!running_) {
+            break;
+          }
+        }
+        space_.notify_one();
+      }
+      try {
+        if (close_file) {
+          sink_->close();
+          continue;
+        }
+        if (!item.msg) continue;
+        if (!failed_) topics_[item.topic]->write(item.msg.get(), item.published, *sink_);
+        if (sink_->generation() != generation_seen_) {
+          generation_seen_ = sink_->generation();
+          std::lock_guard l(error_m_);
+          file_now_ = sink_->files().back();
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard l(error_m_);
+        error_ = e.what();
+        failed_ = true;
+      }
+      if (item.msg) release(item);
+    }
+    try {
+      sink_->close();
+    } catch (const std::exception& e) {
+      std::lock_guard l(error_m_);
+      error_ = e.what();
+      failed_ = true;
+    }
+  }
+
+  void release(Item& item) {
+    item.msg.reset();  // the writer's slot goes back before the step may take another
+    std::lock_guard l(m_);
+    --topics_[item.topic]->held;
+    space_.notify_one();
+  }
+
+  void stop_thread() {
+    {
+      std::lock_guard l(m_);
+      running_ = false;
+    }
+    wake_.notify_all();
+    space_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void report(rt::Time now) {
+    last_report_ = now;
+    std::vector<rt::KeyValue> values;
+    std::uint64_t recorded = 0, dropped = 0;
+    std::vector<std::uint64_t> held_drops;
+    {
+      std::lock_guard l(m_);
+      for (const auto& t : topics_) held_drops.push_back(t->held_drops);
+    }
+    for (std::size_t i = 0; i < topics_.size(); ++i) {
+      const auto& t = topics_[i];
+      const std::uint64_t d = t->reader_dropped() + held_drops[i];
+      values.push_back({t->topic, "recorded " + std::to_string(t->recorded.load()) + ", dropped " + std::to_string(d) +
+                                      ", failed " + std::to_string(t->failed.load())});
+      recorded += t->recorded.load(), dropped += d;
+    }
+    std::uint64_t queue_dropped = 0;
+    {
+      std::lock_guard l(m_);
+      queue_dropped = queue_dropped_;
+    }
+    dropped += queue_dropped;
+    values.push_back({"queue_dropped", std::to_string(queue_dropped)});
+    {
+      std::lock_guard l(error_m_);
+      values.push_back({"file", file_now_.empty() ? file_ : file_now_});
+    }
+    values.push_back({"recorded_total", std::to_string(recorded)});
+    values.push_back({"dropped_total", std::to_string(dropped)});
+    std::string error;
+    {
+      std::lock_guard l(error_m_);
+      error = error_;
+    }
+    if (failed_) ctx_->status().error("recording stopped: " + error, std::move(values));
+    else if (dropped > 0) ctx_->status().warn("recording, messages dropped", std::move(values));
+    else ctx_->status().report(rt::Level::kOk, recording_ ? "recording" : "waiting for record_start", std::move(values));
+  }
+
+  rt::Context* ctx_ = nullptr;
+  std::vector<std::unique_ptr<RecordedTopic>> topics_;
+  rt::Reader<msgs::OperatorCommand>* commands_ = nullptr;
+  std::string file_;
+  std::unique_ptr<Sink> sink_;  // the recorder thread's
+  std::unique_ptr<rt::DropOldestRing<Item>> queue_;
+  std::uint64_t queue_dropped_ = 0;  // under m_
+  std::string file_now_;             // under error_m_: the file being written
+  std::mutex m_, error_m_;
+  std::condition_variable wake_, space_;
+  std::thread thread_;
+  bool running_ = false, stop_file_ = false, wait_ = false;
+  std::size_t max_held_ = 2;
+  std::uint64_t generation_seen_ = 0;  // the recorder thread's
+  std::atomic<bool> failed_{false}, recording_{true};
+  std::string error_;
+  static constexpr rt::Duration kReportPeriod = std::chrono::milliseconds(100);
+  rt::Time last_report_{-kReportPeriod};
+};
+
+rt::ComponentFactory player_factory();  // mcap_player.cpp
+
+}  // namespace onestack::plugins::mcap_recorder
+
+ONESTACK_PLUGIN("mcap_recorder",
+                ONESTACK_COMPONENT(onestack::plugins::mcap_recorder::McapRecorder, "mcap_recorder", "generic",
+                                   "records chosen topics to MCAP in the DDS edge's ROS 2 forms (Foxglove, replay)"),
+                onestack::plugins::mcap_recorder::player_factory())
