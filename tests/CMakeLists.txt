@@ -21,14 +21,26 @@ add_executable(onestack_integration_tests
   test_bad_yaml.cpp
   test_map_cli.cpp
   test_lidar_cli.cpp
-  test_scenarios.cpp)
-target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support)
+  test_scenarios.cpp
+  test_recording.cpp)
+target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support onestack::dds onestack::mcap)
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
   sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
-  collision_guard pure_pursuit trajectory_controller lidar_perception)
+  collision_guard pure_pursuit trajectory_controller lidar_perception mcap_recorder)
 # The whole scenario suite runs inside one of these (about 6.5 min on 2 cores with the
 # LiDAR stack): above the presets' 300 s default.
 catch_discover_tests(onestack_integration_tests PROPERTIES TIMEOUT 1500)
+
+# A recorded scenario run decoded as Foxglove does: @mcap/core and @foxglove/rosmsg2-serialization
+# (tests/mcap/decode_trip.js); every channel of scenario run --record, every message.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/record_trip.sh
+  CONTENT "#!/bin/sh\n# exit 1 of scenario run is a failed check of the judge, not of the recording\n\"$<TARGET_FILE:onestack>\" scenario run \"${CMAKE_SOURCE_DIR}/configs/scenarios/slower_lead.yaml\" --vehicle cocar --record --out \"$1\" >/dev/null\n[ $? -le 1 ] && [ -f \"$1/slower_lead/cocar/trip.mcap\" ]\n"
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+onestack_add_node_check(recorded_run_decoded_as_foxglove_does SAMPLES ${CMAKE_CURRENT_BINARY_DIR}/record_trip.sh
+  SCRIPT ${CMAKE_SOURCE_DIR}/tests/mcap/decode_trip.js
+  ARGS /sensors/lidar_0 /sensors/lidar_4 /localization/pose /localization/odometry /tf /vehicle/state /mission/request
+       /map/info /perception/objects /perception/costmap /prediction/objects /mission/route /mission/status
+       /maneuver/driving_area /planning/trajectory /guards/trajectory /control/command)
 
 # The DDS edge across processes (the stack and the tools on loopback).
 add_executable(onestack_ros2_node_probe support/ros2_node_probe.cpp)

@@ -1,4 +1,4 @@
-add_executable(test_dds test_convert.cpp test_discovery.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+add_executable(test_dds test_convert.cpp test_discovery.cpp test_schema.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
 target_link_libraries(test_dds PRIVATE onestack::dds Catch2::Catch2)
 target_include_directories(test_dds PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_dds PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 
+#include "onestack/mcap/reader.hpp"
 #include "onestack/mcap/writer.hpp"
 
 namespace mcap = onestack::mcap;
@@ -65,4 +66,117 @@ TEST_CASE("after an I/O error the writer is failed: it closes the file and refus
   CHECK(w->failed());
   CHECK_THROWS_WITH(w->write(c, 99, 99, payload.data(), payload.size()), Catch::Contains("failed earlier"));
   CHECK_NOTHROW(w->close());
+}
+
+namespace {
+
+struct Written {
+  std::uint16_t channel;
+  std::uint64_t t;
+  std::string data;
+};
+
+// A file of three channels, messages of growing size, small chunks.
+std::vector<Written> write_sample(const std::filesystem::path& file, mcap::WriterOptions o) {
+  std::vector<Written> all;
+  mcap::Writer w(file, o);
+  const auto s = w.add_schema("std_msgs/msg/String", "ros2msg", "string data\n");
+  std::uint16_t ch[3];
+  for (int i = 0; i < 3; ++i) ch[i] = w.add_channel(s, "/t" + std::to_string(i), "cdr", {{"k", std::to_string(i)}});
+  for (int i = 0; i < 300; ++i) {
+    const std::uint16_t c = ch[i % 3];
+    std::string d(static_cast<std::size_t>(1 + i % 50), static_cast<char>('a' + i % 26));
+    w.write(c, 1000u * static_cast<std::uint64_t>(i), 0, d.data(), d.size());
+    all.push_back({c, 1000u * static_cast<std::uint64_t>(i), d});
+  }
+  w.close();
+  return all;
+}
+
+std::vector<Written> read_all(const std::filesystem::path& file, mcap::ScanResult& r) {
+  mcap::Reader reader(file);
+  std::vector<Written> got;
+  r = reader.scan([&](const mcap::MessageView& m) {
+    got.push_back({m.channel->id, m.log_time, std::string(m.data.begin(), m.data.end())});
+  });
+  return got;
+}
+
+}  // namespace
+
+TEST_CASE("the reader gives back every message the writer wrote, in every compression") {
+  const auto file = std::filesystem::temp_directory_path() / "onestack_test_read.mcap";
+  for (const auto c : {mcap::Compression::kZstd, mcap::Compression::kLz4, mcap::Compression::kNone}) {
+    mcap::WriterOptions o;
+    o.chunk_size = 500;
+    o.compression = c;
+    const auto written = write_sample(file, o);
+    mcap::ScanResult r;
+    const auto got = read_all(file, r);
+    CHECK(r.complete);
+    CHECK(r.summary);
+    CHECK(r.stopped.empty());
+    CHECK(r.chunks > 5);
+    REQUIRE(got.size() == written.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      CHECK(got[i].channel == written[i].channel);
+      CHECK(got[i].t == written[i].t);
+      CHECK(got[i].data == written[i].data);
+    }
+    mcap::Reader reader(file);
+    reader.scan([](const mcap::MessageView&) {});
+    REQUIRE(reader.channels().size() == 3);
+    CHECK(reader.channels().at(2).metadata.at("k") == "1");
+    CHECK(reader.schemas().at(1).data == "string data\n");
+    CHECK(reader.profile() == "ros2");
+  }
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("a cut file yields every complete chunk and says where it stopped; a bad CRC stops the read") {
+  const auto file = std::filesystem::temp_directory_path() / "onestack_test_cut.mcap";
+  mcap::WriterOptions o;
+  o.chunk_size = 500;
+  const auto written = write_sample(file, o);
+  const auto size = std::filesystem::file_size(file);
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  // Cut inside the data section: after some chunks, mid-record.
+  std::filesystem::resize_file(file, size / 2);
+  mcap::ScanResult r;
+  auto got = read_all(file, r);
+  CHECK_FALSE(r.complete);
+  CHECK_THAT(r.stopped, Catch::Contains("ends inside"));
+  CHECK(got.size() > 30);
+  CHECK(got.size() < written.size());
+  for (std::size_t i = 0; i < got.size(); ++i) CHECK(got[i].data == written[i].data);
+  // A flipped byte in the first chunk's compressed data.
+  std::string bad = bytes;
+  bad[100] = static_cast<char>(bad[100] ^ 0x55);  // the first chunk: header 37 bytes, chunk fields 53
+  std::ofstream(file, std::ios::binary) << bad;
+  got = read_all(file, r);
+  CHECK_FALSE(r.complete);
+  CHECK_FALSE(r.stopped.empty());
+  CHECK(got.empty());
+  std::ofstream(file, std::ios::binary) << "not an mcap file";
+  CHECK_THROWS_WITH(mcap::Reader(file), Catch::Contains("not an MCAP file"));
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("a chunk closes once it spans chunk_duration of log time") {
+  const auto file = std::filesystem::temp_directory_path() / "onestack_test_span.mcap";
+  mcap::WriterOptions o;
+  o.chunk_size = 1 << 30;  // never by size
+  o.chunk_duration_ns = 10'000;
+  const auto written = write_sample(file, o);  // 300 messages 1 us apart: 299 us
+  mcap::ScanResult r;
+  const auto got = read_all(file, r);
+  CHECK(got.size() == written.size());
+  CHECK(r.chunks == 28);  // each chunk spans 10 us: 11 messages, the last 3 in their own
+  o.chunk_duration_ns = 0;
+  write_sample(file, o);
+  read_all(file, r);
+  CHECK(r.chunks == 1);
+  std::filesystem::remove(file);
 }

@@ -94,6 +94,8 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     GuardInputs in{this->ctx_->now(), in_->latest(), pose_->latest(), vehicle_->latest(), objects_->latest(),
                    costmap_->latest()};
     while (auto c = operator_->take()) {
+      using K = msgs::OperatorCommand::Kind;
+      if (c->command == K::kRecordStart || c->command == K::kRecordStop) continue;  // the recorder's
       const bool changed = hold_.apply(*c);
       this->ctx_->log().warn("operator {}{}{}{}", msgs::to_string(c->command),
                              c->source.empty() ? "" : " from " + c->source, c->reason.empty() ? "" : ": " + c->reason,
