@@ -10,7 +10,7 @@ add_executable(onestack_bench_bridge bridge_bench.cpp)
 target_link_libraries(onestack_bench_bridge PRIVATE onestack::interfaces nlohmann_json::nlohmann_json)
 target_compile_definitions(onestack_bench_bridge PRIVATE ONESTACK_PLUGIN_DIR="${ONESTACK_PLUGIN_OUTPUT_DIR}"
   ONESTACK_BINARY="$<TARGET_FILE:onestack>")
-add_dependencies(onestack_bench_bridge dds_bridge onestack)
+add_dependencies(onestack_bench_bridge dds_bridge mcap_recorder onestack)
 # LiDAR: onestack's ground + clusters against PCL (PCL only here, never in a public header).
 # PCL's own CMake config drags in VTK (and MPI); the few libraries the baseline needs are
 # found directly.

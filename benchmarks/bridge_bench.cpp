@@ -5,6 +5,7 @@
 //   active    dds_bridge exporting both topics, two external `onestack echo` processes reading
 //   stalled   the same readers frozen (SIGSTOP): they stop reading and acknowledging
 //   crashed   the same readers killed (SIGKILL) without leaving the domain
+//   recording no bridge: mcap_recorder writing both topics (zstd) to a scratch file
 //
 //   onestack_bench_bridge [--quick] [--mode M] [--json FILE]
 #include <signal.h>
@@ -115,8 +116,10 @@ Run run(const std::string& mode, int domain, int seconds) {
   reg.add_builtin(&kSource, "bench");
   reg.add_builtin(&kPoseReader, "bench");
   reg.add_builtin(&kCloudReader, "bench");
-  const bool bridge = mode != "none";
-  if (bridge) reg.scan({ONESTACK_PLUGIN_DIR});
+  const bool recording = mode == "recording";
+  const bool bridge = mode != "none" && !recording;
+  if (bridge || recording) reg.scan({ONESTACK_PLUGIN_DIR});
+  const std::string trip = "/tmp/onestack_bench_trip_" + std::to_string(getpid()) + ".mcap";
   std::string yaml =
       "clock: system\nscheduler: {mode: realtime, threads: 2}\ndiagnostics: {rate_hz: 1}\ncomponents:\n"
       "  - {name: src, component: bench_source}\n"
@@ -125,6 +128,9 @@ Run run(const std::string& mode, int domain, int seconds) {
   if (bridge)
     yaml += "  - {name: dds, component: dds_bridge, params: {domain: " + std::to_string(domain) +
             ", outbound: [localization/pose, 'sensors/lidar/0 depth=2']}}\n";
+  if (recording)
+    yaml += "  - {name: rec, component: mcap_recorder, params: {file: " + trip +
+            ", topics: [localization/pose, sensors/lidar/0]}}\n";
   rt::Pipeline p(rt::PipelineConfig::parse(yaml, "bridge_bench.yaml"), reg);
   auto* pose_topic = static_cast<rt::Topic<msgs::Pose>*>(p.topic("localization/pose"));
   auto* cloud_topic = static_cast<rt::Topic<msgs::PointCloud>*>(p.topic("sensors/lidar/0"));
@@ -173,6 +179,14 @@ Run run(const std::string& mode, int domain, int seconds) {
       if (kv.key == "rt/localization/pose") r.bridge_pose = kv.value;
       if (kv.key == "rt/sensors/lidar_0") r.bridge_cloud = kv.value;
     }
+  if (recording) {  // so does the recorder
+    for (const auto& kv : p.slot("rec")->status().snapshot().values) {
+      if (kv.key == "localization/pose") r.bridge_pose = kv.value;
+      if (kv.key == "sensors/lidar/0") r.bridge_cloud = kv.value;
+      if (kv.key == "queue_dropped") r.bridge_cloud += ", queue_dropped " + kv.value;
+    }
+    std::remove(trip.c_str());
+  }
   for (pid_t pid : readers) {  // a clean exit frees their shared-memory segments
     kill(pid, SIGCONT);
     kill(pid, SIGTERM);
@@ -186,14 +200,14 @@ Run run(const std::string& mode, int domain, int seconds) {
 int main(int argc, char** argv) {
   int seconds = 20;
   std::string json_file;
-  std::vector<std::string> modes = {"none", "active", "stalled", "crashed"};
+  std::vector<std::string> modes = {"none", "active", "stalled", "crashed", "recording"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") seconds = 5;
     else if (a == "--mode" && i + 1 < argc) modes = {argv[++i]};
     else if (a == "--json" && i + 1 < argc) json_file = argv[++i];
     else {
-      std::fprintf(stderr, "usage: onestack_bench_bridge [--quick] [--mode none|active|stalled|crashed] [--json FILE]\n");
+      std::fprintf(stderr, "usage: onestack_bench_bridge [--quick] [--mode none|active|stalled|crashed|recording] [--json FILE]\n");
       return 2;
     }
   }

@@ -12,6 +12,9 @@
 #include <optional>
 #include <thread>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "onestack/dds/edge.hpp"
 #include "onestack/dds/participant.hpp"
 #include "onestack/dds/schema.hpp"
@@ -97,12 +100,18 @@ struct Item {
   std::size_t topic = 0;
   std::shared_ptr<const void> msg;
   rt::Time published{0};
+  bool holds_slot = false;  // the writer's own message (its loan-pool slot), not a copy
 };
+
+// Fixed-size messages up to this size are copied at once (one allocation), so they hold
+// no slot of their writer's pool; larger ones and those with buffers are held, zero-copy.
+constexpr std::size_t kCopyLimit = 64 * 1024;
 
 class RecordedTopic {
  public:
   virtual ~RecordedTopic() = default;
   virtual std::shared_ptr<const void> take(rt::Time& published) = 0;  // pipeline strand
+  bool copies = false;  // take() hands out copies (see kCopyLimit)
   virtual void write(const void* msg, rt::Time published, Sink& sink) = 0;  // recorder thread
   virtual std::uint64_t reader_dropped() const = 0;
   virtual void note_writer() = 0;  // at start: who writes the topic
@@ -115,9 +124,12 @@ class RecordedTopic {
 template <class Msg>
 class TypedTopic final : public RecordedTopic {
  public:
-  TypedTopic(rt::Context& ctx, const std::string& name, std::size_t depth) {
+  // `depth`: the reader's queue for copied types; a held type's reader keeps `held_depth`,
+  // as its queue holds writer slots too.
+  TypedTopic(rt::Context& ctx, const std::string& name, std::size_t depth, std::size_t held_depth) {
     topic = name;
-    reader_ = ctx.reader<Msg>(name, rt::ReaderOptions::queue(depth).as_optional());
+    copies = std::is_trivially_copyable_v<Msg> && sizeof(Msg) <= kCopyLimit;
+    reader_ = ctx.reader<Msg>(name, rt::ReaderOptions::queue(copies ? depth : held_depth).as_optional());
     dds::for_each_edge_form<Msg>(dds::edge_dds_name(name), [&]<class PubSub>(const std::string& dds_name, auto convert) {
       const dds::TypeInfo* type = dds::find_type(PubSub().getName());
       if (!type) throw std::logic_error("no registered DDS type " + std::string(PubSub().getName()));
@@ -134,6 +146,8 @@ class TypedTopic final : public RecordedTopic {
   std::shared_ptr<const void> take(rt::Time& published) override {
     auto d = reader_->take_delivery();
     published = d.published;
+    if constexpr (std::is_trivially_copyable_v<Msg> && sizeof(Msg) <= kCopyLimit)
+      if (d.msg) return std::make_shared<const Msg>(*d.msg);  // the slot goes back now
     return d.msg;
   }
   void note_writer() override { writer_ = reader_->topic().writer(); }
@@ -197,7 +211,8 @@ class McapRecorder final : public rt::Component {
  public:
   static rt::ParamSchema schema() {
     rt::ParamSchema s;
-    s.add_string("file", "trip.mcap", "the recording, relative to the pipeline file; with rotation <stem>_NNN.mcap")
+    s.add_string("file", "trip.mcap",
+                 "the recording, relative to the pipeline file; later files (rotation, a start after a stop) <stem>_NNN.mcap")
         .add_string_list("topics", {}, "in-process topics recorded; sensors/lidar/* stands for the lidar_count scans")
         .add_int("lidar_count", 1, "", "how many scans sensors/lidar/* stands for", 0, 64)
         .add_string("compression", "zstd", "chunk compression", {"zstd", "lz4", "none"})
@@ -206,10 +221,16 @@ class McapRecorder final : public rt::Component {
         .add_int("max_file_size", 0, "MiB", "rotate to a new file at this size (0: never)", 0, 1 << 20)
         .add_double("max_file_duration", 0, "s", "rotate to a new file after this much log time (0: never)", 0, 1e6)
         .add_int("queue_depth", 256, "", "messages held for the recorder thread, all topics", 1, 1 << 20)
-        .add_int("max_held", 2, "", "per topic: messages held for the recorder thread (each holds a slot of its writer's "
-                 "loan pool); one more is dropped, or waited for", 1, 1024)
-        .add_int("reader_depth", 16, "", "per topic: messages held between two steps", 1, 4096)
-        .add_string("on_full", "drop", "a full queue drops its oldest message (drop) or holds the step (wait: simulation only)",
+        .add_int("max_held", 2, "",
+                 "per topic of messages with buffers or above 64 KiB (held, zero-copy: each holds a slot of its "
+                 "writer's loan pool): messages waiting for the recorder thread, and its reader's queue; one more is "
+                 "dropped, or waited for",
+                 1, 1024)
+        .add_int("reader_depth", 16, "", "per topic of small fixed-size messages (copied): messages held between two steps",
+                 1, 4096)
+        .add_string("on_full", "drop",
+                    "a full hand-over (max_held of a topic, or queue_depth) drops the new message, counted (drop), or "
+                    "holds the step until there is room (wait: simulated clock only)",
                     {"drop", "wait"})
         .add_bool("recording", true, "record from the start; false: wait for a record_start operator command")
         .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000);
@@ -232,6 +253,7 @@ class McapRecorder final : public rt::Component {
       }
     }
     const auto depth = static_cast<std::size_t>(p.get_int("reader_depth"));
+    const auto max_held = static_cast<std::size_t>(p.get_int("max_held"));
     for (std::size_t i = 0; i < expanded.size(); ++i) {
       const std::string& n = expanded[i];
       if (std::count(expanded.begin(), expanded.end(), n) > 1)
@@ -239,7 +261,7 @@ class McapRecorder final : public rt::Component {
       const auto* table = topics::find_topic(n);
       if (!table) throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' is not a topic of the topic table (interfaces/topics.hpp)");
       const bool known = dds::with_edge_message(table->type, [&]<class Msg>() {
-        topics_.push_back(std::make_unique<TypedTopic<Msg>>(ctx, n, depth));
+        topics_.push_back(std::make_unique<TypedTopic<Msg>>(ctx, n, depth, max_held));
       });
       if (!known || !table->bridged)
         throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' (" + std::string(table->type) +
@@ -253,7 +275,8 @@ class McapRecorder final : public rt::Component {
     if (fs::path(file_).extension() != ".mcap") throw std::invalid_argument("file: '" + file_ + "' does not end in .mcap");
     sink_ = std::make_unique<Sink>(file_, opt, static_cast<std::uint64_t>(p.get_int("max_file_size")) << 20,
                                    rt::from_seconds(p.get_double("max_file_duration")));
-    queue_ = std::make_unique<rt::DropOldestRing<Item>>(static_cast<std::size_t>(p.get_int("queue_depth")));
+    queue_depth_ = static_cast<std::size_t>(p.get_int("queue_depth"));
+    queue_ = std::make_unique<rt::DropOldestRing<Item>>(queue_depth_ + kMarkerRoom);
     wait_ = p.get_string("on_full") == "wait";
     max_held_ = static_cast<std::size_t>(p.get_int("max_held"));
     recording_ = p.get_bool("recording");
@@ -274,10 +297,12 @@ class McapRecorder final : public rt::Component {
   void step() override {
     while (auto c = commands_->take()) {
       if (c->command == msgs::OperatorCommand::Kind::kRecordStart) recording_ = true;
-      if (c->command == msgs::OperatorCommand::Kind::kRecordStop) {
+      if (c->command == msgs::OperatorCommand::Kind::kRecordStop && recording_) {
         recording_ = false;
+        // In the queue behind the messages before it: the thread writes them, then closes
+        // the file (summary, footer). Room is kept for it beyond queue_depth.
         std::lock_guard l(m_);
-        stop_file_ = true;  // the file is closed (summary written) once the queue is written
+        if (queue_->size() < queue_->capacity()) queue_->push(Item{kCloseFile, nullptr, rt::Time{0}, false});
         wake_.notify_one();
       }
     }
@@ -287,18 +312,18 @@ class McapRecorder final : public rt::Component {
         if (!recording_) continue;
         RecordedTopic& t = *topics_[i];
         std::unique_lock l(m_);
-        auto room = [&] { return (t.held < max_held_ && queue_->size() < queue_->capacity()) || !running_; };
+        auto room = [&] { return ((t.copies || t.held < max_held_) && queue_->size() < queue_depth_) || !running_; };
         if (wait_) space_.wait(l, room);
-        if (t.held >= max_held_) {  // never hold more of a writer's slots than that
+        if (!t.copies && t.held >= max_held_) {  // never hold more of a writer's slots than that
           ++t.held_drops;
           continue;
         }
-        if (queue_->size() == queue_->capacity()) {  // the new one goes: every held one is counted
+        if (queue_->size() >= queue_depth_) {  // the new one goes: every held one is counted
           ++queue_dropped_;
           continue;
         }
-        ++t.held;
-        queue_->push(Item{i, std::move(m), published});
+        if (!t.copies) ++t.held;
+        queue_->push(Item{i, std::move(m), published, !t.copies});
         wake_.notify_one();
       }
     }
@@ -313,22 +338,18 @@ class McapRecorder final : public rt::Component {
 
  private:
   void run() {
+    // Below the pipeline's threads: compression must not preempt a step (Linux: per-thread nice).
+    if (setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kThreadNice) != 0)
+      ctx_->log().debug("recorder thread: nice {} not applied", kThreadNice);
     while (true) {
       Item item;
-      bool close_file = false;
       {
         std::unique_lock l(m_);
-        wake_.wait(l, [this] { return !queue_->empty() || stop_file_ || !running_; });
-        if (!queue_->pop(item)) {
-          if (stop_file_) {
-            stop_file_ = false;
-            close_file = true;
-          } else if (!running_) {
-            break;
-          }
-        }
+        wake_.wait(l, [this] { return !queue_->empty() || !running_; });
+        if (!queue_->pop(item)) break;  // stopped, and everything written
         space_.notify_one();
       }
+      const bool close_file = item.topic == kCloseFile;
       try {
         if (close_file) {
           sink_->close();
@@ -360,7 +381,7 @@ class McapRecorder final : public rt::Component {
   void release(Item& item) {
     item.msg.reset();  // the writer's slot goes back before the step may take another
     std::lock_guard l(m_);
-    --topics_[item.topic]->held;
+    if (item.holds_slot) --topics_[item.topic]->held;
     space_.notify_one();
   }
 
@@ -424,11 +445,15 @@ class McapRecorder final : public rt::Component {
   std::mutex m_, error_m_;
   std::condition_variable wake_, space_;
   std::thread thread_;
-  bool running_ = false, stop_file_ = false, wait_ = false;
+  bool running_ = false, wait_ = false;
+  std::size_t queue_depth_ = 256;
+  static constexpr std::size_t kMarkerRoom = 16;
+  static constexpr std::size_t kCloseFile = static_cast<std::size_t>(-1);  // an Item's topic: close the file
   std::size_t max_held_ = 2;
   std::uint64_t generation_seen_ = 0;  // the recorder thread's
   std::atomic<bool> failed_{false}, recording_{true};
   std::string error_;
+  static constexpr int kThreadNice = 10;
   static constexpr rt::Duration kReportPeriod = std::chrono::milliseconds(100);
   rt::Time last_report_{-kReportPeriod};
 };
