@@ -171,7 +171,7 @@ TEST_CASE("recorder errors: bad topics and files are refused by name; a file tha
                       Catch::Contains(why));
   };
   refused("{topics: [no/such/topic]}", "no/such/topic");
-  refused("{topics: [sensors/imu]}", "no DDS form to record");
+  refused("{topics: [sensors/imu]}", "has no DDS form");
   refused("{topics: [control/command, control/command]}", "named twice");
   refused("{topics: []}", "nothing to record");
   refused("{file: trip.bag, topics: [control/command]}", "does not end in .mcap");

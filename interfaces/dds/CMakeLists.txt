@@ -62,7 +62,7 @@ const std::size_t kMsgTextCount = sizeof(kMsgTexts) / sizeof(kMsgTexts[0]);
 list(APPEND generated_sources ${gen_root}/msg_texts.cpp)
 
 onestack_add_library(dds
-  SOURCES ${generated_sources} src/participant.cpp src/convert.cpp src/json.cpp src/types.cpp src/schema.cpp src/validate.cpp
+  SOURCES ${generated_sources} src/participant.cpp src/convert.cpp src/json.cpp src/types.cpp src/schema.cpp src/encoded_topic.cpp src/validate.cpp
   PUBLIC onestack::interfaces onestack::map fastrtps fastcdr nlohmann_json::nlohmann_json)
 target_include_directories(onestack_dds PUBLIC $<BUILD_INTERFACE:${gen_root}>)
 

@@ -15,9 +15,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "onestack/dds/edge.hpp"
-#include "onestack/dds/participant.hpp"
+#include "onestack/dds/encoded_topic.hpp"
 #include "onestack/dds/schema.hpp"
+#include "onestack/msgs/operator.hpp"
 #include "onestack/mcap/writer.hpp"
 #include "onestack/runtime/drop_oldest_ring.hpp"
 #include "onestack/runtime/plugin.hpp"
@@ -28,15 +28,6 @@ namespace rt = onestack::runtime;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string exact(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-// The ROS 2 name of a DDS topic, as rosbag2 names channels: rt/a/b -> /a/b.
-std::string ros_topic(const std::string& dds_name) { return dds_name.rfind("rt/", 0) == 0 ? dds_name.substr(2) : dds_name; }
 
 // The open file and the ids its schemas and channels have in it.
 class Sink {
@@ -103,100 +94,41 @@ struct Item {
   bool holds_slot = false;  // the writer's own message (its loan-pool slot), not a copy
 };
 
-// Fixed-size messages up to this size are copied at once (one allocation), so they hold
-// no slot of their writer's pool; larger ones and those with buffers are held, zero-copy.
-constexpr std::size_t kCopyLimit = 64 * 1024;
-
-class RecordedTopic {
- public:
-  virtual ~RecordedTopic() = default;
-  virtual std::shared_ptr<const void> take(rt::Time& published) = 0;  // pipeline strand
-  bool copies = false;  // take() hands out copies (see kCopyLimit)
-  virtual void write(const void* msg, rt::Time published, Sink& sink) = 0;  // recorder thread
-  virtual std::uint64_t reader_dropped() const = 0;
-  virtual void note_writer() = 0;  // at start: who writes the topic
-  std::string topic;
+// One recorded topic: the edge's encoder (reader + forms) and its channels in the open file.
+struct RecordedTopic {
+  std::unique_ptr<dds::EncodedTopic> enc;
   std::atomic<std::uint64_t> recorded{0}, failed{0};
-  std::size_t held = 0;         // under the recorder's lock: taken, not yet written
+  std::size_t held = 0;          // under the recorder's lock: taken, not yet written
   std::uint64_t held_drops = 0;  // under the recorder's lock
-};
+  std::string writer;            // from start()
+  std::vector<std::uint16_t> channel;     // per form, in the open file
+  std::vector<std::uint64_t> generation;  // per form: the file its channel belongs to
+  std::vector<std::uint8_t> buffer;
 
-template <class Msg>
-class TypedTopic final : public RecordedTopic {
- public:
-  // `depth`: the reader's queue for copied types; a held type's reader keeps `held_depth`,
-  // as its queue holds writer slots too.
-  TypedTopic(rt::Context& ctx, const std::string& name, std::size_t depth, std::size_t held_depth) {
-    topic = name;
-    copies = std::is_trivially_copyable_v<Msg> && sizeof(Msg) <= kCopyLimit;
-    reader_ = ctx.reader<Msg>(name, rt::ReaderOptions::queue(copies ? depth : held_depth).as_optional());
-    dds::for_each_edge_form<Msg>(dds::edge_dds_name(name), [&]<class PubSub>(const std::string& dds_name, auto convert) {
-      const dds::TypeInfo* type = dds::find_type(PubSub().getName());
-      if (!type) throw std::logic_error("no registered DDS type " + std::string(PubSub().getName()));
-      Form f;
-      f.channel_topic = ros_topic(dds_name);
-      f.codec = std::make_unique<dds::CdrCodec>(*type);
-      f.encode = [convert](const Msg& m, dds::CdrCodec& codec, std::vector<std::uint8_t>& out) {
-        auto sample = convert(m);
-        return codec.encode(&sample, out);
-      };
-      forms_.push_back(std::move(f));
-    });
-  }
-  std::shared_ptr<const void> take(rt::Time& published) override {
-    auto d = reader_->take_delivery();
-    published = d.published;
-    if constexpr (std::is_trivially_copyable_v<Msg> && sizeof(Msg) <= kCopyLimit)
-      if (d.msg) return std::make_shared<const Msg>(*d.msg);  // the slot goes back now
-    return d.msg;
-  }
-  void note_writer() override { writer_ = reader_->topic().writer(); }
-  std::uint64_t reader_dropped() const override { return reader_->dropped(); }
-
-  void write(const void* msg, rt::Time published, Sink& sink) override {
-    const Msg& m = *static_cast<const Msg*>(msg);
+  // Recorder thread: every form of the message into the file for its time.
+  void write(const void* msg, rt::Time published, Sink& sink) {
     const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(published.count(), 0));
     mcap::Writer& w = sink.at(published);
+    const auto& forms = enc->forms();
+    channel.resize(forms.size());
+    generation.resize(forms.size(), 0);
     bool ok = true;
-    for (auto& f : forms_) {
-      if (f.generation != sink.generation()) {  // a new file: the channel again
-        std::map<std::string, std::string> meta{{"onestack_topic", topic}, {"writer", writer_}};
-        add_metadata(m, meta);
-        f.channel = w.add_channel(sink.schema(f.codec->type()), f.channel_topic, "cdr", std::move(meta));
-        f.generation = sink.generation();
+    for (std::size_t i = 0; i < forms.size(); ++i) {
+      if (generation[i] != sink.generation()) {  // a new file: the channel again
+        auto meta = enc->metadata(msg);
+        meta["onestack_topic"] = enc->topic();
+        meta["writer"] = writer;
+        channel[i] = w.add_channel(sink.schema(*forms[i].type), forms[i].channel, "cdr", std::move(meta));
+        generation[i] = sink.generation();
       }
-      if (!f.encode(m, *f.codec, buffer_)) {
+      if (!enc->encode(msg, i, buffer)) {
         ok = false;
         continue;
       }
-      w.write(f.channel, t, t, buffer_.data(), buffer_.size());
+      w.write(channel[i], t, t, buffer.data(), buffer.size());
     }
     (ok ? recorded : failed).fetch_add(1, std::memory_order_relaxed);
   }
-
- private:
-  struct Form {
-    std::string channel_topic;
-    std::unique_ptr<dds::CdrCodec> codec;
-    std::function<bool(const Msg&, dds::CdrCodec&, std::vector<std::uint8_t>&)> encode;
-    std::uint16_t channel = 0;
-    std::uint64_t generation = 0;
-  };
-  // What the DDS form does not carry, from the first message of each file (docs/recording.md).
-  static void add_metadata(const Msg& m, std::map<std::string, std::string>& meta) {
-    if constexpr (std::is_same_v<Msg, msgs::Pose>) {
-      meta["reference"] = exact(m.reference.latitude) + " " + exact(m.reference.longitude) + " " + exact(m.reference.altitude);
-    } else if constexpr (std::is_same_v<Msg, msgs::PointCloud>) {
-      const auto& p = m.sensor_pose;
-      meta["sensor_pose"] = exact(p.position.x) + " " + exact(p.position.y) + " " + exact(p.position.z) + " " +
-                            exact(p.orientation.x) + " " + exact(p.orientation.y) + " " + exact(p.orientation.z) + " " +
-                            exact(p.orientation.w);
-    }
-  }
-  rt::Reader<Msg>* reader_ = nullptr;
-  std::vector<Form> forms_;
-  std::vector<std::uint8_t> buffer_;
-  std::string writer_;
 };
 
 mcap::Compression compression(const std::string& c) {
@@ -258,14 +190,13 @@ class McapRecorder final : public rt::Component {
       const std::string& n = expanded[i];
       if (std::count(expanded.begin(), expanded.end(), n) > 1)
         throw std::invalid_argument("topics: '" + n + "' is named twice");
-      const auto* table = topics::find_topic(n);
-      if (!table) throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' is not a topic of the topic table (interfaces/topics.hpp)");
-      const bool known = dds::with_edge_message(table->type, [&]<class Msg>() {
-        topics_.push_back(std::make_unique<TypedTopic<Msg>>(ctx, n, depth, max_held));
-      });
-      if (!known || !table->bridged)
-        throw std::invalid_argument("topics[" + std::to_string(i) + "]: '" + n + "' (" + std::string(table->type) +
-                                    ") has no DDS form to record (docs/recording.md)");
+      auto t = std::make_unique<RecordedTopic>();
+      try {
+        t->enc = dds::make_encoded_topic(ctx, n, depth, max_held);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("topics[" + std::to_string(i) + "]: " + e.what() + ": nothing to record");
+      }
+      topics_.push_back(std::move(t));
     }
     mcap::WriterOptions opt;
     opt.compression = compression(p.get_string("compression"));
@@ -289,7 +220,7 @@ class McapRecorder final : public rt::Component {
       throw std::runtime_error("on_full: wait holds the step and is for simulated time only; use drop");
     std::error_code ec;
     fs::create_directories(fs::path(file_).parent_path(), ec);
-    for (auto& t : topics_) t->note_writer();
+    for (auto& t : topics_) t->writer = t->enc->writer();
     running_ = true;
     thread_ = std::thread([this] { run(); });
   }
@@ -307,14 +238,14 @@ class McapRecorder final : public rt::Component {
       }
     }
     for (std::size_t i = 0; i < topics_.size(); ++i) {
-      rt::Time published{0};
-      while (auto m = topics_[i]->take(published)) {
+      RecordedTopic& t = *topics_[i];
+      while (auto d = t.enc->take()) {
         if (!recording_) continue;
-        RecordedTopic& t = *topics_[i];
+        const bool copies = t.enc->copies();
         std::unique_lock l(m_);
-        auto room = [&] { return ((t.copies || t.held < max_held_) && queue_->size() < queue_depth_) || !running_; };
+        auto room = [&] { return ((copies || t.held < max_held_) && queue_->size() < queue_depth_) || !running_; };
         if (wait_) space_.wait(l, room);
-        if (!t.copies && t.held >= max_held_) {  // never hold more of a writer's slots than that
+        if (!copies && t.held >= max_held_) {  // never hold more of a writer's slots than that
           ++t.held_drops;
           continue;
         }
@@ -322,8 +253,8 @@ class McapRecorder final : public rt::Component {
           ++queue_dropped_;
           continue;
         }
-        if (!t.copies) ++t.held;
-        queue_->push(Item{i, std::move(m), published, !t.copies});
+        if (!copies) ++t.held;
+        queue_->push(Item{i, std::move(d.msg), d.published, !copies});
         wake_.notify_one();
       }
     }
@@ -406,8 +337,8 @@ class McapRecorder final : public rt::Component {
     }
     for (std::size_t i = 0; i < topics_.size(); ++i) {
       const auto& t = topics_[i];
-      const std::uint64_t d = t->reader_dropped() + held_drops[i];
-      values.push_back({t->topic, "recorded " + std::to_string(t->recorded.load()) + ", dropped " + std::to_string(d) +
+      const std::uint64_t d = t->enc->reader_dropped() + held_drops[i];
+      values.push_back({t->enc->topic(), "recorded " + std::to_string(t->recorded.load()) + ", dropped " + std::to_string(d) +
                                       ", failed " + std::to_string(t->failed.load())});
       recorded += t->recorded.load(), dropped += d;
     }
