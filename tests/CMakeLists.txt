@@ -38,7 +38,7 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/record_trip.sh
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 onestack_add_node_check(recorded_run_decoded_as_foxglove_does SAMPLES ${CMAKE_CURRENT_BINARY_DIR}/record_trip.sh
   SCRIPT ${CMAKE_SOURCE_DIR}/tests/mcap/decode_trip.js
-  ARGS /sensors/lidar_0 /sensors/lidar_4 /localization/pose /localization/odometry /tf /vehicle/state /mission/request
+  ARGS /sensors/lidar_0 /sensors/lidar_4 /tf_static /localization/pose /localization/odometry /tf /vehicle/state /mission/request
        /map/info /perception/objects /perception/costmap /prediction/objects /mission/route /mission/status
        /maneuver/driving_area /planning/trajectory /guards/trajectory /control/command)
 

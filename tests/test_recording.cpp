@@ -163,6 +163,23 @@ TEST_CASE("record_stop closes the file with its summary; record_start begins the
   fs::remove_all(dir);
 }
 
+TEST_CASE("recording: false waits for record_start; a stop never overwrites: the next start takes the next free name") {
+  const auto dir = scratch("wait");
+  std::ofstream(dir / "trip.mcap") << "an earlier trip";
+  write_commands(dir / "commands.mcap", {{1.0, msgs::OperatorCommand::Kind::kRecordStart}});
+  run(chain("  - {name: operator, component: mcap_player, params: {file: commands.mcap, topics: [operator/command]}}\n"
+            "  - {name: rec, component: mcap_recorder, params: {file: trip.mcap, on_full: wait, recording: false, "
+            "topics: [localization/pose]}}\n"),
+      2.0, dir);
+  std::ifstream earlier(dir / "trip.mcap");
+  CHECK(std::string((std::istreambuf_iterator<char>(earlier)), {}) == "an earlier trip");
+  const auto f = read(dir / "trip_001.mcap");
+  CHECK(f.scan.complete);
+  REQUIRE(f.times.at("/localization/pose").size() == 51);  // 1.0 .. 2.0 s at 50 Hz
+  CHECK(f.times.at("/localization/pose").front() == 1'000'000'000u);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("recorder errors: bad topics and files are refused by name; a file that cannot be written is an ERROR status") {
   const auto dir = scratch("bad");
   auto refused = [&](const std::string& params, const std::string& why) {
@@ -175,6 +192,21 @@ TEST_CASE("recorder errors: bad topics and files are refused by name; a file tha
   refused("{topics: [control/command, control/command]}", "named twice");
   refused("{topics: []}", "nothing to record");
   refused("{file: trip.bag, topics: [control/command]}", "does not end in .mcap");
+  refused("{topics: [control/command], metadata: [novalue]}", "not key=value");
+  // wait holds the step: only in simulated time.
+  {
+    std::string yaml = chain("  - {name: rec, component: mcap_recorder, params: {on_full: wait, topics: [control/command]}}\n");
+    yaml.replace(yaml.find("clock: simulated"), 16, "clock: system");
+    yaml.replace(yaml.find("mode: deterministic"), 19, "mode: realtime");
+    const auto r = run(yaml, 0.3, dir);  // start() fails: the component is in ERROR, the rest runs
+    const auto* s = status_of(r.diagnostics, "rec");
+    REQUIRE(s);
+    CHECK(s->level == runtime::Level::kError);
+    CHECK_THAT(s->message, Catch::Contains("simulated time only"));
+  }
+  CHECK_THROWS_WITH(run(chain("  - {name: p, component: mcap_player, params: {file: none.mcap, topics: [localization/pose]}}\n"), 0.1,
+                        dir),
+                    Catch::Contains("none.mcap"));
   // A path under a regular file cannot be opened: the pipeline runs on, the status says why.
   std::ofstream(dir / "plain") << "x";
   const auto r = run(chain("  - {name: rec, component: mcap_recorder, params: {file: plain/trip.mcap, on_full: wait, "
@@ -213,10 +245,20 @@ TEST_CASE("a recorded scenario run: the same run, bag info on it, replayed equal
   }
   CHECK(by_topic["/control/command"]["rate_hz"].get<double>() == Approx(50).epsilon(0.01));
   CHECK(by_topic["/control/command"]["writer"] == "controller");
+  // The clouds' mounts, so that a viewer can place them; how the file was made.
+  REQUIRE(by_topic.count("/tf_static"));
+  CHECK(by_topic["/tf_static"]["messages"] == 5);  // one per LiDAR of the car
+  CHECK(j["metadata"]["onestack"]["vehicle"] == "cocar");
+  CHECK(j["metadata"]["onestack"]["clock"] == "simulated");
+  CHECK(j["metadata"]["onestack"]["start_ns"] == "0");
+  const auto echo = test::run_onestack("bag echo \"" + trip.string() + "\" control/command --limit 3");
+  CHECK(echo.exit_code == 0);
+  CHECK(std::count(echo.out.begin(), echo.out.end(), '\n') == 3);
+  CHECK_THAT(echo.out, Catch::Contains("\"topic\":\"/control/command\""));
 
   const std::string pipeline = (test::source_dir() / "configs/closed_loop.yaml").string();
-  const auto replay = test::run_onestack("replay \"" + trip.string() + "\" --pipeline \"" + pipeline + "\" --scenario \"" +
-                                         scenario + "\" --vehicle cocar --json --out \"" + (dir / "r1").string() + "\"");
+  // The file names its pipeline, scenario and vehicle: nothing else is needed.
+  const auto replay = test::run_onestack("replay \"" + trip.string() + "\" --json --out \"" + (dir / "r1").string() + "\"");
   INFO(replay.err);
   REQUIRE(replay.exit_code == 0);
   const auto rj = json::parse(replay.out);
@@ -283,8 +325,11 @@ TEST_CASE("bag and replay refuse bad input with the reason") {
   CHECK_THAT(r.err, Catch::Contains("none.mcap"));
   r = test::run_onestack("replay \"" + (dir / "x.mcap").string() + "\"");
   CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("--pipeline"));
+  CHECK_THAT(r.err, Catch::Contains("not an MCAP file"));
   write_commands(dir / "cmd.mcap", {{0.1, msgs::OperatorCommand::Kind::kPause}});
+  r = test::run_onestack("replay \"" + (dir / "cmd.mcap").string() + "\"");  // not mcap_recorder's: no metadata
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("names no pipeline: give --pipeline"));
   r = test::run_onestack("bag echo \"" + (dir / "cmd.mcap").string() + "\" /operator/command");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"source\":\"test\""));

@@ -1,5 +1,7 @@
 #include "onestack/dds/encoded_topic.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
@@ -66,10 +68,30 @@ class TypedTopic final : public EncodedTopic {
     (void)m;
     return meta;
   }
+  bool static_transform(const void* msg, std::vector<std::uint8_t>& out) override {
+    if constexpr (std::is_same_v<Msg, msgs::PointCloud>) {
+      const auto& m = *static_cast<const msgs::PointCloud*>(msg);
+      const auto& q = m.sensor_pose.orientation;
+      FrameMount f;
+      f.frame = "lidar_" + std::to_string(m.sensor_id);
+      f.x = m.sensor_pose.position.x, f.y = m.sensor_pose.position.y, f.z = m.sensor_pose.position.z;
+      // R = Rz(yaw) Ry(pitch) Rx(roll) from the quaternion.
+      f.roll = std::atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y));
+      f.pitch = std::asin(std::clamp(2 * (q.w * q.y - q.z * q.x), -1.0, 1.0));
+      f.yaw = std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
+      auto sample = to_tf_static({f}, m.stamp);
+      if (!tf_codec_) tf_codec_ = std::make_unique<CdrCodec>(*find_type("tf2_msgs/msg/TFMessage"));
+      return tf_codec_->encode(&sample, out);
+    } else {
+      (void)msg, (void)out;
+      return false;
+    }
+  }
 
  private:
   runtime::Reader<Msg>* reader_ = nullptr;
   std::vector<std::unique_ptr<CdrCodec>> codecs_;
+  std::unique_ptr<CdrCodec> tf_codec_;
   std::vector<std::function<bool(const Msg&, CdrCodec&, std::vector<std::uint8_t>&)>> encoders_;
 };
 

@@ -40,7 +40,7 @@ std::vector<std::string> used_types(std::string_view text, std::string_view pkg)
     std::string type;
     if (!(words >> type)) continue;
     if (const auto b = type.find_first_of("[<"); b != std::string::npos) type.resize(b);  // arrays, bounds
-    if (primitive(type) || type.rfind("string", 0) == 0) continue;
+    if (primitive(type)) continue;  // string<=N and T[<=N] were cut to string / T above
     if (type.find('/') == std::string::npos) type = std::string(pkg) + "/" + type;
     if (const auto m = type.find("/msg/"); m != std::string::npos) type.erase(m, 4);
     out.push_back(type);

@@ -2,7 +2,10 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <stdexcept>
 
 #include <lz4frame.h>
@@ -15,6 +18,7 @@ namespace onestack::mcap {
 namespace {
 
 constexpr char kMagic[] = "\x89MCAP0\r\n";
+constexpr std::uint64_t kMaxChunk = 1ull << 30;
 
 // A bounds-checked little-endian cursor; every read throws Short when past the end.
 struct Short {
@@ -71,11 +75,32 @@ class Cursor {
 }  // namespace
 
 Reader::Reader(const std::filesystem::path& file) : path_(file.string()) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path_ + ": " + std::strerror(errno));
-  file_.assign(std::istreambuf_iterator<char>(in), {});
-  if (file_.size() < 8 || std::memcmp(file_.data(), kMagic, 8) != 0)
+  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot open " + path_ + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw std::runtime_error(path_ + ": not a regular file");
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size < 8) {
+    ::close(fd);
     throw std::runtime_error(path_ + ": not an MCAP file (no leading magic)");
+  }
+  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) throw std::runtime_error("cannot map " + path_ + ": " + std::strerror(errno));
+  ::madvise(p, size, MADV_SEQUENTIAL);
+  file_ = {static_cast<const std::uint8_t*>(p), size};
+  if (std::memcmp(file_.data(), kMagic, 8) != 0) {
+    ::munmap(p, size);
+    file_ = {};
+    throw std::runtime_error(path_ + ": not an MCAP file (no leading magic)");
+  }
+}
+
+Reader::~Reader() {
+  if (!file_.empty()) ::munmap(const_cast<std::uint8_t*>(file_.data()), file_.size());
 }
 
 bool Reader::records(std::span<const std::uint8_t> bytes, bool in_chunk, ScanResult& r,
@@ -150,14 +175,19 @@ bool Reader::records(std::span<const std::uint8_t> bytes, bool in_chunk, ScanRes
           const auto clen = b.le<std::uint64_t>("chunk");
           const auto data = b.bytes(clen, "chunk");
           std::vector<std::uint8_t> plain;
-          if (size > (1ull << 32)) throw Short{"chunk larger than 4 GiB"};
+          // Bound the size before allocating it: a few bytes must not claim gigabytes.
+          if (size > kMaxChunk) throw Short{"chunk larger than 1 GiB"};
           if (compression.empty()) {
+            if (size != data.size()) throw Short{"stored chunk whose size differs from its data"};
             plain.assign(data.begin(), data.end());
           } else if (compression == "zstd") {
+            const unsigned long long framed = ZSTD_getFrameContentSize(data.data(), data.size());
+            if (framed != size) throw Short{"zstd chunk whose frame does not give its size"};
             plain.resize(size);
             const std::size_t n = ZSTD_decompress(plain.data(), plain.size(), data.data(), data.size());
             if (ZSTD_isError(n) || n != size) throw Short{"zstd chunk that does not decompress"};
           } else if (compression == "lz4") {
+            if (size > 256 * data.size() + 65536) throw Short{"lz4 chunk claiming more than lz4 can expand to"};
             plain.resize(size);
             LZ4F_dctx* ctx = nullptr;
             if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw Short{"lz4 context"};
@@ -179,6 +209,12 @@ bool Reader::records(std::span<const std::uint8_t> bytes, bool in_chunk, ScanRes
           if (!records(plain, true, r, on_message, base + at)) return false;
           break;
         }
+        case 0x0C: {  // Metadata
+          if (in_chunk) throw Short{"metadata inside a chunk"};
+          std::string name = b.str("metadata");
+          metadata_[name] = b.string_map("metadata");
+          break;
+        }
         case 0x0F:  // DataEnd: the summary follows
           r.summary = true;
           break;
@@ -198,6 +234,7 @@ ScanResult Reader::scan(const std::function<void(const MessageView&)>& on_messag
   ScanResult r;
   schemas_.clear();
   channels_.clear();
+  metadata_.clear();
   std::span<const std::uint8_t> all(file_);
   records(all.subspan(8), false, r, on_message, 8);
   if (r.complete && (file_.size() < 16 || std::memcmp(file_.data() + file_.size() - 8, kMagic, 8) != 0)) {

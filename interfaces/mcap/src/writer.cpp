@@ -17,7 +17,8 @@ namespace {
 constexpr char kMagic[] = "\x89MCAP0\r\n";  // 8 bytes
 enum Op : std::uint8_t {
   kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F
+  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kMetadata = 0x0C, kMetadataIndex = 0x0D,
+  kSummaryOffset = 0x0E, kDataEnd = 0x0F
 };
 
 // Little-endian encoders onto a byte string.
@@ -124,7 +125,7 @@ std::string channel_record(std::uint16_t id, std::uint16_t schema, const std::st
 }  // namespace
 
 void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, const void* data,
-                   std::size_t size) {
+                   std::size_t size, std::optional<std::uint32_t> sequence) {
   if (failed_) throw std::runtime_error("MCAP writer for " + path_ + " failed earlier");
   if (closed_) throw std::logic_error("MCAP writer for " + path_ + " is closed");
   if (channel_id == 0 || channel_id > channels_.size())
@@ -144,7 +145,8 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
   chunk_index_[channel_id].push_back({log_time, chunk_.size()});
   std::string c;
   le<std::uint16_t>(c, channel_id);
-  le<std::uint32_t>(c, sequence_[channel_id]++);
+  const std::uint32_t counted = sequence_[channel_id]++;
+  le<std::uint32_t>(c, sequence ? *sequence : counted);
   le<std::uint64_t>(c, log_time);
   le<std::uint64_t>(c, publish_time);
   c.append(static_cast<const char*>(data), size);
@@ -158,6 +160,18 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
   if (chunk_.size() >= opt_.chunk_size ||
       (opt_.chunk_duration_ns > 0 && chunk_end_ - chunk_start_ >= opt_.chunk_duration_ns))
     flush_chunk();
+}
+
+void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& values) {
+  if (failed_) throw std::runtime_error("MCAP writer for " + path_ + " failed earlier");
+  if (closed_) throw std::logic_error("MCAP writer for " + path_ + " is closed");
+  flush_chunk();  // Metadata records live outside chunks
+  std::string c;
+  str(c, name);
+  string_map(c, values);
+  const std::string r = record(kMetadata, c);
+  metadata_indexes_.push_back({offset_, r.size(), name});
+  out(r);
 }
 
 void Writer::flush() {
@@ -259,7 +273,7 @@ void Writer::close() {
     le<std::uint16_t>(st, static_cast<std::uint16_t>(schemas_.size()));
     le<std::uint32_t>(st, static_cast<std::uint32_t>(channels_.size()));
     le<std::uint32_t>(st, 0);  // attachments
-    le<std::uint32_t>(st, 0);  // metadata
+    le<std::uint32_t>(st, static_cast<std::uint32_t>(metadata_indexes_.size()));
     le<std::uint32_t>(st, static_cast<std::uint32_t>(chunk_indexes_.size()));
     le<std::uint64_t>(st, first_time_);
     le<std::uint64_t>(st, last_time_);
@@ -287,6 +301,15 @@ void Writer::close() {
     g += record(kChunkIndex, c);
   }
   group(kChunkIndex, g);
+  g.clear();
+  for (const auto& mi : metadata_indexes_) {
+    std::string c;
+    le<std::uint64_t>(c, mi.offset);
+    le<std::uint64_t>(c, mi.length);
+    str(c, mi.name);
+    g += record(kMetadataIndex, c);
+  }
+  group(kMetadataIndex, g);
   const std::uint64_t summary_offset_start = summary_start + summary.size();
   for (const auto& [op, start, length] : groups) {
     std::string c;

@@ -180,3 +180,58 @@ TEST_CASE("a chunk closes once it spans chunk_duration of log time") {
   CHECK(r.chunks == 1);
   std::filesystem::remove(file);
 }
+
+namespace {
+
+// Raw MCAP records for hostile files.
+std::string le64(std::uint64_t v) {
+  std::string b;
+  for (int i = 0; i < 8; ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  return b;
+}
+std::string le32(std::uint32_t v) { return le64(v).substr(0, 4); }
+std::string le16(std::uint16_t v) { return le64(v).substr(0, 2); }
+std::string rec(std::uint8_t op, const std::string& body) { return std::string(1, static_cast<char>(op)) + le64(body.size()) + body; }
+std::string str(const std::string& s) { return le32(static_cast<std::uint32_t>(s.size())) + s; }
+std::string chunk(std::uint64_t size, const std::string& compression, const std::string& data) {
+  return rec(0x06, le64(0) + le64(0) + le64(size) + le32(0) + str(compression) + le64(data.size()) + data);
+}
+mcap::ScanResult scan_bytes(const std::string& bytes) {
+  const auto file = std::filesystem::temp_directory_path() / "onestack_test_hostile.mcap";
+  std::ofstream(file, std::ios::binary) << bytes;
+  mcap::Reader r(file);
+  std::size_t n = 0;
+  auto result = r.scan([&](const mcap::MessageView&) { ++n; });
+  std::filesystem::remove(file);
+  CHECK(n == result.messages);
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("hostile MCAP files stop the scan with the reason, allocating nothing they claim") {
+  const std::string head = std::string("\x89MCAP0\r\n", 8) + rec(0x01, str("ros2") + str("x"));
+  // A few bytes claiming a 900 MiB zstd chunk, a 1 TiB one, an lz4 one far beyond its ratio.
+  auto r = scan_bytes(head + chunk(900ull << 20, "zstd", "\x28\xb5\x2f\xfd\x00\x00"));
+  CHECK_FALSE(r.complete);
+  CHECK_THAT(r.stopped, Catch::Contains("zstd chunk whose frame does not give its size"));
+  r = scan_bytes(head + chunk(1ull << 40, "zstd", "xx"));
+  CHECK_THAT(r.stopped, Catch::Contains("larger than 1 GiB"));
+  r = scan_bytes(head + chunk(100ull << 20, "lz4", "xxxx"));
+  CHECK_THAT(r.stopped, Catch::Contains("lz4 can expand to"));
+  r = scan_bytes(head + chunk(10, "", "abc"));
+  CHECK_THAT(r.stopped, Catch::Contains("stored chunk"));
+  r = scan_bytes(head + chunk(3, "brotli", "abc"));
+  CHECK_THAT(r.stopped, Catch::Contains("'brotli'"));
+  // A chunk inside a chunk; a message before its channel; a record longer than the file.
+  const std::string inner = chunk(0, "", "");
+  r = scan_bytes(head + chunk(inner.size(), "", inner));
+  CHECK_THAT(r.stopped, Catch::Contains("chunk inside a chunk"));
+  r = scan_bytes(head + rec(0x05, le16(7) + le32(0) + le64(0) + le64(0) + "payload"));
+  CHECK_THAT(r.stopped, Catch::Contains("channel 7"));
+  r = scan_bytes(head + std::string(1, '\x05') + le64(1ull << 50));
+  CHECK_THAT(r.stopped, Catch::Contains("ends inside"));
+  // A string longer than its record.
+  r = scan_bytes(head + rec(0x03, le16(1) + le32(1000) + "x"));
+  CHECK_THAT(r.stopped, Catch::Contains("malformed schema"));
+}

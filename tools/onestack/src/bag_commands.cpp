@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <map>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,8 @@
 #include "onestack/dds/participant.hpp"
 #include "onestack/dds/schema.hpp"
 #include "onestack/mcap/reader.hpp"
+#include "onestack/runtime/clock.hpp"
+#include "onestack/runtime/numbers.hpp"
 #include "onestack/runtime/pipeline.hpp"
 #include "onestack/runtime/scheduler.hpp"
 #include "onestack/topics.hpp"
@@ -34,12 +37,14 @@ const char* kBagUsage =
     "  echo: the messages of one channel (its /ros/name or in-process topic) as JSON lines\n";
 
 const char* kReplayUsage =
-    "usage: onestack replay FILE.mcap --pipeline PIPELINE.yaml [--scenario FILE --vehicle NAME] [--replace NAME]...\n"
+    "usage: onestack replay FILE.mcap [--pipeline PIPELINE.yaml] [--scenario FILE --vehicle NAME] [--replace NAME]...\n"
     "                       [--out DIR] [--json] [--plugin-path DIR]\n"
+    "  pipeline, scenario and vehicle default to the recording's (scenario run --record writes them)\n"
     "  runs the pipeline on the deterministic scheduler with the replaced components (default: every sim_*\n"
     "  component and the localization stage) standing in by the recording: each one's recorded outputs are\n"
     "  published at their recorded times under its name and trigger. The other components' recorded outputs\n"
-    "  are recorded again (DIR/replay.mcap, default DIR: beside FILE) and compared message by message.\n"
+    "  are recorded again (DIR/replay.mcap, default DIR: replay/ beside FILE) and compared message by message;\n"
+    "  a dds_bridge is left out\n"
     "  exit 0: every compared topic equal; 1: a difference (the report says where it starts); 2: an error\n";
 
 struct ChannelStats {
@@ -96,7 +101,8 @@ int bag_info(const fs::path& file, bool as_json, std::ostream& out, std::ostream
                     {"first_ns", c.first}, {"last_ns", c.last}});
     out << json{{"file", file.string()}, {"profile", r.profile()}, {"complete", f.scan.complete},
                 {"stopped", f.scan.stopped}, {"chunks", f.scan.chunks}, {"messages", total},
-                {"start_ns", f.first}, {"end_ns", f.last}, {"duration_s", duration}, {"channels", ch}}
+                {"start_ns", f.first}, {"end_ns", f.last}, {"duration_s", duration}, {"channels", ch},
+                {"metadata", r.metadata()}}
                .dump(2)
         << "\n";
   } else {
@@ -104,6 +110,11 @@ int bag_info(const fs::path& file, bool as_json, std::ostream& out, std::ostream
         << "messages:  " << total << " in " << f.scan.chunks << " chunks, " << std::fixed << std::setprecision(3)
         << duration << " s (" << f.first * 1e-9 << " .. " << f.last * 1e-9 << ")\n";
     if (!f.scan.complete) out << "INCOMPLETE: " << f.scan.stopped << "\n";
+    for (const auto& [name, values] : r.metadata()) {
+      out << "metadata " << name << ":";
+      for (const auto& [k, v] : values) out << " " << k << "=" << v;
+      out << "\n";
+    }
     out << std::left << std::setw(30) << "topic" << std::setw(34) << "type" << std::setw(10) << "messages" << std::setw(10)
         << "rate Hz" << "writer\n";
     for (const auto& [id, c] : f.channels) {
@@ -120,7 +131,7 @@ int bag_info(const fs::path& file, bool as_json, std::ostream& out, std::ostream
 int bag_echo(const fs::path& file, const std::string& topic, long limit, std::ostream& out, std::ostream& err) {
   mcap::Reader r(file);
   std::map<std::uint16_t, std::unique_ptr<dds::CdrCodec>> codecs;
-  long shown = 0;
+  long shown = 0, undecodable = 0;
   bool matched = false;
   std::string problem;
   const auto scan = r.scan([&](const mcap::MessageView& m) {
@@ -135,17 +146,27 @@ int bag_echo(const fs::path& file, const std::string& topic, long limit, std::os
     auto& codec = codecs[m.channel->id];
     if (!codec) {
       const auto s = r.schemas().find(m.channel->schema_id);
-      const dds::TypeInfo* type = s == r.schemas().end() ? nullptr : dds::find_type(s->second.name);
-      if (!type) {
-        problem = m.channel->topic + ": no registered type for its schema";
+      const std::string schema = s == r.schemas().end() ? "" : s->second.name;
+      const dds::TypeInfo* type = s == r.schemas().end() ? nullptr : dds::find_type(schema);
+      if (!type || m.channel->message_encoding != "cdr") {
+        problem = m.channel->topic + ": schema '" + schema + "' (" + m.channel->message_encoding +
+                  ") is not one of onestack's DDS types: bag echo decodes only those";
         return;
       }
+      // A file written with other .msg texts than ours decodes differently: say so.
+      if (s->second.encoding == "ros2msg" && s->second.data != dds::ros2msg_schema(schema))
+        err << "warning: " << m.channel->topic << ": the file's " << schema
+            << " schema differs from this build's; decoding with this build's\n";
       codec = std::make_unique<dds::CdrCodec>(*type);
     }
     void* sample = codec->new_sample();
     json j{{"log_time_ns", m.log_time}, {"topic", m.channel->topic}, {"sequence", m.sequence}};
-    if (codec->decode(m.data.data(), m.data.size(), sample)) j["message"] = codec->type().to_json(sample);
-    else j["error"] = codec->reason();
+    if (codec->decode(m.data.data(), m.data.size(), sample)) {
+      j["message"] = codec->type().to_json(sample);
+    } else {
+      j["error"] = codec->reason();
+      ++undecodable;
+    }
     codec->delete_sample(sample);
     out << j.dump() << "\n";
     ++shown;
@@ -156,16 +177,26 @@ int bag_echo(const fs::path& file, const std::string& topic, long limit, std::os
     return 1;
   }
   if (!scan.complete) err << "warning: " << scan.stopped << "\n";
-  return problem.empty() ? 0 : 1;
+  if (undecodable > 0) err << "error: " << undecodable << " messages did not decode\n";
+  return problem.empty() && undecodable == 0 ? 0 : 1;
 }
 
 // ---- replay ----
 
+// A message as compared: its time, size, sequence and a 64-bit FNV-1a of its bytes (the
+// comparison keeps no payloads in memory).
 struct Recorded {
-  std::uint64_t t;
-  std::vector<std::uint8_t> bytes;
+  std::uint64_t t, size, hash;
+  std::uint32_t sequence;
+  bool operator==(const Recorded& o) const { return t == o.t && size == o.size && hash == o.hash; }
 };
 using Channels = std::map<std::string, std::vector<Recorded>>;  // by channel topic
+
+std::uint64_t fnv1a(std::span<const std::uint8_t> b) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto c : b) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
 
 Channels messages_of(const fs::path& file, const std::set<std::string>& onestack_topics, mcap::ScanResult* result) {
   mcap::Reader r(file);
@@ -173,10 +204,18 @@ Channels messages_of(const fs::path& file, const std::set<std::string>& onestack
   auto scan = r.scan([&](const mcap::MessageView& m) {
     const auto it = m.channel->metadata.find("onestack_topic");
     if (it == m.channel->metadata.end() || !onestack_topics.count(it->second)) return;
-    out[m.channel->topic].push_back({m.log_time, {m.data.begin(), m.data.end()}});
+    out[m.channel->topic].push_back({m.log_time, m.data.size(), fnv1a(m.data), m.sequence});
   });
   if (result) *result = scan;
   return out;
+}
+
+// Messages the recording lost on a channel: gaps in the topic's sequence numbers.
+std::uint64_t gaps(const std::vector<Recorded>& v) {
+  std::uint64_t n = 0;
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i].sequence > v[i - 1].sequence + 1) n += v[i].sequence - v[i - 1].sequence - 1;
+  return n;
 }
 
 }  // namespace
@@ -239,7 +278,7 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (file.empty()) file = a;
       else throw std::invalid_argument("unexpected argument " + a);
     }
-    if (file.empty() || pipeline.empty()) throw std::invalid_argument("a recording and --pipeline are needed");
+    if (file.empty()) throw std::invalid_argument("no recording given");
     if (!vehicle.empty() && scenario_file.empty()) throw std::invalid_argument("--vehicle needs --scenario");
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n" << kReplayUsage;
@@ -247,7 +286,32 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   try {
     file = fs::absolute(file);
+    // How it was recorded: mcap_recorder's Metadata record (scenario run --record adds the
+    // pipeline, scenario and vehicle), and the recorded topics with their writers.
+    std::map<std::string, std::string> how;
+    FileStats recorded;
+    {
+      mcap::Reader reader(file);
+      recorded = read_stats(reader);
+      if (auto it = reader.metadata().find("onestack"); it != reader.metadata().end()) how = it->second;
+    }
+    auto recorded_as = [&](const char* key) { return how.count(key) ? how.at(key) : std::string(); };
+    if (pipeline.empty()) pipeline = recorded_as("pipeline");
+    if (pipeline.empty()) throw std::invalid_argument(file.string() + " names no pipeline: give --pipeline");
+    if (scenario_file.empty() && !recorded_as("scenario").empty()) {
+      scenario_file = recorded_as("scenario");
+      if (vehicle.empty()) vehicle = recorded_as("vehicle");
+    }
+    for (const auto& [key, given] : {std::pair{"scenario", scenario_file.string()}, std::pair{"vehicle", vehicle}})
+      if (!recorded_as(key).empty() && !given.empty() && recorded_as(key) != given &&
+          fs::weakly_canonical(recorded_as(key)) != fs::weakly_canonical(given))
+        err << "warning: recorded with " << key << " " << recorded_as(key) << ", replayed with " << given << "\n";
+    if (recorded_as("clock") == "system")
+      err << "warning: recorded on the system clock: the replay runs the recorded inputs on the deterministic "
+             "scheduler, and outputs that depended on real-time scheduling will differ\n";
     if (out_dir.empty()) out_dir = file.parent_path() / "replay";
+    if (fs::weakly_canonical(out_dir / "replay.mcap") == fs::weakly_canonical(file))
+      throw std::invalid_argument("--out: " + out_dir.string() + "/replay.mcap is the recording itself");
     fs::create_directories(out_dir);
     rt::PluginRegistry reg;
     rt::PipelineConfig cfg = rt::PipelineConfig::load(pipeline);
@@ -260,9 +324,6 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       const fs::path vf = fs::absolute(s.vehicle_file(vehicle, vehicle_search_dirs(pipeline)));
       fill_scenario_run(cfg, reg, scenario_file, s, vf, out_dir);
     }
-    // The recorded topics, and who wrote them.
-    mcap::Reader reader(file);
-    const FileStats recorded = read_stats(reader);
     std::set<std::string> recorded_topics;
     for (const auto& [id, c] : recorded.channels)
       if (!c.onestack_topic.empty()) recorded_topics.insert(c.onestack_topic);
@@ -298,6 +359,10 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       const auto o = std::find_if(original.begin(), original.end(), [&](const Original& x) { return x.name == c.name; });
       if (o == original.end() || !replaced.count(c.name)) {
         if (c.component == "mcap_recorder") continue;  // the run's own recorder: replaced by ours
+        if (c.component == "dds_bridge") {  // a replay never talks to the live DDS domain
+          err << "note: " << c.name << " (dds_bridge) is left out of the replay\n";
+          continue;
+        }
         replay.components.push_back(c);
         if (o != original.end())
           for (const auto& t : o->outputs)
@@ -344,9 +409,15 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     for (const auto& w : warnings) err << "warning: " << w << "\n";
     // Run it as long as the recording lasts.
     {
-      rt::Pipeline p(std::move(replay), reg);
+      // The clock starts where the recorded run's did, so periodic steps fall at the same times.
+      std::int64_t start = 0;
+      if (auto v = rt::parse_int(recorded_as("start_ns")); v) start = *v;
+      else if (recorded.first > 0 && recorded_as("clock") == "system") start = static_cast<std::int64_t>(recorded.first);
+      if (replay.scheduler.mode != "deterministic")
+        err << "note: " << pipeline.string() << " runs " << replay.scheduler.mode << ": the replay uses the deterministic scheduler\n";
+      replay.scheduler.mode = "deterministic";
+      rt::Pipeline p(std::move(replay), reg, std::make_unique<rt::SimulatedClock>(rt::Time(start)));
       topics::apply_topic_table(p);
-      if (!p.simulated_clock()) throw std::invalid_argument(pipeline.string() + ": replay needs clock: simulated");
       const rt::Time t0 = p.clock().now();
       const auto end = rt::Time(static_cast<std::int64_t>(recorded.last));
       rt::make_scheduler(p.config().scheduler)->run(p, end > t0 ? end - t0 : rt::Duration(1));
@@ -367,7 +438,7 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       json r{{"topic", n}, {"recorded", a.size()}, {"replayed", b.size()}};
       std::size_t i = 0;
       for (; i < std::min(a.size(), b.size()); ++i)
-        if (a[i].t != b[i].t || a[i].bytes != b[i].bytes) break;
+        if (!(a[i] == b[i])) break;
       const bool equal = i == a.size() && i == b.size();
       r["equal"] = equal;
       if (!equal) {
@@ -379,6 +450,9 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
                    : i >= b.size() ? "messages missing in the replay"
                    : a[i].t != b[i].t ? "published at another time"
                                       : "payload differs";
+        if (const auto lost = gaps(a); lost > 0)
+          r["why"] = r["why"].get<std::string>() + " (the recording lost " + std::to_string(lost) +
+                     " messages of this channel: gaps in its sequence numbers)";
       }
       report.push_back(r);
     }

@@ -135,7 +135,16 @@ void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg, b
       set_param(c, "on_full", "wait");  // simulated time: never drop
       c.params["topics"] = YAML::Node(YAML::NodeType::Sequence);
       for (const auto& t : trip_topics()) c.params["topics"].push_back(t);
+      // What `onestack replay trip.mcap` needs to run it again.
+      for (const std::string kv : {"pipeline=" + fs::absolute(pipeline_file).string(),
+                                   "scenario=" + fs::absolute(job.scenario_file).string(), "vehicle=" + job.vehicle})
+        c.params["metadata"].push_back(kv);
       cfg.components.push_back(std::move(c));
+      // The recorder never overwrites a file: an earlier run's trip files go first.
+      std::error_code ec;
+      if (fs::is_directory(job.report_dir, ec))
+        for (const auto& e : fs::directory_iterator(job.report_dir))
+          if (e.path().extension() == ".mcap" && e.path().stem().string().rfind("trip", 0) == 0) fs::remove(e.path(), ec);
     }
     fill_scenario_run(cfg, reg, job.scenario_file, job.scenario, job.vehicle_file, job.report_dir);
     fs::remove(job.report_dir / "result.json");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <deque>
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -159,6 +160,7 @@ class McapPlayer final : public rt::Component {
     // The replay form's channel of each wanted topic, then its messages in file order.
     std::map<std::string, std::string> form;  // topic -> ros type it is played from
     for (const auto& t : wanted) {
+      if (std::count(wanted.begin(), wanted.end(), t) > 1) throw std::invalid_argument("topics: '" + t + "' is named twice");
       const auto* table = topics::find_topic(t);
       if (!table) throw std::invalid_argument("topics: '" + t + "' is not a topic of the topic table");
       const char* type = nullptr;
@@ -181,6 +183,9 @@ class McapPlayer final : public rt::Component {
       if (f == form.end()) return;
       const auto s = reader.schemas().find(m.channel->schema_id);
       if (s == reader.schemas().end() || s->second.name != f->second) return;
+      if (!channel_of.count(it->second) && s->second.data != dds::ros2msg_schema(f->second))
+        ctx.log().warn("{}: the file's {} schema differs from this build's; decoding with this build's", it->second,
+                       f->second);
       channel_of.emplace(it->second, *m.channel);
       messages[it->second].push_back({rt::Time(static_cast<std::int64_t>(m.log_time)), {m.data.begin(), m.data.end()}});
     });

@@ -32,29 +32,45 @@ namespace {
 // The open file and the ids its schemas and channels have in it.
 class Sink {
  public:
-  Sink(fs::path base, mcap::WriterOptions opt, std::uint64_t max_bytes, rt::Duration max_span)
-      : base_(std::move(base)), opt_(opt), max_bytes_(max_bytes), max_span_(max_span) {}
+  Sink(fs::path base, mcap::WriterOptions opt, std::uint64_t max_bytes, rt::Duration max_span,
+       std::map<std::string, std::string> metadata)
+      : base_(std::move(base)), opt_(opt), max_bytes_(max_bytes), max_span_(max_span), metadata_(std::move(metadata)) {}
   // The file for the next message at `t`: opened on the first, rotated when over a limit.
-  // The first file is `base`, each later one (rotation, or a start after a stop)
-  // <stem>_001.mcap, <stem>_002.mcap, ...
+  // Names: `base`, then <stem>_001.mcap, <stem>_002.mcap, ... (rotation, a start after a
+  // stop), each the first that does not exist yet: an earlier trip is never overwritten.
   mcap::Writer& at(rt::Time t) {
     if (w_ && ((max_bytes_ > 0 && w_->bytes() >= max_bytes_) || (max_span_.count() > 0 && t - first_ >= max_span_)))
       close();
     if (!w_) {
-      fs::path file = base_;
-      if (index_ > 0) {
-        char n[16];
-        std::snprintf(n, sizeof n, "_%03u", index_);
-        file = base_.parent_path() / (base_.stem().string() + n + base_.extension().string());
-      }
-      ++index_;
+      fs::path file;
+      do {
+        file = base_;
+        if (index_ > 0) {
+          char n[16];
+          std::snprintf(n, sizeof n, "_%03u", index_);
+          file = base_.parent_path() / (base_.stem().string() + n + base_.extension().string());
+        }
+        ++index_;
+      } while (fs::exists(file) && index_ < 100000);
       w_ = std::make_unique<mcap::Writer>(file, opt_);
+      auto meta = metadata_;
+      meta["file_index"] = std::to_string(files_.size());
+      w_->add_metadata("onestack", meta);
       files_.push_back(file.string());
       first_ = t;
       ++generation_;
       schemas_.clear();
+      tf_static_ = 0;
     }
     return *w_;
+  }
+  // The /tf_static channel of the open file (one for every cloud's mount).
+  std::uint16_t tf_static() {
+    if (tf_static_ == 0) {
+      const dds::TypeInfo* type = dds::find_type("tf2_msgs/msg/TFMessage");
+      tf_static_ = w_->add_channel(schema(*type), "/tf_static", "cdr", {{"writer", "mcap_recorder"}});
+    }
+    return tf_static_;
   }
   std::uint16_t schema(const dds::TypeInfo& type) {
     const std::string name(type.ros_name);
@@ -80,7 +96,9 @@ class Sink {
   std::uint64_t max_bytes_;
   rt::Duration max_span_;
   std::unique_ptr<mcap::Writer> w_;
+  std::map<std::string, std::string> metadata_;
   std::map<std::string, std::uint16_t> schemas_;
+  std::uint16_t tf_static_ = 0;
   std::vector<std::string> files_;
   rt::Time first_{0};
   unsigned index_ = 0;
@@ -91,7 +109,8 @@ struct Item {
   std::size_t topic = 0;
   std::shared_ptr<const void> msg;
   rt::Time published{0};
-  bool holds_slot = false;  // the writer's own message (its loan-pool slot), not a copy
+  std::uint64_t sequence = 0;  // the topic's: gaps in the file show drops
+  bool holds_slot = false;     // the writer's own message (its loan-pool slot), not a copy
 };
 
 // One recorded topic: the edge's encoder (reader + forms) and its channels in the open file.
@@ -106,7 +125,7 @@ struct RecordedTopic {
   std::vector<std::uint8_t> buffer;
 
   // Recorder thread: every form of the message into the file for its time.
-  void write(const void* msg, rt::Time published, Sink& sink) {
+  void write(const void* msg, rt::Time published, std::uint64_t sequence, Sink& sink) {
     const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(published.count(), 0));
     mcap::Writer& w = sink.at(published);
     const auto& forms = enc->forms();
@@ -120,12 +139,14 @@ struct RecordedTopic {
         meta["writer"] = writer;
         channel[i] = w.add_channel(sink.schema(*forms[i].type), forms[i].channel, "cdr", std::move(meta));
         generation[i] = sink.generation();
+        // A cloud's mount on /tf_static, so that viewers can place it (as the bridge does).
+        if (i == 0 && enc->static_transform(msg, buffer)) w.write(sink.tf_static(), t, t, buffer.data(), buffer.size());
       }
       if (!enc->encode(msg, i, buffer)) {
         ok = false;
         continue;
       }
-      w.write(channel[i], t, t, buffer.data(), buffer.size());
+      w.write(channel[i], t, t, buffer.data(), buffer.size(), static_cast<std::uint32_t>(sequence));
     }
     (ok ? recorded : failed).fetch_add(1, std::memory_order_relaxed);
   }
@@ -157,7 +178,7 @@ class McapRecorder final : public rt::Component {
                  "per topic of messages with buffers or above 64 KiB (held, zero-copy: each holds a slot of its "
                  "writer's loan pool): messages waiting for the recorder thread, and its reader's queue; one more is "
                  "dropped, or waited for",
-                 1, 1024)
+                 1, 4)
         .add_int("reader_depth", 16, "", "per topic of small fixed-size messages (copied): messages held between two steps",
                  1, 4096)
         .add_string("on_full", "drop",
@@ -165,6 +186,7 @@ class McapRecorder final : public rt::Component {
                     "holds the step until there is room (wait: simulated clock only)",
                     {"drop", "wait"})
         .add_bool("recording", true, "record from the start; false: wait for a record_start operator command")
+        .add_string_list("metadata", {}, "key=value pairs for each file's Metadata record 'onestack' (scenario, vehicle, ...)")
         .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000);
     return s;
   }
@@ -204,14 +226,20 @@ class McapRecorder final : public rt::Component {
     opt.chunk_duration_ns = static_cast<std::uint64_t>(p.get_double("chunk_duration") * 1e9);
     file_ = ctx.resolve_path(p.get_string("file"));
     if (fs::path(file_).extension() != ".mcap") throw std::invalid_argument("file: '" + file_ + "' does not end in .mcap");
-    sink_ = std::make_unique<Sink>(file_, opt, static_cast<std::uint64_t>(p.get_int("max_file_size")) << 20,
-                                   rt::from_seconds(p.get_double("max_file_duration")));
+    max_file_size_ = static_cast<std::uint64_t>(p.get_int("max_file_size")) << 20;
+    max_file_duration_ = rt::from_seconds(p.get_double("max_file_duration"));
+    writer_options_ = opt;
     queue_depth_ = static_cast<std::size_t>(p.get_int("queue_depth"));
     queue_ = std::make_unique<rt::DropOldestRing<Item>>(queue_depth_ + kMarkerRoom);
     wait_ = p.get_string("on_full") == "wait";
     max_held_ = static_cast<std::size_t>(p.get_int("max_held"));
     recording_ = p.get_bool("recording");
     commands_ = ctx.reader<msgs::OperatorCommand>(topics::kOperatorCommand, rt::ReaderOptions::queue(8).as_optional());
+    for (const auto& kv : p.get<std::vector<std::string>>("metadata")) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("metadata: '" + kv + "' is not key=value");
+      metadata_[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
   }
 
@@ -221,53 +249,80 @@ class McapRecorder final : public rt::Component {
     std::error_code ec;
     fs::create_directories(fs::path(file_).parent_path(), ec);
     for (auto& t : topics_) t->writer = t->enc->writer();
+    // Each file's Metadata record "onestack": how it was recorded (replay reads it).
+    auto meta = metadata_;
+    meta["clock"] = ctx_->clock().is_simulated() ? "simulated" : "system";
+    meta["start_ns"] = std::to_string(ctx_->now().count());
+    meta["component"] = ctx_->name();
+    sink_ = std::make_unique<Sink>(file_, writer_options_, max_file_size_, max_file_duration_, std::move(meta));
     running_ = true;
     thread_ = std::thread([this] { run(); });
   }
 
-  void step() override {
-    while (auto c = commands_->take()) {
-      if (c->command == msgs::OperatorCommand::Kind::kRecordStart) recording_ = true;
-      if (c->command == msgs::OperatorCommand::Kind::kRecordStop && recording_) {
-        recording_ = false;
-        // In the queue behind the messages before it: the thread writes them, then closes
-        // the file (summary, footer). Room is kept for it beyond queue_depth.
-        std::lock_guard l(m_);
-        if (queue_->size() < queue_->capacity()) queue_->push(Item{kCloseFile, nullptr, rt::Time{0}, false});
-        wake_.notify_one();
-      }
-    }
-    for (std::size_t i = 0; i < topics_.size(); ++i) {
-      RecordedTopic& t = *topics_[i];
-      while (auto d = t.enc->take()) {
-        if (!recording_) continue;
-        const bool copies = t.enc->copies();
-        std::unique_lock l(m_);
-        auto room = [&] { return ((copies || t.held < max_held_) && queue_->size() < queue_depth_) || !running_; };
-        if (wait_) space_.wait(l, room);
-        if (!copies && t.held >= max_held_) {  // never hold more of a writer's slots than that
-          ++t.held_drops;
-          continue;
-        }
-        if (queue_->size() >= queue_depth_) {  // the new one goes: every held one is counted
-          ++queue_dropped_;
-          continue;
-        }
-        if (!copies) ++t.held;
-        queue_->push(Item{i, std::move(d.msg), d.published, !copies});
-        wake_.notify_one();
-      }
-    }
-    const rt::Time now = ctx_->now();
-    if (now - last_report_ >= kReportPeriod) report(now);
-  }
+  void step() override { take_all(); }
 
   void stop() override {
+    take_all();  // what was published after the last step
     stop_thread();
     report(ctx_->now());
   }
 
  private:
+  struct Taken {
+    rt::Time published;
+    std::size_t topic;  // kCommand: an operator command
+    rt::Delivery<std::shared_ptr<const void>> d;
+    msgs::OperatorCommand::Kind command{};
+  };
+
+  // Everything the readers hold, in publication order; a command applies to the messages
+  // published after it (at the same time too), so a stop closes the file after exactly what
+  // came before it.
+  void take_all() {
+    taken_.clear();
+    while (auto c = commands_->take_delivery())
+      if (c.msg->command == msgs::OperatorCommand::Kind::kRecordStart || c.msg->command == msgs::OperatorCommand::Kind::kRecordStop)
+        taken_.push_back({c.published, kCommand, {}, c.msg->command});
+    for (std::size_t i = 0; i < topics_.size(); ++i)
+      while (auto d = topics_[i]->enc->take()) taken_.push_back({d.published, i, std::move(d), {}});
+    std::stable_sort(taken_.begin(), taken_.end(), [](const Taken& a, const Taken& b) {
+      return a.published != b.published ? a.published < b.published : (a.topic == kCommand) > (b.topic == kCommand);
+    });
+    for (auto& t : taken_) {
+      if (t.topic == kCommand) {
+        const bool start = t.command == msgs::OperatorCommand::Kind::kRecordStart;
+        if (start == recording_) continue;  // already so
+        recording_ = start;
+        // A marker in the queue behind the messages before it: the thread writes them, then
+        // closes the file (stop) or clears a failure (start). Room is kept beyond queue_depth.
+        std::lock_guard l(m_);
+        if (queue_->size() < queue_->capacity()) queue_->push(Item{start ? kStartFile : kCloseFile, nullptr, rt::Time{0}, 0, false});
+        wake_.notify_one();
+        continue;
+      }
+      if (!recording_) continue;
+      RecordedTopic& rt_ = *topics_[t.topic];
+      const bool copies = rt_.enc->copies();
+      std::unique_lock l(m_);
+      auto room = [&] { return ((copies || rt_.held < max_held_) && queue_->size() < queue_depth_) || !running_; };
+      if (wait_) space_.wait(l, room);
+      if (!copies && rt_.held >= max_held_) {  // never hold more of a writer's slots than that
+        ++rt_.held_drops;
+        continue;
+      }
+      if (queue_->size() >= queue_depth_) {  // the new one goes: every held one is counted
+        ++queue_dropped_;
+        continue;
+      }
+      if (!copies) ++rt_.held;
+      queue_->push(Item{t.topic, std::move(t.d.msg), t.published, t.d.sequence, !copies});
+      wake_.notify_one();
+    }
+    taken_.clear();  // no message outlives the step here
+    const rt::Time now = ctx_->now();
+    if (now - last_report_ >= kReportPeriod) report(now);
+  }
+
   void run() {
     // Below the pipeline's threads: compression must not preempt a step (Linux: per-thread nice).
     if (setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kThreadNice) != 0)
@@ -280,14 +335,18 @@ class McapRecorder final : public rt::Component {
         if (!queue_->pop(item)) break;  // stopped, and everything written
         space_.notify_one();
       }
-      const bool close_file = item.topic == kCloseFile;
       try {
-        if (close_file) {
+        if (item.topic == kCloseFile) {
           sink_->close();
           continue;
         }
+        if (item.topic == kStartFile) {
+          failed_ = false;  // a start after an error tries a new file
+          continue;
+        }
         if (!item.msg) continue;
-        if (!failed_) topics_[item.topic]->write(item.msg.get(), item.published, *sink_);
+        if (failed_) topics_[item.topic]->failed.fetch_add(1, std::memory_order_relaxed);
+        else topics_[item.topic]->write(item.msg.get(), item.published, item.sequence, *sink_);
         if (sink_->generation() != generation_seen_) {
           generation_seen_ = sink_->generation();
           std::lock_guard l(error_m_);
@@ -297,6 +356,10 @@ class McapRecorder final : public rt::Component {
         std::lock_guard l(error_m_);
         error_ = e.what();
         failed_ = true;
+        try {
+          sink_->close();  // keeps what was written; the next message after a start opens a new file
+        } catch (const std::exception&) {
+        }
       }
       if (item.msg) release(item);
     }
@@ -370,6 +433,10 @@ class McapRecorder final : public rt::Component {
   rt::Reader<msgs::OperatorCommand>* commands_ = nullptr;
   std::string file_;
   std::unique_ptr<Sink> sink_;  // the recorder thread's
+  std::map<std::string, std::string> metadata_;
+  mcap::WriterOptions writer_options_;
+  std::uint64_t max_file_size_ = 0;
+  rt::Duration max_file_duration_{0};
   std::unique_ptr<rt::DropOldestRing<Item>> queue_;
   std::uint64_t queue_dropped_ = 0;  // under m_
   std::string file_now_;             // under error_m_: the file being written
@@ -379,7 +446,11 @@ class McapRecorder final : public rt::Component {
   bool running_ = false, wait_ = false;
   std::size_t queue_depth_ = 256;
   static constexpr std::size_t kMarkerRoom = 16;
-  static constexpr std::size_t kCloseFile = static_cast<std::size_t>(-1);  // an Item's topic: close the file
+  // Markers in place of an Item's topic.
+  static constexpr std::size_t kCloseFile = static_cast<std::size_t>(-1);  // close the file
+  static constexpr std::size_t kStartFile = static_cast<std::size_t>(-2);  // recording again
+  static constexpr std::size_t kCommand = static_cast<std::size_t>(-3);    // Taken: a command
+  std::vector<Taken> taken_;
   std::size_t max_held_ = 2;
   std::uint64_t generation_seen_ = 0;  // the recorder thread's
   std::atomic<bool> failed_{false}, recording_{true};

@@ -38,6 +38,9 @@ class EncodedTopic {
   virtual bool encode(const void* msg, std::size_t i, std::vector<std::uint8_t>& out) = 0;
   // What the forms do not carry, for replay: a pose's `reference`, a cloud's `sensor_pose`.
   virtual std::map<std::string, std::string> metadata(const void* msg) const = 0;
+  // A cloud's mount as /tf_static (tf2_msgs/TFMessage base_link -> lidar_<i>) in CDR; false
+  // for other types.
+  virtual bool static_transform(const void* msg, std::vector<std::uint8_t>& out) = 0;
 
  protected:
   std::string topic_;

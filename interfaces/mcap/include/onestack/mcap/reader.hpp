@@ -1,6 +1,7 @@
 #pragma once
 // Reads MCAP files front to back (docs/recording.md): the records of the data section,
-// chunks decompressed (zstd, lz4, stored) and their CRCs checked. A file that ends early
+// chunks decompressed (zstd, lz4, stored) and their CRCs checked. The file is mapped, not
+// read into memory; one chunk is decompressed at a time, its size bounded before allocating. A file that ends early
 // (cut mid-write) yields every complete record and then says where it stopped.
 // Our writer's files and any other MCAP file with chunked or plain messages.
 #include <cstdint>
@@ -38,21 +39,27 @@ struct ScanResult {
 
 class Reader {
  public:
-  // Opens the file and checks the leading magic; throws std::runtime_error naming it.
+  // Opens (maps) the file and checks the leading magic; throws std::runtime_error naming it.
   explicit Reader(const std::filesystem::path& file);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
   // Every message in file order. Schemas and channels are known from their first record on.
   // Never throws for bad contents: the result says where and why it stopped.
   ScanResult scan(const std::function<void(const MessageView&)>& on_message);
   const std::map<std::uint16_t, SchemaInfo>& schemas() const { return schemas_; }
   const std::map<std::uint16_t, ChannelInfo>& channels() const { return channels_; }
   const std::string& profile() const { return profile_; }
+  // Metadata records by name (the last of a name wins), known once scanned past them.
+  const std::map<std::string, std::map<std::string, std::string>>& metadata() const { return metadata_; }
   const std::string& path() const { return path_; }
 
  private:
   bool records(std::span<const std::uint8_t> bytes, bool in_chunk, ScanResult& r,
                const std::function<void(const MessageView&)>& on_message, std::uint64_t base);
   std::string path_;
-  std::vector<std::uint8_t> file_;
+  std::span<const std::uint8_t> file_;  // mapped read-only
+  std::map<std::string, std::map<std::string, std::string>> metadata_;
   std::string profile_;
   std::map<std::uint16_t, SchemaInfo> schemas_;
   std::map<std::uint16_t, ChannelInfo> channels_;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,8 +46,13 @@ class Writer {
   std::uint16_t add_channel(std::uint16_t schema_id, std::string topic, std::string message_encoding,
                             std::map<std::string, std::string> metadata = {});
   // One message; throws std::invalid_argument for an unknown channel, runtime_error on I/O.
+  // `sequence`: the message's own sequence number (a topic's, so gaps show drops); without
+  // one the writer counts per channel.
   void write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
-             const void* data, std::size_t size);
+             const void* data, std::size_t size, std::optional<std::uint32_t> sequence = std::nullopt);
+  // A Metadata record (name, key-value pairs) in the data section, indexed in the summary.
+  // The open chunk is written first.
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& values);
   // Writes the open chunk (if any) to the file now.
   void flush();
   // Flushes the open chunk, writes DataEnd, the summary and the footer; idempotent. Throws
@@ -89,6 +95,11 @@ class Writer {
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::vector<ChunkIndex> chunk_indexes_;
+  struct MetadataIndex {
+    std::uint64_t offset, length;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes_;
   std::map<std::uint16_t, std::uint64_t> per_channel_;
   std::map<std::uint16_t, std::uint32_t> sequence_;
   std::uint64_t message_count_ = 0, first_time_ = 0, last_time_ = 0;
