@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -119,7 +120,8 @@ Run run(const std::string& mode, int domain, int seconds) {
   const bool recording = mode == "recording";
   const bool bridge = mode != "none" && !recording;
   if (bridge || recording) reg.scan({ONESTACK_PLUGIN_DIR});
-  const std::string trip = "/tmp/onestack_bench_trip_" + std::to_string(getpid()) + ".mcap";
+  const std::string trip =
+      (std::filesystem::temp_directory_path() / ("onestack_bench_trip_" + std::to_string(getpid()) + ".mcap")).string();
   std::string yaml =
       "clock: system\nscheduler: {mode: realtime, threads: 2}\ndiagnostics: {rate_hz: 1}\ncomponents:\n"
       "  - {name: src, component: bench_source}\n"

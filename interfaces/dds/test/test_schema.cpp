@@ -79,6 +79,41 @@ TEST_CASE("the CDR codec gives a DataWriter's bytes and reads them back") {
   codec.delete_sample(bad);
 }
 
+TEST_CASE("the codec's reused buffer gives Fast DDS's bytes for samples of changing size") {
+  const auto* type = onestack::dds::find_type("sensor_msgs/msg/PointCloud2");
+  REQUIRE(type);
+  onestack::dds::CdrCodec codec(*type);
+  sensor_msgs::msg::dds_::PointCloud2_PubSubType pubsub;
+  for (const std::size_t n : {5000u, 3u, 0u, 700u}) {  // large, then smaller: the buffer is reused
+    onestack::msgs::PointCloud c;
+    c.sensor_id = static_cast<std::uint32_t>(n % 7);
+    for (std::size_t i = 0; i < n; ++i) c.points.push_back({static_cast<float>(i), 1.0f, 2.0f, 0.5f, 3, 0});
+    auto sample = onestack::dds::to_dds(c);
+    std::vector<std::uint8_t> bytes;
+    REQUIRE(codec.encode(&sample, bytes));
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(pubsub.getSerializedSizeProvider(&sample)());
+    REQUIRE(pubsub.serialize(&sample, &payload));
+    INFO(n << " points");
+    REQUIRE(bytes.size() == payload.length);
+    CHECK(std::memcmp(bytes.data(), payload.data, payload.length) == 0);
+  }
+}
+
+TEST_CASE("operator commands from DDS: the recorder's kinds pass, unknown kinds are refused") {
+  onestack::msgs::OperatorCommand c;
+  c.source = "op";
+  for (const auto k : {onestack::msgs::OperatorCommand::Kind::kRecordStart, onestack::msgs::OperatorCommand::Kind::kRecordStop}) {
+    c.command = k;
+    onestack::msgs::OperatorCommand back;
+    CHECK(onestack::dds::from_dds(onestack::dds::to_dds(c), back).empty());
+    CHECK(back.command == k);
+  }
+  auto bad = onestack::dds::to_dds(c);
+  bad.command(5);
+  onestack::msgs::OperatorCommand back;
+  CHECK_THAT(onestack::dds::from_dds(bad, back), Catch::Contains("RECORD_STOP (4)"));
+}
+
 TEST_CASE("recorded clouds and poses come back as the messages that were recorded") {
   onestack::msgs::PointCloud c;
   c.stamp = onestack::runtime::Time(5'000'000'123);
