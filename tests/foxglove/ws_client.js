@@ -1,0 +1,148 @@
+// A Foxglove WebSocket client against a running stack's foxglove_ws (docs/recording.md):
+//   node ws_client.js PORT
+// With @foxglove/ws-protocol's FoxgloveClient over the npm `ws` package: the server
+// advertises the stack's channels with ros2msg schemas; subscribed messages decode with
+// @foxglove/rosmsg2-serialization and are the live stack's (poses in the map frame, times
+// increasing); a second client is served alongside; malformed requests get an error status
+// and the connection stays; after unsubscribe nothing more arrives; a plain HTTP request
+// and a WebSocket without the subprotocol are answered, not served.
+// Exit 0: all hold; 1: a check failed; 3: the packages are not installed.
+"use strict";
+let FoxgloveClient, WebSocket, parse, MessageReader;
+try {
+  ({ FoxgloveClient } = require("@foxglove/ws-protocol"));
+  WebSocket = require("ws");
+  ({ parse } = require("@foxglove/rosmsg"));
+  ({ MessageReader } = require("@foxglove/rosmsg2-serialization"));
+} catch (e) {
+  console.log("FAIL: the npm packages are not installed (run tools/install-deps): " + e.message.split("\n")[0]);
+  process.exit(3);
+}
+const port = Number(process.argv[2]);
+const url = `ws://127.0.0.1:${port}`;
+let failed = 0;
+const fail = (what) => {
+  failed++;
+  console.log("FAIL " + what);
+};
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+function connect() {
+  return new Promise((resolve, reject) => {
+    const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+    const client = new FoxgloveClient({ ws });
+    const state = { client, ws, info: null, channels: null, statuses: [], messages: [] };
+    client.on("serverInfo", (m) => (state.info = m));
+    client.on("advertise", (c) => (state.channels = c));
+    client.on("status", (s) => state.statuses.push(s));
+    client.on("message", (m) => state.messages.push({ ...m, at: Date.now() }));
+    client.on("open", () => resolve(state));
+    client.on("error", (e) => reject(e));
+  });
+}
+
+async function connectRetrying(ms) {
+  const until = Date.now() + ms;
+  for (;;) {
+    try {
+      return await connect();
+    } catch (e) {
+      if (Date.now() > until) throw e;
+      await sleep(200);
+    }
+  }
+}
+
+(async () => {
+  const a = await connectRetrying(15000);
+  await sleep(500);
+  if (!a.info || a.info.name !== "onestack") fail(`serverInfo: ${JSON.stringify(a.info)}`);
+  if (!a.channels) {
+    fail("no advertise");
+    process.exit(1);
+  }
+  const byTopic = new Map(a.channels.map((c) => [c.topic, c]));
+  const want = { "/localization/pose": "geometry_msgs/msg/PoseStamped", "/localization/odometry": "nav_msgs/msg/Odometry",
+                 "/tf": "tf2_msgs/msg/TFMessage", "/planning/trajectory": "onestack_msgs/msg/Curvepoints",
+                 "/control/command": "onestack_msgs/msg/ControlCommand" };
+  const readers = new Map();
+  for (const [topic, type] of Object.entries(want)) {
+    const c = byTopic.get(topic);
+    if (!c) {
+      fail(`${topic}: not advertised`);
+      continue;
+    }
+    if (c.schemaName !== type || c.encoding !== "cdr" || c.schemaEncoding !== "ros2msg")
+      fail(`${topic}: ${c.schemaName} ${c.encoding} ${c.schemaEncoding}`);
+    readers.set(c.id, { topic, reader: new MessageReader(parse(c.schema, { ros2: true })) });
+  }
+  const subs = new Map();
+  for (const [id, r] of readers) subs.set(a.client.subscribe(id), r);
+  const b = await connect();  // a second client, on the pose only
+  await sleep(300);
+  const bSub = b.client.subscribe(byTopic.get("/localization/pose").id);
+  await sleep(2500);
+
+  const count = new Map();
+  let lastPose = -1n;
+  for (const m of a.messages) {
+    const r = subs.get(m.subscriptionId);
+    if (!r) {
+      fail(`a message for unknown subscription ${m.subscriptionId}`);
+      continue;
+    }
+    count.set(r.topic, (count.get(r.topic) ?? 0) + 1);
+    let msg;
+    try {
+      msg = r.reader.readMessage(new Uint8Array(m.data.buffer, m.data.byteOffset, m.data.byteLength));
+    } catch (e) {
+      fail(`${r.topic}: does not decode: ${e.message}`);
+      continue;
+    }
+    if (r.topic === "/localization/pose") {
+      if (msg.header.frame_id !== "map") fail(`pose frame ${msg.header.frame_id}`);
+      if (m.timestamp < lastPose) fail("pose times go back");
+      lastPose = m.timestamp;
+    }
+  }
+  for (const topic of Object.keys(want))
+    if ((count.get(topic) ?? 0) < 5) fail(`${topic}: ${count.get(topic) ?? 0} messages in 2.5 s`);
+  if (b.messages.length < 5 || b.messages.some((m) => m.subscriptionId !== bSub))
+    fail(`second client: ${b.messages.length} messages`);
+
+  // Malformed and unknown requests: an error status each, the connection stays.
+  a.ws.send("{not json");
+  a.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 900, channelId: 99999 }] }));
+  a.ws.send(JSON.stringify({ op: "advertise", channels: [] }));
+  await sleep(500);
+  const errors = a.statuses.filter((s) => s.level === 2).map((s) => s.message);
+  if (errors.length !== 3) fail(`expected 3 error statuses, got ${JSON.stringify(errors)}`);
+  if (!errors.some((e) => e.includes("no channel 99999"))) fail(`no error for the unknown channel: ${JSON.stringify(errors)}`);
+
+  // Unsubscribe everything: after a moment nothing more arrives.
+  for (const id of subs.keys()) a.client.unsubscribe(id);
+  await sleep(300);
+  const before = a.messages.length;
+  await sleep(700);
+  if (a.messages.length !== before) fail(`${a.messages.length - before} messages after unsubscribing`);
+  if (b.messages.length < 20) fail(`second client: ${b.messages.length} messages in all`);
+
+  // Not a Foxglove client: a plain HTTP request, a WebSocket without the subprotocol.
+  const res = await fetch(`http://127.0.0.1:${port}/`);
+  if (res.status !== 200 || !(await res.text()).includes("Foxglove")) fail(`plain HTTP: ${res.status}`);
+  const refused = await new Promise((resolve) => {
+    const ws = new WebSocket(url);
+    ws.on("open", () => resolve(false));
+    ws.on("error", () => resolve(true));
+    ws.on("unexpected-response", () => resolve(true));
+  });
+  if (!refused) fail("a WebSocket without the subprotocol was accepted");
+
+  a.client.close();
+  b.client.close();
+  console.log(`${failed ? "FAIL" : "ok  "} ${[...count].map(([t, n]) => `${t} ${n}`).join(", ")}; second client ${b.messages.length}`);
+  process.exit(failed ? 1 : 0);
+})().catch((e) => {
+  console.log("FAIL " + (e && e.stack ? e.stack : e));
+  process.exit(1);
+});

@@ -1,0 +1,78 @@
+// The live view's Foxglove WebSocket server against the npm Foxglove client
+// (tests/foxglove/ws_client.js; docs/recording.md, "Live view").
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+}  // namespace
+
+TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics; bad requests get a status") {
+  INFO("needs Node.js (" ONESTACK_NODE ") and the npm packages of tools/install-deps");
+  REQUIRE(std::string(ONESTACK_NODE) != "");
+  REQUIRE(fs::exists(fs::path(ONESTACK_NODE_MODULES) / "@foxglove" / "ws-protocol"));
+  const fs::path dir = fs::temp_directory_path() / ("onestack_live_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // The example stage chain in real time, and the server on a free port (port 0).
+  std::ofstream(dir / "live.yaml")
+      << "pipeline: live\nclock: system\nscheduler: {mode: realtime, threads: 2}\nlog_level: info\ncomponents:\n"
+         "  - {name: localization, component: example_pose_source, params: {speed: 5.0}}\n"
+         "  - {name: planner, component: example_line_planner}\n"
+         "  - {name: guard, component: example_speed_cap_guard}\n"
+         "  - {name: controller, component: example_echo_controller}\n"
+         "  - {name: live, component: foxglove_ws, params: {port: 0, topics: [localization/pose, planning/trajectory, "
+         "control/command]}}\n";
+  const fs::path log = dir / "stack.log";
+  const pid_t stack = fork();
+  if (stack == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    const std::string pipeline = (dir / "live.yaml").string();
+    execl(ONESTACK_BINARY, ONESTACK_BINARY, "run", pipeline.c_str(), "--duration", "30", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  REQUIRE(stack > 0);
+  // The port the server chose, from its log line.
+  std::string port;
+  const std::regex url(R"(ws://127\.0\.0\.1:(\d+))");
+  for (int i = 0; i < 100 && port.empty(); ++i) {
+    std::smatch m;
+    const std::string text = slurp(log);
+    if (std::regex_search(text, m, url)) port = m[1];
+    else std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  INFO(slurp(log));
+  REQUIRE_FALSE(port.empty());
+  const auto r = onestack::test::run_shell("NODE_PATH=\"" ONESTACK_NODE_MODULES "\" \"" ONESTACK_NODE "\" \"" +
+                                           (onestack::test::source_dir() / "tests/foxglove/ws_client.js").string() +
+                                           "\" " + port);
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("ok   /localization/pose"));
+  // The stack ends cleanly on SIGINT with the client gone, and it reported the bad requests.
+  kill(stack, SIGINT);
+  int status = 0;
+  waitpid(stack, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  fs::remove_all(dir);
+}
