@@ -84,3 +84,7 @@ set_target_properties(onestack_alloc_tests PROPERTIES ENABLE_EXPORTS ON)  # name
 add_dependencies(onestack_alloc_tests sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission
   route_area centerline_planner collision_guard pure_pursuit lidar_perception)
 catch_discover_tests(onestack_alloc_tests PROPERTIES TIMEOUT 600)
+
+# Every Catch2 test name must survive CMake's list splitting (cmake/check_test_names.cmake).
+add_test(NAME test_names_have_no_semicolons
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/check_test_names.cmake)

@@ -25,7 +25,7 @@ std::string slurp(const fs::path& f) {
 
 }  // namespace
 
-TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics; bad requests get a status") {
+TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics, bad requests get a status") {
   INFO("needs Node.js (" ONESTACK_NODE ") and the npm packages of tools/install-deps");
   REQUIRE(std::string(ONESTACK_NODE) != "");
   REQUIRE(fs::exists(fs::path(ONESTACK_NODE_MODULES) / "@foxglove" / "ws-protocol"));

@@ -125,7 +125,7 @@ TEST_CASE("the recorder writes every publication at its publication time, in the
   fs::remove_all(dir);
 }
 
-TEST_CASE("record_stop closes the file with its summary; record_start begins the next; rotation by time") {
+TEST_CASE("record_stop closes the file with its summary, record_start begins the next, rotation by time") {
   const auto dir = scratch("control");
   write_commands(dir / "commands.mcap",
                  {{0.5, msgs::OperatorCommand::Kind::kRecordStop}, {1.0, msgs::OperatorCommand::Kind::kRecordStart}});
@@ -163,7 +163,7 @@ TEST_CASE("record_stop closes the file with its summary; record_start begins the
   fs::remove_all(dir);
 }
 
-TEST_CASE("recording: false waits for record_start; a stop never overwrites: the next start takes the next free name") {
+TEST_CASE("recording: false waits for record_start, a stop never overwrites: the next start takes the next free name") {
   const auto dir = scratch("wait");
   std::ofstream(dir / "trip.mcap") << "an earlier trip";
   write_commands(dir / "commands.mcap", {{1.0, msgs::OperatorCommand::Kind::kRecordStart}});
@@ -180,7 +180,7 @@ TEST_CASE("recording: false waits for record_start; a stop never overwrites: the
   fs::remove_all(dir);
 }
 
-TEST_CASE("recorder errors: bad topics and files are refused by name; a file that cannot be written is an ERROR status") {
+TEST_CASE("recorder errors: bad topics and files are refused by name, a file that cannot be written is an ERROR status") {
   const auto dir = scratch("bad");
   auto refused = [&](const std::string& params, const std::string& why) {
     INFO(params);

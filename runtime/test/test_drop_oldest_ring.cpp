@@ -31,7 +31,7 @@ TEST_CASE("drop-oldest ring: FIFO order, the oldest goes when full, each drop re
   CHECK(got == std::vector<int>{97, 98, 99});
 }
 
-TEST_CASE("drop-oldest ring: capacity 0 means 1; a dropped or popped element is released at once") {
+TEST_CASE("drop-oldest ring: capacity 0 means 1, a dropped or popped element is released at once") {
   DropOldestRing<std::shared_ptr<std::string>> r(0);
   CHECK(r.capacity() == 1);
   auto a = std::make_shared<std::string>("a"), b = std::make_shared<std::string>("b");

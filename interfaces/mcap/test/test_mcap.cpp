@@ -133,7 +133,7 @@ TEST_CASE("the reader gives back every message the writer wrote, in every compre
   std::filesystem::remove(file);
 }
 
-TEST_CASE("a cut file yields every complete chunk and says where it stopped; a bad CRC stops the read") {
+TEST_CASE("a cut file yields every complete chunk and says where it stopped, a bad CRC stops the read") {
   const auto file = std::filesystem::temp_directory_path() / "onestack_test_cut.mcap";
   mcap::WriterOptions o;
   o.chunk_size = 500;

@@ -61,7 +61,7 @@ TEST_CASE("ground: a 5 deg slope with noise and boxes on it") {
   CHECK(box_high_ground == 0);
 }
 
-TEST_CASE("ground: labels do not depend on the input order; reflections below the road are not ground") {
+TEST_CASE("ground: labels do not depend on the input order, reflections below the road are not ground") {
   SimSensor s;
   s.noise = 0.02;
   auto pts = test::cast(s, {{10, 0, 0, 4, 2, 1.5}});
@@ -171,7 +171,7 @@ TEST_CASE("OSPA: zero on equal sets, c against an empty set, a known value") {
   CHECK(ospa(x, swapped, 5, 2) == Approx(0.5));
 }
 
-TEST_CASE("GM-PHD: two crossing targets are tracked with their labels; a target that leaves is dropped") {
+TEST_CASE("GM-PHD: two crossing targets are tracked with their labels, a target that leaves is dropped") {
   TrackerParams tp;
   GmPhdTracker tr(tp);
   const double dt = 0.1;
