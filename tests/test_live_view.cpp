@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -39,8 +40,8 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
          "  - {name: planner, component: example_line_planner}\n"
          "  - {name: guard, component: example_speed_cap_guard}\n"
          "  - {name: controller, component: example_echo_controller}\n"
-         "  - {name: live, component: foxglove_ws, params: {port: 0, topics: [localization/pose, planning/trajectory, "
-         "control/command]}}\n";
+         "  - {name: live, component: foxglove_ws, params: {port: 0, max_clients: 2, topics: [localization/pose, "
+         "planning/trajectory, control/command]}}\n";
   const fs::path log = dir / "stack.log";
   const pid_t stack = fork();
   if (stack == 0) {
@@ -67,12 +68,25 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
                                            "\" " + port);
   INFO(r.out << r.err);
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("ok   /localization/pose"));
-  // The stack ends cleanly on SIGINT with the client gone, and it reported the bad requests.
+  CHECK_THAT(r.out, Catch::StartsWith("ok "));
+  // SIGINT with a client connected: the client gets a Close frame (1001, going away), the
+  // stack exits 0.
+  const fs::path held = dir / "hold.out";
+  const std::string hold = "NODE_PATH=\"" ONESTACK_NODE_MODULES "\" \"" ONESTACK_NODE "\" \"" +
+                           (onestack::test::source_dir() / "tests/foxglove/ws_client.js").string() + "\" " + port +
+                           " hold > \"" + held.string() + "\" 2>&1 &";
+  REQUIRE(std::system(hold.c_str()) == 0);
+  for (int i = 0; i < 100 && slurp(held).find("holding") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(stack, SIGINT);
   int status = 0;
   waitpid(stack, &status, 0);
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
+  for (int i = 0; i < 50 && slurp(held).find("closed") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  INFO(slurp(held));
+  CHECK_THAT(slurp(held), Catch::Contains("closed 1001"));
   fs::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 // A Foxglove WebSocket client against a running stack's foxglove_ws (docs/recording.md):
-//   node ws_client.js PORT
+//   node ws_client.js PORT          the checks below (the stack runs with max_clients: 2)
+//   node ws_client.js PORT hold     connect, subscribe, stay; print how the server closed
 // With @foxglove/ws-protocol's FoxgloveClient over the npm `ws` package: the server
 // advertises the stack's channels with ros2msg schemas; subscribed messages decode with
 // @foxglove/rosmsg2-serialization and are the live stack's (poses in the map frame, times
@@ -53,7 +54,19 @@ async function connectRetrying(ms) {
   }
 }
 
+async function hold() {
+  const h = await connectRetrying(15000);
+  await sleep(300);
+  for (const c of h.channels) h.client.subscribe(c.id);
+  h.ws.on("close", (code) => {
+    console.log(`closed ${code} after ${h.messages.length} messages`);
+    process.exit(0);
+  });
+  console.log("holding");
+}
+
 (async () => {
+  if (process.argv[3] === "hold") return hold();
   const a = await connectRetrying(15000);
   await sleep(500);
   if (!a.info || a.info.name !== "onestack") fail(`serverInfo: ${JSON.stringify(a.info)}`);
@@ -110,14 +123,35 @@ async function connectRetrying(ms) {
   if (b.messages.length < 5 || b.messages.some((m) => m.subscriptionId !== bSub))
     fail(`second client: ${b.messages.length} messages`);
 
-  // Malformed and unknown requests: an error status each, the connection stays.
+  // A third client while two are connected (max_clients: 2): HTTP 503.
+  const statusOf = (protocols) =>
+    new Promise((resolve) => {
+      const ws = new WebSocket(url, protocols);
+      ws.on("open", () => {
+        ws.close();
+        resolve(101);
+      });
+      ws.on("unexpected-response", (req, res) => resolve(res.statusCode));
+      ws.on("error", () => resolve(-1));
+    });
+  const third = await statusOf([FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  if (third !== 503) fail(`a third client: HTTP ${third}, expected 503`);
+
+  // Malformed and unknown requests, a cut multi-byte character, a binary message: a status
+  // each, the connection stays and messages keep coming.
   a.ws.send("{not json");
   a.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 900, channelId: 99999 }] }));
   a.ws.send(JSON.stringify({ op: "advertise", channels: [] }));
-  await sleep(500);
+  a.ws.send("x".repeat(63) + "\u00e9\u00e9 not json");  // the status quotes 64 bytes: the cut splits an é
+  a.ws.send(Buffer.from([1, 2, 3]));
+  const mark = a.messages.length;
+  await sleep(800);
   const errors = a.statuses.filter((s) => s.level === 2).map((s) => s.message);
-  if (errors.length !== 3) fail(`expected 3 error statuses, got ${JSON.stringify(errors)}`);
+  const warnings = a.statuses.filter((s) => s.level === 1).map((s) => s.message);
+  if (errors.length !== 4) fail(`expected 4 error statuses, got ${JSON.stringify(errors)}`);
   if (!errors.some((e) => e.includes("no channel 99999"))) fail(`no error for the unknown channel: ${JSON.stringify(errors)}`);
+  if (!warnings.some((w) => w.includes("binary client messages"))) fail(`no warning for the binary message: ${JSON.stringify(warnings)}`);
+  if (a.messages.length - mark < 20) fail(`${a.messages.length - mark} messages in 0.8 s after the bad requests`);
 
   // Unsubscribe everything: after a moment nothing more arrives.
   for (const id of subs.keys()) a.client.unsubscribe(id);
@@ -127,20 +161,26 @@ async function connectRetrying(ms) {
   if (a.messages.length !== before) fail(`${a.messages.length - before} messages after unsubscribing`);
   if (b.messages.length < 20) fail(`second client: ${b.messages.length} messages in all`);
 
-  // Not a Foxglove client: a plain HTTP request, a WebSocket without the subprotocol.
+  // Not a Foxglove client: a plain HTTP request, a WebSocket without the subprotocol (400).
   const res = await fetch(`http://127.0.0.1:${port}/`);
   if (res.status !== 200 || !(await res.text()).includes("Foxglove")) fail(`plain HTTP: ${res.status}`);
-  const refused = await new Promise((resolve) => {
-    const ws = new WebSocket(url);
-    ws.on("open", () => resolve(false));
-    ws.on("error", () => resolve(true));
-    ws.on("unexpected-response", () => resolve(true));
-  });
-  if (!refused) fail("a WebSocket without the subprotocol was accepted");
-
+  const without = await statusOf(["other.protocol"]);
+  if (without !== 400) fail(`a WebSocket without the subprotocol: HTTP ${without}, expected 400`);
+  // A request above the 64 KiB limit ends that client's connection, no other.
   a.client.close();
+  await sleep(300);
+  const big = await connect();
+  const closed = new Promise((resolve) => big.ws.on("close", (code) => resolve(code)));
+  big.ws.send("x".repeat(70 * 1024));
+  const code = await Promise.race([closed, sleep(2000).then(() => "open")]);
+  if (code === "open") fail("a 70 KiB request did not end its connection");
+  const before2 = b.messages.length;
+  await sleep(300);
+  if (b.messages.length === before2) fail("the second client stopped receiving after another client's oversize request");
+
   b.client.close();
-  console.log(`${failed ? "FAIL" : "ok  "} ${[...count].map(([t, n]) => `${t} ${n}`).join(", ")}; second client ${b.messages.length}`);
+  const summary = Object.keys(want).map((t) => `${t} ${count.get(t) ?? 0}`).join(", ");
+  console.log(`${failed ? "FAIL" : "ok  "} ${summary}; second client ${b.messages.length}`);
   process.exit(failed ? 1 : 0);
 })().catch((e) => {
   console.log("FAIL " + (e && e.stack ? e.stack : e));

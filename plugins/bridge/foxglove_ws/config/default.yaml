@@ -3,6 +3,5 @@ foxglove_ws:
   port: 8765
   topics: [localization/pose, vehicle/state, perception/objects, perception/costmap, planning/trajectory, guards/trajectory, control/command, diagnostics/summary]
   lidar_count: 1
-  client_queue: 16
   max_clients: 16
   rate_hz: 100

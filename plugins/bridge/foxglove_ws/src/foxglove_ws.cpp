@@ -2,17 +2,20 @@
 // (foxglove.websocket.v1) on Boost.Beast, loopback by default. It advertises the chosen
 // topics in the DDS edge's forms (ros2msg schemas, CDR payloads: dds::EncodedTopic) and
 // sends each subscriber the newest messages. The step only moves pointers; encoding and all
-// socket work run on the server's own thread, and a slow client loses its oldest frames,
-// never the pipeline's time.
+// socket work run on the server's own thread. A client that reads slowly gets the newest
+// frame of each subscription, never a backlog, and never holds up the pipeline.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
-#include <limits>
+#include <condition_variable>
 #include <deque>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <utility>  // before Boost 1.74's asio, which uses std::exchange without it
 
@@ -39,7 +42,26 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
-constexpr std::size_t kMaxClientMessage = 64 * 1024;  // a client's JSON request
+constexpr std::size_t kMaxClientMessage = 64 * 1024;   // a client's JSON request
+constexpr std::size_t kMaxQueuedText = 1 << 20;        // a client that never reads its statuses is closed
+constexpr auto kHandshakeTimeout = std::chrono::seconds(5);
+
+// Text for a status: valid UTF-8 whatever the client sent (invalid bytes replaced).
+std::string status_json(int level, const std::string& message) {
+  return json{{"op", "status"}, {"level", level}, {"message", message}}.dump(-1, ' ', false,
+                                                                           json::error_handler_t::replace);
+}
+std::string quote(const std::string& s, std::size_t n = 64) { return s.size() > n ? s.substr(0, n) + "..." : s; }
+
+// The subprotocol list of an upgrade request holds ours as one of its comma-separated tokens.
+bool offers_subprotocol(std::string_view list) {
+  std::istringstream in{std::string(list)};
+  for (std::string token; std::getline(in, token, ',');) {
+    const auto b = token.find_first_not_of(" \t"), e = token.find_last_not_of(" \t");
+    if (b != std::string::npos && token.substr(b, e - b + 1) == kSubprotocol) return true;
+  }
+  return false;
+}
 
 struct Channel {
   std::uint32_t id = 0;
@@ -48,29 +70,33 @@ struct Channel {
 };
 
 struct Counters {
-  std::atomic<std::uint64_t> connections{0}, refused{0}, bad_requests{0}, frames{0}, dropped{0}, failed{0};
+  std::atomic<std::uint64_t> connections{0}, refused{0}, bad_requests{0}, frames{0}, replaced{0}, failed{0}, io_errors{0};
   std::atomic<std::size_t> clients{0};
 };
 
 class Server;
 
-// One client: its WebSocket, subscriptions and write queue, bounded in bytes (binary frames
-// dropped oldest first, control messages never). Touched only on the server's thread.
+// One client: its WebSocket, subscriptions and write queue. Binary frames are queued at most
+// one per subscription (a newer one replaces the waiting one); control texts are bounded in
+// bytes. Touched only on the server's thread.
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, Server& server) : ws_(std::move(socket)), server_(server) {}
   void run();
-  void send_text(std::string text) { enqueue(std::make_shared<const std::string>(std::move(text)), true); }
-  void send_binary(std::shared_ptr<const std::string> frame) { enqueue(std::move(frame), false); }
+  void send_text(std::string text);
+  // The 13-byte header is this client's; the payload is shared by every client.
+  void send_message(std::uint32_t sub, std::uint64_t time_ns, std::shared_ptr<const std::vector<std::uint8_t>> payload);
   std::optional<std::uint32_t> subscription(std::uint32_t channel) const {
     const auto it = by_channel_.find(channel);
     if (it == by_channel_.end()) return std::nullopt;
     return it->second;
   }
   bool open() const { return open_; }
-  void close() {
+  void close();  // a Close frame (going away) when the WebSocket is up, then the socket
+  void kill() {  // the socket at once
     open_ = false;
     beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ec);
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
 
@@ -78,32 +104,31 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_request();
   void read();
   void on_text(const std::string& text);
-  void status(int level, const std::string& message) {
-    send_text(json{{"op", "status"}, {"level", level}, {"message", message}}.dump());
-  }
-  void enqueue(std::shared_ptr<const std::string> data, bool text);
   void write();
 
   websocket::stream<beast::tcp_stream> ws_;
   Server& server_;
   beast::flat_buffer buffer_;
-  http::request<http::string_body> req_;
+  std::optional<http::request_parser<http::empty_body>> parser_;
+  http::request<http::empty_body> req_;  // the upgrade request, alive while accepting
   std::map<std::uint32_t, std::uint32_t> by_channel_;  // channel -> subscription id
   std::map<std::uint32_t, std::uint32_t> by_sub_;      // subscription id -> channel
   struct Frame {
-    std::shared_ptr<const std::string> data;
-    bool text;
+    bool text = false;
+    std::uint32_t sub = 0;  // binary: its subscription
+    std::shared_ptr<const std::string> data;  // text
+    std::array<std::uint8_t, 13> header{};    // binary
+    std::shared_ptr<const std::vector<std::uint8_t>> payload;
   };
-  std::deque<Frame> queue_;
-  std::size_t queued_bytes_ = 0;
-  bool writing_ = false, open_ = false;
+  std::deque<Frame> queue_;  // front() is being written while writing_
+  std::size_t queued_text_ = 0;
+  bool writing_ = false, open_ = false, upgraded_ = false, closing_ = false;
 };
 
 class Server {
  public:
-  Server(const std::string& address, unsigned short port, std::size_t client_queue, std::size_t max_clients,
-         Counters& counters)
-      : acceptor_(ioc_), client_queue_(client_queue), max_clients_(max_clients), counters_(counters) {
+  Server(const std::string& address, unsigned short port, std::size_t max_clients, Counters& counters)
+      : acceptor_(ioc_), retry_(ioc_), max_clients_(max_clients), counters_(counters) {
     beast::error_code ec;
     const auto addr = asio::ip::make_address(address, ec);
     if (ec) throw std::invalid_argument("address: '" + address + "' is not an IP address");
@@ -117,24 +142,43 @@ class Server {
   }
   unsigned short port() const { return port_; }
   asio::io_context& ioc() { return ioc_; }
-  std::size_t client_queue() const { return client_queue_; }
   Counters& counters() { return counters_; }
+  bool stopping() const { return stopping_; }
 
   std::string server_info, advertise;  // sent to every client on connect
   std::vector<Channel> channels;
-  std::vector<std::shared_ptr<Session>> sessions;  // connected (WebSocket accepted)
+  std::vector<std::shared_ptr<Session>> sessions;  // WebSocket up
 
   void accept() {
     acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
-      if (ec) return;  // the acceptor was closed
+      if (stopping_ || ec == asio::error::operation_aborted) return;
+      if (ec) {  // e.g. out of file descriptors: try again shortly, never give up
+        counters_.io_errors.fetch_add(1, std::memory_order_relaxed);
+        retry_.expires_after(std::chrono::milliseconds(200));
+        retry_.async_wait([this](beast::error_code e) {
+          if (!e) accept();
+        });
+        return;
+      }
       counters_.connections.fetch_add(1, std::memory_order_relaxed);
-      std::make_shared<Session>(std::move(socket), *this)->run();
+      prune();
+      // Handshakes in progress count too: slow or idle openers cannot pile up.
+      if (all_.size() >= 2 * max_clients_) {
+        counters_.refused.fetch_add(1, std::memory_order_relaxed);
+        beast::error_code ignored;
+        socket.close(ignored);
+      } else {
+        auto s = std::make_shared<Session>(std::move(socket), *this);
+        all_.push_back(s);
+        s->run();
+      }
       accept();
     });
   }
-  bool full() {
+  // A WebSocket handshake is about to complete: is there room for one more client?
+  bool room() {
     drop_closed();
-    return sessions.size() >= max_clients_;
+    return !stopping_ && sessions.size() < max_clients_;
   }
   void add(std::shared_ptr<Session> s) {
     sessions.push_back(std::move(s));
@@ -144,64 +188,87 @@ class Server {
     std::erase_if(sessions, [](const auto& s) { return !s->open(); });
     counters_.clients = sessions.size();
   }
+  // Closes the acceptor and every connection, handshaking or not; handlers then run out.
   void stop() {
+    stopping_ = true;
     beast::error_code ec;
     acceptor_.close(ec);
-    for (auto& s : sessions) s->close();
+    retry_.cancel();
+    prune();
+    for (auto& w : all_)
+      if (auto s = w.lock()) s->close();
     sessions.clear();
     counters_.clients = 0;
   }
 
  private:
-  asio::io_context ioc_;
+  void prune() {
+    std::erase_if(all_, [](const auto& w) { return w.expired(); });
+  }
+  asio::io_context ioc_;  // first: destroyed last, after everything that uses it
   tcp::acceptor acceptor_;
+  asio::steady_timer retry_;
+  std::vector<std::weak_ptr<Session>> all_;  // every connection, handshaking ones too
   unsigned short port_ = 0;
-  std::size_t client_queue_, max_clients_;
+  std::size_t max_clients_;
   Counters& counters_;
+  bool stopping_ = false;
 };
 
 void Session::run() {
-  // The HTTP request first: a WebSocket upgrade asking for our subprotocol becomes a
-  // session; any other request gets a short plain answer and the connection closes.
-  beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
-  http::async_read(ws_.next_layer(), buffer_, req_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    if (ec) return;
+  // The HTTP request first (headers only, small, in time): a WebSocket upgrade asking for
+  // our subprotocol becomes a session; any other request gets a short plain answer.
+  parser_.emplace();
+  parser_->header_limit(16 * 1024);
+  parser_->body_limit(0);
+  beast::get_lowest_layer(ws_).expires_after(kHandshakeTimeout);
+  http::async_read(ws_.next_layer(), buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (ec) return self->kill();
     self->on_request();
   });
 }
 
 void Session::on_request() {
-  auto plain = [self = shared_from_this()](http::status status, std::string body) {
-    auto res = std::make_shared<http::response<http::string_body>>(status, self->req_.version());
+  const auto& req = parser_->get();
+  auto plain = [self = shared_from_this(), version = req.version()](http::status status, std::string body) {
+    auto res = std::make_shared<http::response<http::string_body>>(status, version);
     res->set(http::field::content_type, "text/plain; charset=utf-8");
     res->keep_alive(false);
     res->body() = std::move(body);
     res->prepare_payload();
-    http::async_write(self->ws_.next_layer(), *res, [self, res](beast::error_code, std::size_t) { self->close(); });
+    http::async_write(self->ws_.next_layer(), *res, [self, res](beast::error_code, std::size_t) { self->kill(); });
   };
-  if (!websocket::is_upgrade(req_)) {
+  if (!websocket::is_upgrade(req)) {
     plain(http::status::ok, "onestack live view: connect a Foxglove WebSocket client (foxglove.websocket.v1) here\n");
     return;
   }
-  const std::string protocols(req_[http::field::sec_websocket_protocol]);
-  if (protocols.find(kSubprotocol) == std::string::npos) {
+  if (!offers_subprotocol(std::string(req[http::field::sec_websocket_protocol]))) {
     server_.counters().refused.fetch_add(1, std::memory_order_relaxed);
     plain(http::status::bad_request, std::string("the WebSocket subprotocol must be ") + kSubprotocol + "\n");
     return;
   }
-  if (server_.full()) {
+  if (!server_.room()) {
     server_.counters().refused.fetch_add(1, std::memory_order_relaxed);
     plain(http::status::service_unavailable, "too many clients\n");
     return;
   }
-  beast::get_lowest_layer(ws_).expires_never();
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { res.set(http::field::sec_websocket_protocol, kSubprotocol); }));
   ws_.read_message_max(kMaxClientMessage);
+  ws_.auto_fragment(false);  // one frame per message: a large costmap is not 256 writes
+  beast::get_lowest_layer(ws_).expires_never();
+  req_ = parser_->release();
   ws_.async_accept(req_, [self = shared_from_this()](beast::error_code ec) {
-    if (ec) return;
-    self->open_ = true;
+    if (ec) return self->kill();
+    if (!self->server_.room()) {  // another handshake took the last place meanwhile
+      self->server_.counters().refused.fetch_add(1, std::memory_order_relaxed);
+      self->open_ = self->upgraded_ = true;
+      self->send_text(status_json(2, "too many clients"));
+      self->close();
+      return;
+    }
+    self->open_ = self->upgraded_ = true;
     self->server_.add(self);
     self->send_text(self->server_.server_info);
     self->send_text(self->server_.advertise);
@@ -210,102 +277,151 @@ void Session::on_request() {
   });
 }
 
+void Session::close() {
+  if (closing_) return;
+  closing_ = true;
+  if (!upgraded_ || !open_) return kill();
+  open_ = false;
+  queue_.erase(queue_.begin() + (writing_ ? 1 : 0), queue_.end());
+  if (writing_) return;  // write()'s handler sees open_ false and closes
+  ws_.async_close(websocket::close_code::going_away, [self = shared_from_this()](beast::error_code) { self->kill(); });
+}
+
 void Session::read() {
   ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    if (ec) {  // closed, reset, or a message above kMaxClientMessage
-      self->open_ = false;
+    if (ec) {  // closed, reset, timed out, or a message above kMaxClientMessage
       if (ec == websocket::error::message_too_big) self->server_.counters().bad_requests.fetch_add(1);
-      self->close();
-      return;
+      return self->kill();
     }
-    if (self->ws_.got_text()) self->on_text(beast::buffers_to_string(self->buffer_.data()));
-    else self->status(1, "binary client messages are not supported (no clientPublish capability)");
+    if (self->ws_.got_text()) {
+      self->on_text(beast::buffers_to_string(self->buffer_.data()));
+    } else {
+      self->server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+      self->send_text(status_json(1, "binary client messages are not supported (no clientPublish capability)"));
+    }
     self->buffer_.consume(self->buffer_.size());
-    self->read();
+    if (self->open_) self->read();
   });
 }
 
-// subscribe / unsubscribe; anything else is answered with a status and ignored.
+// subscribe / unsubscribe; one status per request that had problems, naming them.
 void Session::on_text(const std::string& text) {
-  auto bad = [&](const std::string& why) {
-    server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
-    status(2, why);
-  };
+  std::vector<std::string> errors, warnings;
   const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("op") || !j["op"].is_string())
-    return bad("not a JSON object with an \"op\": " + text.substr(0, 80));
-  const std::string op = j["op"];
-  if (op == "subscribe") {
-    if (!j.contains("subscriptions") || !j["subscriptions"].is_array()) return bad("subscribe: no subscriptions array");
-    for (const auto& s : j["subscriptions"]) {
-      if (!s.is_object() || !s.contains("id") || !s.contains("channelId") || !s["id"].is_number_unsigned() ||
-          !s["channelId"].is_number_unsigned()) {
-        bad("subscribe: each subscription needs unsigned id and channelId");
-        continue;
+  if (j.is_discarded() || !j.is_object() || !j.contains("op") || !j["op"].is_string()) {
+    errors.push_back("not a JSON object with an \"op\": " + quote(text));
+  } else if (const std::string op = j["op"]; op == "subscribe") {
+    if (!j.contains("subscriptions") || !j["subscriptions"].is_array()) errors.push_back("subscribe: no subscriptions array");
+    else
+      for (const auto& s : j["subscriptions"]) {
+        if (!s.is_object() || !s.contains("id") || !s.contains("channelId") || !s["id"].is_number_unsigned() ||
+            !s["channelId"].is_number_unsigned()) {
+          errors.push_back("subscribe: each subscription needs unsigned id and channelId");
+          continue;
+        }
+        const auto id = s["id"].get<std::uint64_t>(), ch = s["channelId"].get<std::uint64_t>();
+        if (id > 0xFFFFFFFFu || ch == 0 || ch > server_.channels.size()) {
+          errors.push_back("subscribe: no channel " + std::to_string(ch));
+        } else if (by_sub_.count(static_cast<std::uint32_t>(id))) {
+          errors.push_back("subscribe: subscription id " + std::to_string(id) + " is in use");
+        } else if (by_channel_.count(static_cast<std::uint32_t>(ch))) {
+          warnings.push_back("subscribe: channel " + std::to_string(ch) + " is already subscribed");
+        } else {
+          by_channel_[static_cast<std::uint32_t>(ch)] = static_cast<std::uint32_t>(id);
+          by_sub_[static_cast<std::uint32_t>(id)] = static_cast<std::uint32_t>(ch);
+        }
+        if (errors.size() + warnings.size() >= 8) break;  // enough said
       }
-      const auto id = s["id"].get<std::uint64_t>(), ch = s["channelId"].get<std::uint64_t>();
-      if (id > 0xFFFFFFFFu || ch == 0 || ch > server_.channels.size()) {
-        bad("subscribe: no channel " + std::to_string(ch));
-        continue;
+  } else if (op == "unsubscribe") {
+    if (!j.contains("subscriptionIds") || !j["subscriptionIds"].is_array()) {
+      errors.push_back("unsubscribe: no subscriptionIds array");
+    } else {
+      for (const auto& s : j["subscriptionIds"]) {
+        const auto it = s.is_number_unsigned() ? by_sub_.find(static_cast<std::uint32_t>(s.get<std::uint64_t>())) : by_sub_.end();
+        if (it == by_sub_.end()) {
+          if (warnings.size() < 8) warnings.push_back("unsubscribe: no subscription " + quote(s.dump(), 20));
+          continue;
+        }
+        // Frames of it still waiting go too: its id may be reused for another channel.
+        const std::uint32_t sub = it->first;
+        std::erase_if(queue_, [&, first = writing_ ? &queue_.front() : nullptr](const Frame& f) {
+          return &f != first && !f.text && f.sub == sub;
+        });
+        by_channel_.erase(it->second);
+        by_sub_.erase(it);
       }
-      if (by_sub_.count(static_cast<std::uint32_t>(id))) {
-        bad("subscribe: subscription id " + std::to_string(id) + " is in use");
-        continue;
-      }
-      if (auto old = by_channel_.find(static_cast<std::uint32_t>(ch)); old != by_channel_.end()) by_sub_.erase(old->second);
-      by_channel_[static_cast<std::uint32_t>(ch)] = static_cast<std::uint32_t>(id);
-      by_sub_[static_cast<std::uint32_t>(id)] = static_cast<std::uint32_t>(ch);
     }
-    return;
+  } else {
+    errors.push_back("unsupported op '" + quote(op, 32) + "' (this server offers subscribe and unsubscribe)");
   }
-  if (op == "unsubscribe") {
-    if (!j.contains("subscriptionIds") || !j["subscriptionIds"].is_array()) return bad("unsubscribe: no subscriptionIds array");
-    for (const auto& s : j["subscriptionIds"]) {
-      if (!s.is_number_unsigned()) continue;
-      const auto it = by_sub_.find(static_cast<std::uint32_t>(s.get<std::uint64_t>()));
-      if (it == by_sub_.end()) continue;
-      by_channel_.erase(it->second);
-      by_sub_.erase(it);
-    }
-    return;
-  }
-  bad("unsupported op '" + op + "' (this server offers subscribe and unsubscribe)");
+  if (!errors.empty()) server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+  auto joined = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& e : v) s += (s.empty() ? "" : "; ") + e;
+    return s;
+  };
+  if (!errors.empty()) send_text(status_json(2, joined(errors)));
+  else if (!warnings.empty()) send_text(status_json(1, joined(warnings)));
 }
 
-void Session::enqueue(std::shared_ptr<const std::string> data, bool text) {
+void Session::send_text(std::string text) {
   if (!open_) return;
-  queued_bytes_ += data->size();
-  queue_.push_back({std::move(data), text});
-  // Over the budget: the oldest binary frames go (not the one being written).
-  for (auto it = queue_.begin() + (writing_ ? 1 : 0); queued_bytes_ > server_.client_queue() && it != queue_.end();) {
-    if (it->text || std::next(it) == queue_.end()) {
-      ++it;
-      continue;
-    }
-    queued_bytes_ -= it->data->size();
-    it = queue_.erase(it);
-    server_.counters().dropped.fetch_add(1, std::memory_order_relaxed);
+  queued_text_ += text.size();
+  if (queued_text_ > kMaxQueuedText) {  // it sends but never reads: let it go
+    server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+    return kill();
   }
+  Frame f;
+  f.text = true;
+  f.data = std::make_shared<const std::string>(std::move(text));
+  queue_.push_back(std::move(f));
+  if (!writing_) write();
+}
+
+void Session::send_message(std::uint32_t sub, std::uint64_t time_ns, std::shared_ptr<const std::vector<std::uint8_t>> payload) {
+  if (!open_) return;
+  Frame f;
+  f.sub = sub;
+  f.header[0] = 0x01;  // Message Data
+  for (int i = 0; i < 4; ++i) f.header[1 + i] = static_cast<std::uint8_t>((sub >> (8 * i)) & 0xff);
+  for (int i = 0; i < 8; ++i) f.header[5 + i] = static_cast<std::uint8_t>((time_ns >> (8 * i)) & 0xff);
+  f.payload = std::move(payload);
+  // One waiting frame per subscription: the newer replaces it (not the one being written).
+  for (auto it = queue_.begin() + (writing_ ? 1 : 0); it != queue_.end(); ++it)
+    if (!it->text && it->sub == sub) {
+      *it = std::move(f);
+      server_.counters().replaced.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+  queue_.push_back(std::move(f));
   if (!writing_) write();
 }
 
 void Session::write() {
-  if (queue_.empty() || !open_) {
+  if (queue_.empty()) {
     writing_ = false;
+    if (closing_ && upgraded_)
+      ws_.async_close(websocket::close_code::going_away, [self = shared_from_this()](beast::error_code) { self->kill(); });
     return;
   }
   writing_ = true;
   const Frame& f = queue_.front();
-  ws_.text(f.text);
-  ws_.async_write(asio::buffer(*f.data), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    self->queued_bytes_ -= self->queue_.front().data->size();
+  auto done = [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    const Frame& sent = self->queue_.front();
+    if (sent.text) self->queued_text_ -= sent.data->size();
+    else self->server_.counters().frames.fetch_add(1, std::memory_order_relaxed);
     self->queue_.pop_front();
-    if (ec) {
-      self->close();
-      return;
-    }
+    if (ec) return self->kill();
     self->write();
-  });
+  };
+  if (f.text) {
+    ws_.text(true);
+    ws_.async_write(asio::buffer(*f.data), std::move(done));
+  } else {
+    ws_.binary(true);
+    const std::array<asio::const_buffer, 2> parts{asio::buffer(f.header), asio::buffer(*f.payload)};
+    ws_.async_write(parts, std::move(done));
+  }
 }
 
 }  // namespace
@@ -318,13 +434,12 @@ class FoxgloveWs final : public rt::Component {
         .add_int("port", 8765, "", "TCP port; 0: any free one (the status and the log say which)", 0, 65535)
         .add_string_list("topics", {}, "in-process topics offered; sensors/lidar/* stands for the lidar_count scans")
         .add_int("lidar_count", 1, "", "how many scans sensors/lidar/* stands for", 0, 64)
-        .add_int("client_queue", 16, "MiB", "per client: frames waiting to be sent; beyond it the oldest go", 1, 4096)
-        .add_int("max_clients", 16, "", "connections at once", 1, 1024)
+        .add_int("max_clients", 16, "", "WebSocket clients at once (as many more may be handshaking)", 1, 1024)
         .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000);
     return s;
   }
 
-  ~FoxgloveWs() override { stop_thread(); }
+  ~FoxgloveWs() override { shut_down(); }
 
   void configure(rt::Context& ctx) override {
     ctx_ = &ctx;
@@ -346,36 +461,39 @@ class FoxgloveWs final : public rt::Component {
         throw std::invalid_argument("topics[" + std::to_string(i) + "]: " + e.what());
       }
     }
-    const std::string address = p.get_string("address");
-    server_ = std::make_unique<Server>(address, static_cast<unsigned short>(p.get_int("port")),
-                                       static_cast<std::size_t>(p.get_int("client_queue")) << 20,
-                                       static_cast<std::size_t>(p.get_int("max_clients")), counters_);
-    if (const auto a = asio::ip::make_address(address); !a.is_loopback())
-      ctx.log().warn("listening on {}: the stack's topics are readable from the network", address);
+    address_ = p.get_string("address");
+    port_ = static_cast<unsigned short>(p.get_int("port"));
+    max_clients_ = static_cast<std::size_t>(p.get_int("max_clients"));
+    beast::error_code ec;
+    const auto a = asio::ip::make_address(address_, ec);
+    if (ec) throw std::invalid_argument("address: '" + address_ + "' is not an IP address");
+    if (!a.is_loopback()) ctx.log().warn("listening on {}: the stack's topics are readable from the network", address_);
     // Channels: one per form of each topic, ids from 1.
-    json channels = json::array();
+    json list = json::array();
     for (std::size_t t = 0; t < topics_.size(); ++t)
       for (std::size_t f = 0; f < topics_[t]->forms().size(); ++f) {
         const auto& form = topics_[t]->forms()[f];
-        Channel c{static_cast<std::uint32_t>(server_->channels.size() + 1), t, f, form.channel, std::string(form.type->ros_name)};
-        channels.push_back({{"id", c.id}, {"topic", c.name}, {"encoding", "cdr"}, {"schemaName", c.schema_name},
-                            {"schema", dds::ros2msg_schema(c.schema_name)}, {"schemaEncoding", "ros2msg"}});
-        server_->channels.push_back(std::move(c));
+        Channel c{static_cast<std::uint32_t>(channels_.size() + 1), t, f, form.channel, std::string(form.type->ros_name)};
+        list.push_back({{"id", c.id}, {"topic", c.name}, {"encoding", "cdr"}, {"schemaName", c.schema_name},
+                        {"schema", dds::ros2msg_schema(c.schema_name)}, {"schemaEncoding", "ros2msg"}});
+        channels_.push_back(std::move(c));
       }
-    server_->advertise = json{{"op", "advertise"}, {"channels", channels}}.dump();
-    server_->server_info = json{{"op", "serverInfo"}, {"name", "onestack"}, {"capabilities", json::array()},
-                                {"supportedEncodings", json::array()}, {"metadata", json::object()},
-                                {"sessionId", std::to_string(std::chrono::system_clock::now().time_since_epoch().count())}}
-                               .dump();
+    advertise_ = json{{"op", "advertise"}, {"channels", list}}.dump();
+    server_info_ = json{{"op", "serverInfo"}, {"name", "onestack"}, {"capabilities", json::array()},
+                        {"supportedEncodings", json::array()}, {"metadata", json::object()},
+                        {"sessionId", std::to_string(std::chrono::system_clock::now().time_since_epoch().count())}}
+                       .dump();
     pending_.resize(topics_.size());
+    listen();  // a port in use fails the build of the pipeline, with the reason
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
-    ctx.log().info("Foxglove WebSocket server on ws://{}:{} ({} channels)", address, server_->port(),
-                   server_->channels.size());
   }
 
   void start() override {
+    if (!server_) listen();  // a restart after stop()
+    flush_posted_ = false;
     server_->accept();
-    thread_ = std::thread([this] { server_->ioc().run(); });
+    ran_out_ = false;
+    thread_ = std::thread([this] { serve(); });
   }
 
   void step() override {
@@ -388,13 +506,13 @@ class FoxgloveWs final : public rt::Component {
           any = true;
         }
     }
-    if (any && !flush_posted_.exchange(true)) asio::post(server_->ioc(), [this] { flush(); });
+    if (any && server_ && !flush_posted_.exchange(true)) asio::post(server_->ioc(), [this] { flush(); });
     const rt::Time now = ctx_->now();
     if (now - last_report_ >= std::chrono::milliseconds(100)) report(now);
   }
 
   void stop() override {
-    stop_thread();
+    shut_down();
     report(ctx_->now());
   }
 
@@ -404,76 +522,102 @@ class FoxgloveWs final : public rt::Component {
     rt::Time published{0};
   };
 
-  // Server thread: the newest message of each topic to every subscriber of its forms.
+  void listen() {
+    server_ = std::make_unique<Server>(address_, port_, max_clients_, counters_);
+    server_->channels = channels_;
+    server_->advertise = advertise_;
+    server_->server_info = server_info_;
+    url_ = "ws://" + address_ + ":" + std::to_string(server_->port());
+    ctx_->log().info("Foxglove WebSocket server on {} ({} channels)", url_, channels_.size());
+  }
+
+  void serve() {
+    for (;;) {
+      try {
+        server_->ioc().run();
+        break;
+      } catch (const std::exception& e) {  // a handler's bug must not end the process
+        counters_.io_errors.fetch_add(1, std::memory_order_relaxed);
+        ctx_->log().error("live view: {}", e.what());
+      }
+    }
+    std::lock_guard l(run_m_);
+    ran_out_ = true;
+    run_cv_.notify_all();
+  }
+
+  // Closes every connection (Close frames first), lets the handlers run out, then joins; a
+  // connection that does not finish within a second is cut.
+  void shut_down() {
+    if (!server_) return;
+    if (thread_.joinable()) {
+      asio::post(server_->ioc(), [this] { server_->stop(); });
+      std::unique_lock l(run_m_);
+      if (!run_cv_.wait_for(l, std::chrono::seconds(1), [this] { return ran_out_; })) server_->ioc().stop();
+      l.unlock();
+      thread_.join();
+    }
+    server_.reset();
+  }
+
+  // Server thread: the newest message of each topic to every subscriber of its forms,
+  // encoded once and shared by all clients.
   void flush() {
     flush_posted_ = false;
-    std::vector<Newest> now(topics_.size());
     {
       std::lock_guard l(m_);
-      for (std::size_t t = 0; t < topics_.size(); ++t) now[t] = std::move(pending_[t]), pending_[t] = {};
+      now_.resize(topics_.size());
+      for (std::size_t t = 0; t < topics_.size(); ++t) now_[t] = std::exchange(pending_[t], Newest{});
     }
     server_->drop_closed();
-    for (const auto& c : server_->channels) {
-      const Newest& n = now[c.topic];
+    for (const auto& c : channels_) {
+      const Newest& n = now_[c.topic];
       if (!n.msg) continue;
       bool wanted = false;
       for (const auto& s : server_->sessions) wanted |= s->subscription(c.id).has_value();
       if (!wanted) continue;
-      if (!topics_[c.topic]->encode(n.msg.get(), c.form, cdr_)) {
+      auto payload = std::make_shared<std::vector<std::uint8_t>>();
+      if (!topics_[c.topic]->encode(n.msg.get(), c.form, *payload)) {
         counters_.failed.fetch_add(1, std::memory_order_relaxed);
         continue;
       }
       const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(n.published.count(), 0));
-      for (const auto& s : server_->sessions) {
-        const auto sub = s->subscription(c.id);
-        if (!sub) continue;
-        auto frame = std::make_shared<std::string>(1 + 4 + 8 + cdr_.size(), '\0');
-        auto* b = reinterpret_cast<unsigned char*>(frame->data());
-        b[0] = 0x01;  // Message Data
-        for (int i = 0; i < 4; ++i) b[1 + i] = static_cast<unsigned char>((*sub >> (8 * i)) & 0xff);
-        for (int i = 0; i < 8; ++i) b[5 + i] = static_cast<unsigned char>((t >> (8 * i)) & 0xff);
-        std::copy(cdr_.begin(), cdr_.end(), b + 13);
-        s->send_binary(std::move(frame));
-        counters_.frames.fetch_add(1, std::memory_order_relaxed);
-      }
+      for (const auto& s : server_->sessions)
+        if (const auto sub = s->subscription(c.id)) s->send_message(*sub, t, payload);
     }
-  }
-
-  void stop_thread() {
-    if (!server_) return;
-    if (thread_.joinable()) {
-      asio::post(server_->ioc(), [this] { server_->stop(); });
-      // Sessions end when their sockets close; the io context then runs out of work.
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      server_->ioc().stop();
-      thread_.join();
-    }
+    for (auto& n : now_) n = {};  // no message outlives the flush here
   }
 
   void report(rt::Time now) {
     last_report_ = now;
-    std::vector<rt::KeyValue> values{
-        {"url", "ws://" + ctx_->params().get_string("address") + ":" + std::to_string(server_->port())},
-        {"clients", std::to_string(counters_.clients.load())},
-        {"connections", std::to_string(counters_.connections.load())},
-        {"refused", std::to_string(counters_.refused.load())},
-        {"bad_requests", std::to_string(counters_.bad_requests.load())},
-        {"frames_sent", std::to_string(counters_.frames.load())},
-        {"frames_dropped", std::to_string(counters_.dropped.load())},
-        {"encode_failed", std::to_string(counters_.failed.load())}};
+    std::vector<rt::KeyValue> values{{"url", url_},
+                                     {"clients", std::to_string(counters_.clients.load())},
+                                     {"connections", std::to_string(counters_.connections.load())},
+                                     {"refused", std::to_string(counters_.refused.load())},
+                                     {"bad_requests", std::to_string(counters_.bad_requests.load())},
+                                     {"frames_sent", std::to_string(counters_.frames.load())},
+                                     {"frames_replaced", std::to_string(counters_.replaced.load())},
+                                     {"encode_failed", std::to_string(counters_.failed.load())},
+                                     {"io_errors", std::to_string(counters_.io_errors.load())}};
     ctx_->status().report(rt::Level::kOk, "serving " + std::to_string(counters_.clients.load()) + " clients",
                           std::move(values));
   }
 
   rt::Context* ctx_ = nullptr;
   std::vector<std::unique_ptr<dds::EncodedTopic>> topics_;
+  std::vector<Channel> channels_;
+  std::string advertise_, server_info_, address_, url_;
+  unsigned short port_ = 0;
+  std::size_t max_clients_ = 16;
   Counters counters_;
   std::unique_ptr<Server> server_;
   std::thread thread_;
-  std::mutex m_;
+  std::mutex m_, run_m_;
+  std::condition_variable run_cv_;
+  bool ran_out_ = false;
   std::vector<Newest> pending_;  // under m_
+  std::vector<Newest> now_;      // the server thread's
   std::atomic<bool> flush_posted_{false};
-  std::vector<std::uint8_t> cdr_;  // the server thread's
   rt::Time last_report_{std::numeric_limits<std::int64_t>::min() / 2};
 };
 
