@@ -11,25 +11,11 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-let McapIndexedReader, parse, MessageReader, MessageWriter, ros2, fzstd, lz4;
-try {
-  ({ McapIndexedReader } = require("@mcap/core"));
-  ({ parse } = require("@foxglove/rosmsg"));
-  ({ MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization"));
-  ({ ros2humble: ros2 } = require("@foxglove/rosmsg-msgs-common"));
-  fzstd = require("fzstd");
-  lz4 = require("lz4js");
-} catch (e) {
-  console.log("FAIL: the npm packages are not installed (run tools/install-deps): " + e.message.split("\n")[0]);
-  process.exit(3);
-}
-const decompressHandlers = {
-  zstd: (data, size) => fzstd.decompress(data, new Uint8Array(Number(size))),
-  lz4: (data, size) => {
-    const out = lz4.decompress(data, Number(size));
-    return out instanceof Uint8Array ? out : Uint8Array.from(out);
-  },
-};
+const { need, mcap, decompressHandlers } = require("./mcap_common.js");
+const { McapIndexedReader } = mcap;
+const { parse } = need("@foxglove/rosmsg");
+const { MessageReader, MessageWriter } = need("@foxglove/rosmsg2-serialization");
+const { ros2humble: ros2 } = need("@foxglove/rosmsg-msgs-common");
 let failed = 0;
 function fail(what) {
   failed++;

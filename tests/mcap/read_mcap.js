@@ -10,22 +10,8 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-let McapIndexedReader, McapStreamReader, fzstd, lz4;
-try {
-  ({ McapIndexedReader, McapStreamReader } = require("@mcap/core"));
-  fzstd = require("fzstd");
-  lz4 = require("lz4js");
-} catch (e) {
-  console.log("FAIL: the npm packages are not installed (run tools/install-deps): " + e.message.split("\n")[0]);
-  process.exit(3);
-}
-const decompressHandlers = {
-  zstd: (data, size) => fzstd.decompress(data, new Uint8Array(Number(size))),
-  lz4: (data, size) => {
-    const out = lz4.decompress(data, Number(size));
-    return out instanceof Uint8Array ? out : Uint8Array.from(out);
-  },
-};
+const { mcap, decompressHandlers } = require("./mcap_common.js");
+const { McapIndexedReader, McapStreamReader } = mcap;
 const dir = process.argv[2];
 const crcTable = Array.from({ length: 256 }, (_, i) => {
   let c = i;
