@@ -296,7 +296,7 @@ TEST_CASE("a recorded scenario run: the same run, bag info on it, replayed equal
     std::ofstream(swapped) << out;
   }
   const auto diff = test::run_onestack("replay \"" + trip.string() + "\" --pipeline \"" + swapped.string() + "\" --scenario \"" +
-                                       scenario + "\" --vehicle cocar --json --out \"" + (dir / "r2").string() + "\"");
+                                       scenario + "\" --vehicle cocar --json --out \"" + (dir / "r1").string() + "\"");  // the same folder again
   INFO(diff.err);
   CHECK(diff.exit_code == 1);
   const auto dj = json::parse(diff.out);
@@ -310,7 +310,8 @@ TEST_CASE("a recorded scenario run: the same run, bag info on it, replayed equal
       CHECK(t["equal"] == true);
     }
   }
-  CHECK(fs::exists(dir / "r2/diff.json"));
+  CHECK(fs::exists(dir / "r1/diff.json"));
+  CHECK_FALSE(fs::exists(dir / "r1/replay_001.mcap"));  // the earlier replay's file was replaced, not kept beside
   fs::remove_all(dir);
 }
 

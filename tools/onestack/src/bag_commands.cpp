@@ -44,7 +44,7 @@ const char* kReplayUsage =
     "  component and the localization stage) standing in by the recording: each one's recorded outputs are\n"
     "  published at their recorded times under its name and trigger. The other components' recorded outputs\n"
     "  are recorded again (DIR/replay.mcap, default DIR: replay/ beside FILE) and compared message by message;\n"
-    "  a dds_bridge is left out\n"
+    "  the edge's components (dds_bridge, foxglove_ws, mcap_recorder) are left out\n"
     "  exit 0: every compared topic equal; 1: a difference (the report says where it starts); 2: an error\n";
 
 struct ChannelStats {
@@ -329,6 +329,13 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       if (!c.onestack_topic.empty()) recorded_topics.insert(c.onestack_topic);
     if (recorded_topics.empty()) throw std::invalid_argument(file.string() + ": no channel recorded by mcap_recorder");
 
+    // The edge's components stay out: a replay neither talks to the live DDS domain nor listens
+    // on the live view's port nor records over the trip (its own recorder is added below).
+    std::erase_if(cfg.components, [&](const rt::ComponentConfig& c) {
+      const bool edge = c.component == "dds_bridge" || c.component == "foxglove_ws" || c.component == "mcap_recorder";
+      if (edge && c.component != "mcap_recorder") err << "note: " << c.name << " (" << c.component << ") is left out of the replay\n";
+      return edge;
+    });
     // The pipeline as it was: each component's stage, trigger and outputs (configured, not run).
     struct Original {
       std::string name, factory, stage;
@@ -358,11 +365,6 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       const auto& c = cfg.components[i];
       const auto o = std::find_if(original.begin(), original.end(), [&](const Original& x) { return x.name == c.name; });
       if (o == original.end() || !replaced.count(c.name)) {
-        if (c.component == "mcap_recorder") continue;  // the run's own recorder: replaced by ours
-        if (c.component == "dds_bridge") {  // a replay never talks to the live DDS domain
-          err << "note: " << c.name << " (dds_bridge) is left out of the replay\n";
-          continue;
-        }
         replay.components.push_back(c);
         if (o != original.end())
           for (const auto& t : o->outputs)
@@ -396,6 +398,9 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     }
     std::vector<std::string> to_compare(compared.begin(), compared.end());
     if (to_compare.empty()) throw std::invalid_argument("nothing to compare: no recorded topic is written by a kept component");
+    // The recorder never overwrites: an earlier replay's files go first.
+    for (const auto& e : fs::directory_iterator(out_dir))
+      if (e.path().extension() == ".mcap" && e.path().stem().string().rfind("replay", 0) == 0) fs::remove(e.path());
     {
       rt::ComponentConfig r;
       r.name = "replay_recorder";

@@ -279,6 +279,7 @@ class McapRecorder final : public rt::Component {
   // published after it (at the same time too), so a stop closes the file after exactly what
   // came before it.
   void take_all() {
+    if (!thread_.joinable()) return;  // start() failed: nothing would write them
     taken_.clear();
     while (auto c = commands_->take_delivery())
       if (c.msg->command == msgs::OperatorCommand::Kind::kRecordStart || c.msg->command == msgs::OperatorCommand::Kind::kRecordStop)
