@@ -15,8 +15,10 @@
 namespace onestack::runtime {
 
 // Raised whenever the interface plugins are built against changes (2: StatusReporter reports
-// string_view / KeyValueView lists, MissionStage::update fills MissionOutputs).
-inline constexpr std::uint32_t kPluginAbiVersion = 2;
+// string_view / KeyValueView lists, MissionStage::update fills MissionOutputs; 3: a Reader
+// keeps each message's publication time and sequence number, OperatorCommand has the
+// recorder's kinds).
+inline constexpr std::uint32_t kPluginAbiVersion = 3;
 
 struct ComponentFactory {
   const char* name;         // unique component name used in pipeline YAML
