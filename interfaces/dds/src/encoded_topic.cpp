@@ -21,9 +21,6 @@ std::string exact(double v) {
   return b;
 }
 
-// rosbag2's channel names: rt/a/b -> /a/b.
-std::string ros_topic(const std::string& dds_name) { return dds_name.rfind("rt/", 0) == 0 ? dds_name.substr(2) : dds_name; }
-
 template <class Msg>
 class TypedTopic final : public EncodedTopic {
  public:
@@ -34,7 +31,7 @@ class TypedTopic final : public EncodedTopic {
     for_each_edge_form<Msg>(edge_dds_name(name), [&]<class PubSub>(const std::string& dds_name, auto convert) {
       const TypeInfo* type = find_type(PubSub().getName());
       if (!type) throw std::logic_error("no registered DDS type " + std::string(PubSub().getName()));
-      forms_.push_back({ros_topic(dds_name), type});
+      forms_.push_back({ros_channel(dds_name), type});
       codecs_.push_back(std::make_unique<CdrCodec>(*type));
       encoders_.push_back([convert](const Msg& m, CdrCodec& codec, std::vector<std::uint8_t>& out) {
         auto sample = convert(m);
@@ -96,6 +93,22 @@ class TypedTopic final : public EncodedTopic {
 };
 
 }  // namespace
+
+std::vector<std::string> expand_topics(const std::vector<std::string>& topics, std::int64_t lidar_count) {
+  std::vector<std::string> out;
+  for (const auto& t : topics) {
+    if (t == std::string(topics::kLidarPrefix) + "*")
+      for (std::int64_t i = 0; i < lidar_count; ++i) out.push_back(topics::kLidarPrefix + std::to_string(i));
+    else out.push_back(t);
+  }
+  for (const auto& t : out)
+    if (std::count(out.begin(), out.end(), t) > 1) throw std::invalid_argument("topics: '" + t + "' is named twice");
+  return out;
+}
+
+std::string ros_channel(const std::string& dds_name) {
+  return dds_name.rfind("rt/", 0) == 0 ? dds_name.substr(2) : dds_name;
+}
 
 std::unique_ptr<EncodedTopic> make_encoded_topic(runtime::Context& ctx, const std::string& topic, std::size_t copy_depth,
                                                  std::size_t held_depth) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "onestack/dds/encoded_topic.hpp"
 #include "onestack/dds/participant.hpp"
 #include "onestack/dds/schema.hpp"
 #include "onestack/mcap/reader.hpp"
@@ -140,7 +141,7 @@ int bag_echo(const fs::path& file, const std::string& topic, long limit, std::os
     const auto ot = md.find("onestack_topic");
     // The in-process name selects its main channel (PoseStamped for a pose), the ROS name any.
     const bool by_ros = m.channel->topic == topic || m.channel->topic == "/" + topic;
-    const bool by_ours = ot != md.end() && ot->second == topic && m.channel->topic == "/" + dds::edge_dds_name(topic).substr(3);
+    const bool by_ours = ot != md.end() && ot->second == topic && m.channel->topic == dds::ros_channel(dds::edge_dds_name(topic));
     if (!by_ros && !by_ours) return;
     matched = true;
     auto& codec = codecs[m.channel->id];

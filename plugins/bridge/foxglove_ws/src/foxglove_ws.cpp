@@ -444,16 +444,9 @@ class FoxgloveWs final : public rt::Component {
   void configure(rt::Context& ctx) override {
     ctx_ = &ctx;
     const auto& p = ctx.params();
-    std::vector<std::string> names;
-    for (const auto& n : p.get<std::vector<std::string>>("topics")) {
-      if (n == std::string(topics::kLidarPrefix) + "*")
-        for (std::int64_t i = 0; i < p.get_int("lidar_count"); ++i) names.push_back(topics::kLidarPrefix + std::to_string(i));
-      else names.push_back(n);
-    }
+    const auto names = dds::expand_topics(p.get<std::vector<std::string>>("topics"), p.get_int("lidar_count"));
     if (names.empty()) throw std::invalid_argument("topics: nothing to offer");
     for (std::size_t i = 0; i < names.size(); ++i) {
-      if (std::count(names.begin(), names.end(), names[i]) > 1)
-        throw std::invalid_argument("topics: '" + names[i] + "' is named twice");
       try {
         // The newest of each topic is what a live view needs: held types keep one message.
         topics_.push_back(dds::make_encoded_topic(ctx, names[i], 4, 1));

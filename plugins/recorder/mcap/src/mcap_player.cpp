@@ -52,6 +52,22 @@ struct ReplayForm<msgs::OperatorCommand> {
   static constexpr const char* kType = "onestack_msgs/msg/OperatorCommand";
 };
 
+// Calls `f.template operator()<Msg>()` for the message type of a topic table type that
+// replays; false for any other.
+template <class F>
+bool with_replay_message(std::string_view type, F&& f) {
+  auto call = [&]<class Msg>() {
+    f.template operator()<Msg>();
+    return true;
+  };
+  if (type == msgs::PointCloud::kTypeName) return call.template operator()<msgs::PointCloud>();
+  if (type == msgs::Pose::kTypeName) return call.template operator()<msgs::Pose>();
+  if (type == msgs::VehicleState::kTypeName) return call.template operator()<msgs::VehicleState>();
+  if (type == msgs::MissionRequest::kTypeName) return call.template operator()<msgs::MissionRequest>();
+  if (type == msgs::OperatorCommand::kTypeName) return call.template operator()<msgs::OperatorCommand>();
+  return false;
+}
+
 std::vector<double> numbers(const std::string& text) {
   std::vector<double> v;
   std::istringstream in(text);
@@ -163,16 +179,9 @@ class McapPlayer final : public rt::Component {
       if (std::count(wanted.begin(), wanted.end(), t) > 1) throw std::invalid_argument("topics: '" + t + "' is named twice");
       const auto* table = topics::find_topic(t);
       if (!table) throw std::invalid_argument("topics: '" + t + "' is not a topic of the topic table");
-      const char* type = nullptr;
-      if (table->type == msgs::PointCloud::kTypeName) type = ReplayForm<msgs::PointCloud>::kType;
-      else if (table->type == msgs::Pose::kTypeName) type = ReplayForm<msgs::Pose>::kType;
-      else if (table->type == msgs::VehicleState::kTypeName) type = ReplayForm<msgs::VehicleState>::kType;
-      else if (table->type == msgs::MissionRequest::kTypeName) type = ReplayForm<msgs::MissionRequest>::kType;
-      else if (table->type == msgs::OperatorCommand::kTypeName) type = ReplayForm<msgs::OperatorCommand>::kType;
-      else
+      if (!with_replay_message(table->type, [&]<class Msg>() { form[t] = ReplayForm<Msg>::kType; }))
         throw std::invalid_argument("topics: '" + t + "' (" + std::string(table->type) +
                                     ") cannot be replayed (no conversion back from its DDS form; docs/recording.md)");
-      form[t] = type;
     }
     std::map<std::string, std::deque<Recorded>> messages;
     std::map<std::string, mcap::ChannelInfo> channel_of;
@@ -194,15 +203,9 @@ class McapPlayer final : public rt::Component {
       if (!channel_of.count(t))
         throw std::invalid_argument("topics: '" + t + "' has no " + form[t] + " channel in " + file +
                                     " (recorded by mcap_recorder?)");
-      const auto& table_type = topics::find_topic(t)->type;
-      auto add = [&]<class Msg>() {
+      with_replay_message(topics::find_topic(t)->type, [&]<class Msg>() {
         played_.push_back(std::make_unique<TypedPlayed<Msg>>(ctx, t, channel_of.at(t), std::move(messages[t])));
-      };
-      if (table_type == msgs::PointCloud::kTypeName) add.template operator()<msgs::PointCloud>();
-      else if (table_type == msgs::Pose::kTypeName) add.template operator()<msgs::Pose>();
-      else if (table_type == msgs::VehicleState::kTypeName) add.template operator()<msgs::VehicleState>();
-      else if (table_type == msgs::MissionRequest::kTypeName) add.template operator()<msgs::MissionRequest>();
-      else add.template operator()<msgs::OperatorCommand>();
+      });
     }
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
   }

@@ -110,7 +110,6 @@ struct Item {
   std::shared_ptr<const void> msg;
   rt::Time published{0};
   std::uint64_t sequence = 0;  // the topic's: gaps in the file show drops
-  bool holds_slot = false;     // the writer's own message (its loan-pool slot), not a copy
 };
 
 // One recorded topic: the edge's encoder (reader + forms) and its channels in the open file.
@@ -196,22 +195,13 @@ class McapRecorder final : public rt::Component {
   void configure(rt::Context& ctx) override {
     ctx_ = &ctx;
     const auto& p = ctx.params();
-    auto names = p.get<std::vector<std::string>>("topics");
+    const auto names = p.get<std::vector<std::string>>("topics");
     if (names.empty()) throw std::invalid_argument("topics: nothing to record");
-    std::vector<std::string> expanded;
-    for (const auto& n : names) {
-      if (n == std::string(topics::kLidarPrefix) + "*") {
-        for (std::int64_t i = 0; i < p.get_int("lidar_count"); ++i) expanded.push_back(topics::kLidarPrefix + std::to_string(i));
-      } else {
-        expanded.push_back(n);
-      }
-    }
+    const auto expanded = dds::expand_topics(names, p.get_int("lidar_count"));
     const auto depth = static_cast<std::size_t>(p.get_int("reader_depth"));
     const auto max_held = static_cast<std::size_t>(p.get_int("max_held"));
     for (std::size_t i = 0; i < expanded.size(); ++i) {
       const std::string& n = expanded[i];
-      if (std::count(expanded.begin(), expanded.end(), n) > 1)
-        throw std::invalid_argument("topics: '" + n + "' is named twice");
       auto t = std::make_unique<RecordedTopic>();
       try {
         t->enc = dds::make_encoded_topic(ctx, n, depth, max_held);
@@ -297,7 +287,7 @@ class McapRecorder final : public rt::Component {
         // A marker in the queue behind the messages before it: the thread writes them, then
         // closes the file (stop) or clears a failure (start). Room is kept beyond queue_depth.
         std::lock_guard l(m_);
-        if (queue_->size() < queue_->capacity()) queue_->push(Item{start ? kStartFile : kCloseFile, nullptr, rt::Time{0}, 0, false});
+        if (queue_->size() < queue_->capacity()) queue_->push(Item{start ? kStartFile : kCloseFile, nullptr, rt::Time{0}, 0});
         wake_.notify_one();
         continue;
       }
@@ -316,7 +306,7 @@ class McapRecorder final : public rt::Component {
         continue;
       }
       if (!copies) ++rt_.held;
-      queue_->push(Item{t.topic, std::move(t.d.msg), t.published, t.d.sequence, !copies});
+      queue_->push(Item{t.topic, std::move(t.d.msg), t.published, t.d.sequence});
       wake_.notify_one();
     }
     taken_.clear();  // no message outlives the step here
@@ -376,7 +366,7 @@ class McapRecorder final : public rt::Component {
   void release(Item& item) {
     item.msg.reset();  // the writer's slot goes back before the step may take another
     std::lock_guard l(m_);
-    if (item.holds_slot) --topics_[item.topic]->held;
+    if (!topics_[item.topic]->enc->copies()) --topics_[item.topic]->held;  // it held its writer's slot
     space_.notify_one();
   }
 

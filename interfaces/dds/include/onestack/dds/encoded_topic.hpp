@@ -48,6 +48,13 @@ class EncodedTopic {
   bool copies_ = false;
 };
 
+// A topic list as the recorder and the live view take it: sensors/lidar/* stands for
+// sensors/lidar/0 .. lidar_count-1. Throws std::invalid_argument "topics: '<t>' is named twice".
+std::vector<std::string> expand_topics(const std::vector<std::string>& topics, std::int64_t lidar_count);
+
+// The ROS 2 name of a DDS topic, as rosbag2 and Foxglove name channels: rt/a/b -> /a/b.
+std::string ros_channel(const std::string& dds_name);
+
 // Declares the reader (`copy_depth` deep for copied types, `held_depth` for held ones, whose
 // queue holds writer slots too). Throws std::invalid_argument naming the topic when it is
 // not in the topic table, not bridged, or has no DDS form.
