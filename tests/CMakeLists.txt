@@ -38,6 +38,20 @@ add_dependencies(onestack_integration_tests onestack example_plugins example_sta
 # LiDAR stack): above the presets' 300 s default.
 catch_discover_tests(onestack_integration_tests PROPERTIES TIMEOUT 1500)
 
+# The operator page in headless Chromium (Debian's chromium, driven by the npm playwright-core)
+# against a running closed loop. Serial: it measures how soon a fault shows on the page.
+find_program(CHROMIUM_EXECUTABLE NAMES chromium chromium-browser)
+if(NOT CHROMIUM_EXECUTABLE)
+  set(CHROMIUM_EXECUTABLE "")  # the test then fails and says why
+endif()
+add_executable(onestack_operator_page_tests support/catch_main.cpp test_operator_page.cpp)
+target_link_libraries(onestack_operator_page_tests PRIVATE onestack_test_support)
+target_compile_definitions(onestack_operator_page_tests PRIVATE ONESTACK_NODE="${NODE_EXECUTABLE}"
+  ONESTACK_CHROMIUM="${CHROMIUM_EXECUTABLE}" ONESTACK_NODE_MODULES="${CMAKE_SOURCE_DIR}/tests/dds/wire/node_modules")
+add_dependencies(onestack_operator_page_tests onestack example_plugins sim_embedded lanelet2_loader ekf_gnss_odom
+  constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit foxglove_ws)
+catch_discover_tests(onestack_operator_page_tests PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 # A recorded scenario run decoded as Foxglove does: @mcap/core and @foxglove/rosmsg2-serialization
 # (tests/mcap/decode_trip.js); every channel of scenario run --record, every message.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/record_trip.sh

@@ -678,6 +678,7 @@ void Pipeline::diagnostics_into(Time now, DiagnosticSummary& sum) {
     put(d.values, k++, "steps", count_text(s->steps_.load()));
     put(d.values, k++, "faults", count_text(s->faults_.load()));
     put(d.values, k++, "overruns", count_text(overruns));
+    put(d.values, k++, "stage", s->stage());  // the plugin's declared stage: an operator view groups by it
     sum.overall = worse(sum.overall, d.level);
   }
   sum.components.resize(nc);

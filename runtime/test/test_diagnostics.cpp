@@ -22,7 +22,7 @@ class Quiet : public Component {
   Writer<test::Tick> out_;
   int n_ = 0;
 };
-const ComponentFactory kQuiet{"t_quiet", "generic", "", []() { return ParamSchema{}; }, []() -> Component* { return new Quiet(); }};
+const ComponentFactory kQuiet{"t_quiet", "perception", "", []() { return ParamSchema{}; }, []() -> Component* { return new Quiet(); }};
 }  // namespace
 
 TEST_CASE("a silent producer turns STALE and the summary is published") {
@@ -70,6 +70,16 @@ components:
     }
   }
   CHECK(last.overall == Level::kStale);
+  // Each component's declared stage is among its values (an operator view groups by it).
+  auto value_of = [](const DiagnosticSummary& s, const std::string& name, const std::string& key) {
+    for (auto& c : s.components)
+      if (c.name == name)
+        for (auto& kv : c.values)
+          if (kv.key == key) return kv.value;
+    return std::string("(none)");
+  };
+  CHECK(value_of(last, "q", "stage") == "perception");
+  CHECK(value_of(last, "src", "stage") == "generic");
 }
 
 TEST_CASE("status reports are copied into kept storage: fewer values, shorter text, no leftovers") {

@@ -1,5 +1,6 @@
 // Example components exercising the runtime: periodic and on-message triggers, queue
 // readers, loans, faults, silence. Used by the tests and the example pipeline.
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -106,11 +107,13 @@ class Thrower final : public rt::Component {
     rt::ParamSchema s;
     s.add_int("throw_every", 0, "steps", "throw on every n-th step (0 = never)", 0)
         .add_int("fail_after", -1, "steps", "throw on every step after this many (-1 = never)", -1)
-        .add_bool("throw_non_std", false, "throw an int instead of a std::exception");
+        .add_bool("throw_non_std", false, "throw an int instead of a std::exception")
+        .add_string("fail_when_file", "", "throw on every step once this file exists (a fault another process triggers)");
     return s;
   }
   void configure(rt::Context& ctx) override {
     ctx_ = &ctx;
+    if (const std::string f = ctx.params().get_string("fail_when_file"); !f.empty()) fail_file_ = ctx.resolve_path(f);
     every_ = ctx.params().get_int("throw_every");
     fail_after_ = ctx.params().get_int("fail_after");
     non_std_ = ctx.params().get_bool("throw_non_std");
@@ -120,8 +123,11 @@ class Thrower final : public rt::Component {
   void start() override { ++starts_; }
   void step() override {
     ++n_;
-    if ((every_ > 0 && n_ % every_ == 0) || (fail_after_ >= 0 && n_ > fail_after_)) {
+    std::error_code ec;
+    const bool file_says = !fail_file_.empty() && std::filesystem::exists(fail_file_, ec);
+    if ((every_ > 0 && n_ % every_ == 0) || (fail_after_ >= 0 && n_ > fail_after_) || file_says) {
       if (non_std_) throw 42;
+      if (file_says) throw std::runtime_error("deliberate failure: " + fail_file_ + " exists");
       throw std::runtime_error("deliberate failure at step " + std::to_string(n_));
     }
     out_.publish(Counter{ctx_->now(), n_, static_cast<double>(starts_), 0});
@@ -132,6 +138,7 @@ class Thrower final : public rt::Component {
   rt::Writer<Counter> out_;
   std::int64_t every_ = 0, fail_after_ = -1, n_ = 0, starts_ = 0;
   bool non_std_ = false;
+  std::string fail_file_;
 };
 
 // Blocks inside step() on purpose (for the step watchdog): its `hang_at`-th step sleeps

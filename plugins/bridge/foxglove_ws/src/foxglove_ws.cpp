@@ -14,7 +14,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <functional>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <thread>
 #include <utility>  // before Boost 1.74's asio, which uses std::exchange without it
@@ -29,6 +31,8 @@
 #include "onestack/dds/schema.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/topics.hpp"
+#include "operator_view.hpp"
+#include "page_assets.hpp"
 
 namespace onestack::plugins::foxglove_ws {
 namespace rt = onestack::runtime;
@@ -64,9 +68,12 @@ bool offers_subprotocol(std::string_view list) {
 }
 
 struct Channel {
+  enum class Kind { kCdr, kMap, kScene, kDiagnostics };
   std::uint32_t id = 0;
-  std::size_t topic = 0, form = 0;  // the topic (index) and which of its forms
+  Kind kind = Kind::kCdr;
+  std::size_t topic = 0, form = 0;  // CDR: the topic (index) and which of its forms
   std::string name, schema_name;
+  bool latched = false;  // a new subscriber gets the last message at once
 };
 
 struct Counters {
@@ -92,6 +99,7 @@ class Session : public std::enable_shared_from_this<Session> {
     return it->second;
   }
   bool open() const { return open_; }
+  bool upgraded() const { return upgraded_; }
   void close();  // a Close frame (going away) when the WebSocket is up, then the socket
   void kill() {  // the socket at once
     open_ = false;
@@ -104,6 +112,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_request();
   void read();
   void on_text(const std::string& text);
+  void on_binary(const std::string& data);
   void write();
 
   websocket::stream<beast::tcp_stream> ws_;
@@ -113,6 +122,7 @@ class Session : public std::enable_shared_from_this<Session> {
   http::request<http::empty_body> req_;  // the upgrade request, alive while accepting
   std::map<std::uint32_t, std::uint32_t> by_channel_;  // channel -> subscription id
   std::map<std::uint32_t, std::uint32_t> by_sub_;      // subscription id -> channel
+  std::map<std::uint32_t, std::string> client_channels_;  // clientPublish: advertised id -> topic
   struct Frame {
     bool text = false;
     std::uint32_t sub = 0;  // binary: its subscription
@@ -128,7 +138,7 @@ class Session : public std::enable_shared_from_this<Session> {
 class Server {
  public:
   Server(const std::string& address, unsigned short port, std::size_t max_clients, Counters& counters)
-      : acceptor_(ioc_), retry_(ioc_), max_clients_(max_clients), counters_(counters) {
+      : acceptor_(ioc_), retry_(ioc_), tick_(ioc_), max_clients_(max_clients), counters_(counters) {
     beast::error_code ec;
     const auto addr = asio::ip::make_address(address, ec);
     if (ec) throw std::invalid_argument("address: '" + address + "' is not an IP address");
@@ -148,6 +158,12 @@ class Server {
   std::string server_info, advertise;  // sent to every client on connect
   std::vector<Channel> channels;
   std::vector<std::shared_ptr<Session>> sessions;  // WebSocket up
+  bool page = false, client_publish = false;
+  // A subscription was made (channel, subscription id): a latched channel's last message.
+  std::function<void(Session&, std::uint32_t, std::uint32_t)> on_subscribe;
+  // A message the client published on its channel for the operator's requests: the status
+  // to send back (level, text).
+  std::function<std::pair<int, std::string>(std::string_view)> on_request;
 
   void accept() {
     acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
@@ -175,6 +191,12 @@ class Server {
       accept();
     });
   }
+  // Calls `f` every `period` on the server's thread until stop().
+  void every(std::chrono::nanoseconds period, std::function<void()> f) {
+    tick_fn_ = std::move(f);
+    tick_period_ = period;
+    schedule_tick();
+  }
   // A WebSocket handshake is about to complete: is there room for one more client?
   bool room() {
     drop_closed();
@@ -194,6 +216,7 @@ class Server {
     beast::error_code ec;
     acceptor_.close(ec);
     retry_.cancel();
+    tick_.cancel();
     prune();
     for (auto& w : all_)
       if (auto s = w.lock()) s->close();
@@ -205,9 +228,19 @@ class Server {
   void prune() {
     std::erase_if(all_, [](const auto& w) { return w.expired(); });
   }
+  void schedule_tick() {
+    tick_.expires_after(tick_period_);
+    tick_.async_wait([this](beast::error_code ec) {
+      if (ec || stopping_) return;
+      tick_fn_();
+      schedule_tick();
+    });
+  }
   asio::io_context ioc_;  // first: destroyed last, after everything that uses it
   tcp::acceptor acceptor_;
-  asio::steady_timer retry_;
+  asio::steady_timer retry_, tick_;
+  std::function<void()> tick_fn_;
+  std::chrono::nanoseconds tick_period_{0};
   std::vector<std::weak_ptr<Session>> all_;  // every connection, handshaking ones too
   unsigned short port_ = 0;
   std::size_t max_clients_;
@@ -239,7 +272,43 @@ void Session::on_request() {
     http::async_write(self->ws_.next_layer(), *res, [self, res](beast::error_code, std::size_t) { self->kill(); });
   };
   if (!websocket::is_upgrade(req)) {
-    plain(http::status::ok, "onestack live view: connect a Foxglove WebSocket client (foxglove.websocket.v1) here\n");
+    if (!server_.page) {
+      plain(http::status::ok, "onestack live view: connect a Foxglove WebSocket client (foxglove.websocket.v1) here\n");
+      return;
+    }
+    // The operator page: its three files, nothing else.
+    std::string target(req.target());
+    target = target.substr(0, target.find('?'));
+    if (target == "/") target = "/index.html";
+    const PageAsset* asset = find_page_asset(target);
+    if (!asset || (req.method() != http::verb::get && req.method() != http::verb::head)) {
+      plain(asset ? http::status::method_not_allowed : http::status::not_found,
+            asset ? "GET or HEAD\n" : "not found (the operator page is at /)\n");
+      return;
+    }
+    auto res = std::make_shared<http::response<http::string_body>>(http::status::ok, req.version());
+    res->set(http::field::content_type, std::string(asset->content_type));
+    res->set(http::field::cache_control, "no-store");
+    res->set("X-Content-Type-Options", "nosniff");
+    res->set("X-Frame-Options", "DENY");  // no page of another site wraps the operator's buttons
+    res->set("Referrer-Policy", "no-referrer");
+    // Scripts, styles and connections from this server only. The WebSocket's address is the
+    // Host the browser used (checked to be a plain host:port).
+    std::string host(req[http::field::host]);
+    const bool plain_host = !host.empty() && host.size() < 256 && std::all_of(host.begin(), host.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == ':' || c == '-' || c == '[' || c == ']';
+    });
+    res->set("Content-Security-Policy",
+             "default-src 'self'; img-src 'self' data:; frame-ancestors 'none'; connect-src 'self'" +
+                 (plain_host ? " ws://" + host : std::string()));
+    res->keep_alive(false);
+    if (req.method() == http::verb::get) {
+      res->body().assign(asset->body);
+      res->prepare_payload();
+    } else {
+      res->content_length(asset->body.size());
+    }
+    http::async_write(ws_.next_layer(), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) { self->kill(); });
     return;
   }
   if (!offers_subprotocol(std::string(req[http::field::sec_websocket_protocol]))) {
@@ -296,8 +365,7 @@ void Session::read() {
     if (self->ws_.got_text()) {
       self->on_text(beast::buffers_to_string(self->buffer_.data()));
     } else {
-      self->server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
-      self->send_text(status_json(1, "binary client messages are not supported (no clientPublish capability)"));
+      self->on_binary(beast::buffers_to_string(self->buffer_.data()));
     }
     self->buffer_.consume(self->buffer_.size());
     if (self->open_) self->read();
@@ -329,6 +397,7 @@ void Session::on_text(const std::string& text) {
         } else {
           by_channel_[static_cast<std::uint32_t>(ch)] = static_cast<std::uint32_t>(id);
           by_sub_[static_cast<std::uint32_t>(id)] = static_cast<std::uint32_t>(ch);
+          if (server_.on_subscribe) server_.on_subscribe(*this, static_cast<std::uint32_t>(ch), static_cast<std::uint32_t>(id));
         }
         if (errors.size() + warnings.size() >= 8) break;  // enough said
       }
@@ -351,8 +420,34 @@ void Session::on_text(const std::string& text) {
         by_sub_.erase(it);
       }
     }
+  } else if (op == "advertise" && server_.client_publish) {
+    // The page (or any client) announces the channel it publishes its requests on.
+    if (!j.contains("channels") || !j["channels"].is_array()) errors.push_back("advertise: no channels array");
+    else
+      for (const auto& c : j["channels"]) {
+        if (!c.is_object() || !c.contains("id") || !c["id"].is_number_unsigned() || c["id"].get<std::uint64_t>() > 0xFFFFFFFFu ||
+            !c.contains("topic") || !c["topic"].is_string() || !c.contains("encoding") || !c["encoding"].is_string()) {
+          errors.push_back("advertise: each channel needs an unsigned 32-bit id, a topic and an encoding");
+        } else if (c["topic"] != kRequestChannel || c["encoding"] != "json") {
+          errors.push_back("advertise: clients publish only JSON on " + std::string(kRequestChannel) + ", not '" +
+                           quote(c["topic"].get<std::string>(), 48) + "' (" + quote(c["encoding"].get<std::string>(), 16) + ")");
+        } else if (client_channels_.size() >= 8 && !client_channels_.count(c["id"].get<std::uint32_t>())) {
+          errors.push_back("advertise: at most 8 channels per client");
+        } else {
+          client_channels_[c["id"].get<std::uint32_t>()] = c["topic"].get<std::string>();
+        }
+        if (errors.size() >= 8) break;
+      }
+  } else if (op == "unadvertise" && server_.client_publish) {
+    if (!j.contains("channelIds") || !j["channelIds"].is_array()) errors.push_back("unadvertise: no channelIds array");
+    else
+      for (const auto& c : j["channelIds"])
+        if (!c.is_number_unsigned() || client_channels_.erase(static_cast<std::uint32_t>(c.get<std::uint64_t>())) == 0) {
+          if (warnings.size() < 8) warnings.push_back("unadvertise: no channel " + quote(c.dump(), 20));
+        }
   } else {
-    errors.push_back("unsupported op '" + quote(op, 32) + "' (this server offers subscribe and unsubscribe)");
+    errors.push_back("unsupported op '" + quote(op, 32) + "' (this server offers subscribe, unsubscribe" +
+                     (server_.client_publish ? ", advertise and unadvertise)" : " and unsubscribe)"));
   }
   if (!errors.empty()) server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
   auto joined = [](const std::vector<std::string>& v) {
@@ -362,6 +457,30 @@ void Session::on_text(const std::string& text) {
   };
   if (!errors.empty()) send_text(status_json(2, joined(errors)));
   else if (!warnings.empty()) send_text(status_json(1, joined(warnings)));
+}
+
+// clientPublish's Client Message Data: opcode 1, the client's channel id (uint32 LE), payload.
+void Session::on_binary(const std::string& data) {
+  if (!server_.client_publish) {
+    server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+    send_text(status_json(1, "binary client messages are not supported (no clientPublish capability)"));
+    return;
+  }
+  if (data.size() < 5 || static_cast<std::uint8_t>(data[0]) != 0x01) {
+    server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+    send_text(status_json(2, "a binary client message is opcode 1, a 4-byte channel id and the payload"));
+    return;
+  }
+  std::uint32_t id = 0;
+  for (int i = 0; i < 4; ++i) id |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(data[1 + i])) << (8 * i);
+  if (!client_channels_.count(id)) {
+    server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+    send_text(status_json(2, "no client channel " + std::to_string(id) + " advertised"));
+    return;
+  }
+  const auto [level, text] = server_.on_request(std::string_view(data).substr(5));
+  if (level >= 2) server_.counters().bad_requests.fetch_add(1, std::memory_order_relaxed);
+  send_text(status_json(level, text));
 }
 
 void Session::send_text(std::string text) {
@@ -432,10 +551,18 @@ class FoxgloveWs final : public rt::Component {
     rt::ParamSchema s;
     s.add_string("address", "127.0.0.1", "listen address (loopback by default; another one exposes the stack's topics)")
         .add_int("port", 8765, "", "TCP port; 0: any free one (the status and the log say which)", 0, 65535)
-        .add_string_list("topics", {}, "in-process topics offered; sensors/lidar/* stands for the lidar_count scans")
+        .add_string_list("topics", {}, "in-process topics offered in CDR; sensors/lidar/* stands for the lidar_count scans")
         .add_int("lidar_count", 1, "", "how many scans sensors/lidar/* stands for", 0, 64)
         .add_int("max_clients", 16, "", "WebSocket clients at once (as many more may be handshaking)", 1, 1024)
-        .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000);
+        .add_double("rate_hz", 100, "Hz", "how often the pipeline side hands messages over", 1, 2000)
+        .add_bool("page", true, "serve the operator page at http://address:port/ and its three JSON channels")
+        .add_string("vehicle", "", "vehicle file: the ego's footprint on the page; empty: the ego is drawn as an arrow")
+        .add_string("objects", "prediction/objects", "object list the page shows (prediction/objects or perception/objects)")
+        .add_double("scene_rate_hz", 10, "Hz", "how often the page's scene and diagnostics are refreshed", 1, 50)
+        .add_string_list("commands", {},
+                         "topics the page's requests are published on (operator/command, mission/request); each "
+                         "topic has one writer, so not also taken in over DDS")
+        .add_string("token", "", "the commands' token; empty: a random one per start, printed with the page's address");
     return s;
   }
 
@@ -444,8 +571,9 @@ class FoxgloveWs final : public rt::Component {
   void configure(rt::Context& ctx) override {
     ctx_ = &ctx;
     const auto& p = ctx.params();
+    page_ = p.get_bool("page");
     const auto names = dds::expand_topics(p.get<std::vector<std::string>>("topics"), p.get_int("lidar_count"));
-    if (names.empty()) throw std::invalid_argument("topics: nothing to offer");
+    if (names.empty() && !page_) throw std::invalid_argument("topics: nothing to offer (and page: false)");
     for (std::size_t i = 0; i < names.size(); ++i) {
       try {
         // The newest of each topic is what a live view needs: held types keep one message.
@@ -454,29 +582,75 @@ class FoxgloveWs final : public rt::Component {
         throw std::invalid_argument("topics[" + std::to_string(i) + "]: " + e.what());
       }
     }
+    if (page_) {
+      const std::string objects = p.get_string("objects");
+      if (objects != topics::kObjects && objects != topics::kPredictedObjects)
+        throw std::invalid_argument("objects: '" + objects + "' is neither perception/objects nor prediction/objects");
+      std::optional<vehicles::VehicleDescription> vehicle;
+      if (const std::string v = p.get_string("vehicle"); !v.empty()) vehicle = vehicles::VehicleDescription::load(ctx.resolve_path(v));
+      view_ = std::make_unique<OperatorView>(ctx, objects, std::move(vehicle));
+    }
+    const auto commands = p.get<std::vector<std::string>>("commands");
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      const std::string where = "commands[" + std::to_string(i) + "]: '" + commands[i] + "'";
+      if (commands[i] == topics::kOperatorCommand && !command_out_) {
+        command_out_ = ctx.writer<msgs::OperatorCommand>(topics::kOperatorCommand);
+      } else if (commands[i] == topics::kMissionRequest && !mission_out_) {
+        mission_out_ = ctx.writer<msgs::MissionRequest>(topics::kMissionRequest);
+      } else {
+        throw std::invalid_argument(where + (commands[i] == topics::kOperatorCommand || commands[i] == topics::kMissionRequest
+                                                 ? " is named twice"
+                                                 : " is neither operator/command nor mission/request"));
+      }
+    }
+    token_ = p.get_string("token");
+    if (!token_.empty() && token_.size() < 16) throw std::invalid_argument("token: at least 16 characters");
+    if (token_.empty() && (command_out_ || mission_out_)) token_ = random_token();
     address_ = p.get_string("address");
     port_ = static_cast<unsigned short>(p.get_int("port"));
     max_clients_ = static_cast<std::size_t>(p.get_int("max_clients"));
+    tick_ = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / p.get_double("scene_rate_hz")));
     beast::error_code ec;
     const auto a = asio::ip::make_address(address_, ec);
     if (ec) throw std::invalid_argument("address: '" + address_ + "' is not an IP address");
     if (!a.is_loopback()) ctx.log().warn("listening on {}: the stack's topics are readable from the network", address_);
-    // Channels: one per form of each topic, ids from 1.
+    // Channels: one per form of each topic, ids from 1; then the page's JSON channels.
     json list = json::array();
-    for (std::size_t t = 0; t < topics_.size(); ++t)
+    for (std::size_t t = 0; t < topics_.size(); ++t) {
+      const auto* spec = topics::find_topic(topics_[t]->topic());
       for (std::size_t f = 0; f < topics_[t]->forms().size(); ++f) {
         const auto& form = topics_[t]->forms()[f];
-        Channel c{static_cast<std::uint32_t>(channels_.size() + 1), t, f, form.channel, std::string(form.type->ros_name)};
+        Channel c{static_cast<std::uint32_t>(channels_.size() + 1), Channel::Kind::kCdr, t, f, form.channel,
+                  std::string(form.type->ros_name), spec && spec->latched};
         list.push_back({{"id", c.id}, {"topic", c.name}, {"encoding", "cdr"}, {"schemaName", c.schema_name},
                         {"schema", dds::ros2msg_schema(c.schema_name)}, {"schemaEncoding", "ros2msg"}});
         channels_.push_back(std::move(c));
       }
+    }
+    if (page_) {
+      const std::pair<Channel::Kind, const char*> page_channels[] = {
+          {Channel::Kind::kMap, kMapChannel}, {Channel::Kind::kScene, kSceneChannel}, {Channel::Kind::kDiagnostics, kDiagnosticsChannel}};
+      for (const auto& [kind, name] : page_channels) {
+        Channel c{static_cast<std::uint32_t>(channels_.size() + 1), kind, 0, 0, name,
+                  std::string("onestack.operator.") + (kind == Channel::Kind::kMap ? "Map" : kind == Channel::Kind::kScene ? "Scene" : "Diagnostics"),
+                  true};
+        list.push_back({{"id", c.id}, {"topic", c.name}, {"encoding", "json"}, {"schemaName", c.schema_name},
+                        {"schema", R"({"type":"object"})"}, {"schemaEncoding", "jsonschema"}});
+        channels_.push_back(std::move(c));
+      }
+    }
     advertise_ = json{{"op", "advertise"}, {"channels", list}}.dump();
-    server_info_ = json{{"op", "serverInfo"}, {"name", "onestack"}, {"capabilities", json::array()},
-                        {"supportedEncodings", json::array()}, {"metadata", json::object()},
+    const bool publish = command_out_ || mission_out_;
+    server_info_ = json{{"op", "serverInfo"},
+                        {"name", "onestack"},
+                        {"capabilities", publish ? json::array({"clientPublish"}) : json::array()},
+                        {"supportedEncodings", publish ? json::array({"json"}) : json::array()},
+                        {"metadata", {{"operator_page", page_ ? "/" : ""}, {"request_channel", publish ? kRequestChannel : ""}}},
                         {"sessionId", std::to_string(std::chrono::system_clock::now().time_since_epoch().count())}}
                        .dump();
     pending_.resize(topics_.size());
+    kept_cdr_.resize(topics_.size());
+    kept_json_.resize(channels_.size());
     listen();  // a port in use fails the build of the pipeline, with the reason
     ctx.set_default_trigger(rt::Trigger::periodic(p.get_double("rate_hz")));
   }
@@ -485,6 +659,7 @@ class FoxgloveWs final : public rt::Component {
     if (!server_) listen();  // a restart after stop()
     flush_posted_ = false;
     server_->accept();
+    if (view_) server_->every(tick_, [this] { refresh_page(); });
     ran_out_ = false;
     thread_ = std::thread([this] { serve(); });
   }
@@ -500,6 +675,21 @@ class FoxgloveWs final : public rt::Component {
         }
     }
     if (any && server_ && !flush_posted_.exchange(true)) asio::post(server_->ioc(), [this] { flush(); });
+    // The page's requests, in the order they came.
+    std::deque<Request> requests;
+    {
+      std::lock_guard l(requests_m_);
+      requests.swap(requests_);
+    }
+    for (auto& r : requests) {
+      if (auto* c = std::get_if<msgs::OperatorCommand>(&r)) {
+        c->stamp = ctx_->now();
+        command_out_->publish(std::move(*c));
+      } else if (auto* m = std::get_if<msgs::MissionRequest>(&r)) {
+        m->stamp = ctx_->now();
+        mission_out_->publish(std::move(*m));
+      }
+    }
     const rt::Time now = ctx_->now();
     if (now - last_report_ >= std::chrono::milliseconds(100)) report(now);
   }
@@ -514,14 +704,43 @@ class FoxgloveWs final : public rt::Component {
     std::shared_ptr<const void> msg;
     rt::Time published{0};
   };
+  struct Kept {  // a JSON channel's last payload
+    std::shared_ptr<const std::vector<std::uint8_t>> payload;
+    std::uint64_t time = 0;
+  };
+  static constexpr std::size_t kMaxWaitingRequests = 16;
+
+  static std::string random_token() {
+    std::random_device rd;  // the kernel's random source
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string t;
+    for (int i = 0; i < 4; ++i) {
+      const std::uint32_t v = rd();
+      for (int k = 0; k < 8; k += 2) {
+        t += kHex[(v >> (4 * k)) & 0xf];
+        t += kHex[(v >> (4 * k + 4)) & 0xf];
+      }
+    }
+    return t;  // 128 random bits as 32 hex digits
+  }
 
   void listen() {
     server_ = std::make_unique<Server>(address_, port_, max_clients_, counters_);
     server_->channels = channels_;
     server_->advertise = advertise_;
     server_->server_info = server_info_;
+    server_->page = page_;
+    server_->client_publish = command_out_ || mission_out_;
+    server_->on_subscribe = [this](Session& s, std::uint32_t channel, std::uint32_t sub) { send_kept(s, channel, sub); };
+    server_->on_request = [this](std::string_view payload) { return take_request(payload); };
     url_ = "ws://" + address_ + ":" + std::to_string(server_->port());
     ctx_->log().info("Foxglove WebSocket server on {} ({} channels)", url_, channels_.size());
+    const std::string page = "http://" + address_ + ":" + std::to_string(server_->port()) + "/";
+    // At warn level, so that it shows whatever the pipeline's log level: without it the
+    // operator cannot command.
+    if (page_ && !token_.empty()) ctx_->log().warn("operator page: {}#token={} (commands need this token)", page, token_);
+    else if (page_) ctx_->log().info("operator page: {} (view only: no commands configured)", page);
+    else if (!token_.empty()) ctx_->log().warn("commands on {} need the token {}", kRequestChannel, token_);
   }
 
   void serve() {
@@ -551,10 +770,22 @@ class FoxgloveWs final : public rt::Component {
       thread_.join();
     }
     server_.reset();
+    for (auto& k : kept_cdr_) k = {};
   }
 
+  std::shared_ptr<const std::vector<std::uint8_t>> encode(const Channel& c, const Newest& n) {
+    auto payload = std::make_shared<std::vector<std::uint8_t>>();
+    if (!topics_[c.topic]->encode(n.msg.get(), c.form, *payload)) {
+      counters_.failed.fetch_add(1, std::memory_order_relaxed);
+      return nullptr;
+    }
+    return payload;
+  }
+  static std::uint64_t wire_time(rt::Time t) { return static_cast<std::uint64_t>(std::max<std::int64_t>(t.count(), 0)); }
+
   // Server thread: the newest message of each topic to every subscriber of its forms,
-  // encoded once and shared by all clients.
+  // encoded once and shared by all clients. A latched topic's last message is kept for
+  // those who subscribe later.
   void flush() {
     flush_posted_ = false;
     {
@@ -564,21 +795,83 @@ class FoxgloveWs final : public rt::Component {
     }
     server_->drop_closed();
     for (const auto& c : channels_) {
+      if (c.kind != Channel::Kind::kCdr) continue;
       const Newest& n = now_[c.topic];
       if (!n.msg) continue;
+      if (c.latched) kept_cdr_[c.topic] = n;
       bool wanted = false;
       for (const auto& s : server_->sessions) wanted |= s->subscription(c.id).has_value();
       if (!wanted) continue;
-      auto payload = std::make_shared<std::vector<std::uint8_t>>();
-      if (!topics_[c.topic]->encode(n.msg.get(), c.form, *payload)) {
-        counters_.failed.fetch_add(1, std::memory_order_relaxed);
-        continue;
-      }
-      const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(n.published.count(), 0));
+      const auto payload = encode(c, n);
+      if (!payload) continue;
       for (const auto& s : server_->sessions)
-        if (const auto sub = s->subscription(c.id)) s->send_message(*sub, t, payload);
+        if (const auto sub = s->subscription(c.id)) s->send_message(*sub, wire_time(n.published), payload);
     }
-    for (auto& n : now_) n = {};  // no message outlives the flush here
+    for (auto& n : now_) n = {};  // no message outlives the flush here (but the latched kept)
+  }
+
+  // Server thread, on a new subscription: a latched channel's last message at once.
+  void send_kept(Session& s, std::uint32_t channel, std::uint32_t sub) {
+    const Channel& c = channels_[channel - 1];
+    if (!c.latched) return;
+    if (c.kind == Channel::Kind::kCdr) {
+      const Newest& n = kept_cdr_[c.topic];
+      if (!n.msg) return;
+      if (const auto payload = encode(c, n)) s.send_message(sub, wire_time(n.published), payload);
+    } else if (const Kept& k = kept_json_[channel - 1]; k.payload) {
+      s.send_message(sub, k.time, k.payload);
+    }
+  }
+
+  // Server thread, every 1/scene_rate_hz: the page's channels from the newest messages.
+  void refresh_page() {
+    server_->drop_closed();
+    const rt::Time now = ctx_->now();
+    auto u = view_->poll(now);
+    for (std::size_t i = 0; i < channels_.size(); ++i) {
+      const Channel& c = channels_[i];
+      std::optional<std::string>* text = c.kind == Channel::Kind::kMap      ? &u.map
+                                         : c.kind == Channel::Kind::kScene  ? &u.scene
+                                         : c.kind == Channel::Kind::kDiagnostics ? &u.diagnostics
+                                                                                 : nullptr;
+      if (!text || !*text) continue;
+      auto payload = std::make_shared<const std::vector<std::uint8_t>>((*text)->begin(), (*text)->end());
+      kept_json_[i] = {payload, wire_time(now)};
+      for (const auto& s : server_->sessions)
+        if (const auto sub = s->subscription(c.id)) s->send_message(*sub, wire_time(now), payload);
+    }
+  }
+
+  // Server thread: a request the page published; the status it gets back.
+  std::pair<int, std::string> take_request(std::string_view payload) {
+    Parsed p = parse_request(payload, token_, "operator-page");
+    if (!p.request) {
+      requests_refused_.fetch_add(1, std::memory_order_relaxed);
+      ctx_->log().warn("operator page: request refused: {}", p.error);
+      return {2, "refused: " + p.error};
+    }
+    std::string what;
+    if (const auto* c = std::get_if<msgs::OperatorCommand>(&*p.request)) {
+      if (!command_out_) return refuse("commands are not taken from the page here (its commands list lacks operator/command)");
+      what = msgs::to_string(c->command);
+    } else {
+      const auto& m = std::get<msgs::MissionRequest>(*p.request);
+      if (!mission_out_) return refuse("missions are not taken from the page here (its commands list lacks mission/request)");
+      what = "mission " + m.mission_id + " (" + std::to_string(m.goals.size()) + " goals)";
+    }
+    {
+      std::lock_guard l(requests_m_);
+      if (requests_.size() >= kMaxWaitingRequests) return refuse("busy: " + std::to_string(kMaxWaitingRequests) + " requests wait");
+      requests_.push_back(std::move(*p.request));
+    }
+    requests_accepted_.fetch_add(1, std::memory_order_relaxed);
+    ctx_->log().info("operator page: {}", what);
+    return {0, "accepted: " + what};
+  }
+  std::pair<int, std::string> refuse(std::string why) {
+    requests_refused_.fetch_add(1, std::memory_order_relaxed);
+    ctx_->log().warn("operator page: request refused: {}", why);
+    return {2, "refused: " + why};
   }
 
   void report(rt::Time now) {
@@ -591,7 +884,9 @@ class FoxgloveWs final : public rt::Component {
                                      {"frames_sent", std::to_string(counters_.frames.load())},
                                      {"frames_replaced", std::to_string(counters_.replaced.load())},
                                      {"encode_failed", std::to_string(counters_.failed.load())},
-                                     {"io_errors", std::to_string(counters_.io_errors.load())}};
+                                     {"io_errors", std::to_string(counters_.io_errors.load())},
+                                     {"requests_accepted", std::to_string(requests_accepted_.load())},
+                                     {"requests_refused", std::to_string(requests_refused_.load())}};
     ctx_->status().report(rt::Level::kOk, "serving " + std::to_string(counters_.clients.load()) + " clients",
                           std::move(values));
   }
@@ -599,17 +894,26 @@ class FoxgloveWs final : public rt::Component {
   rt::Context* ctx_ = nullptr;
   std::vector<std::unique_ptr<dds::EncodedTopic>> topics_;
   std::vector<Channel> channels_;
-  std::string advertise_, server_info_, address_, url_;
+  std::string advertise_, server_info_, address_, url_, token_;
   unsigned short port_ = 0;
   std::size_t max_clients_ = 16;
+  bool page_ = false;
+  std::unique_ptr<OperatorView> view_;
+  std::optional<rt::Writer<msgs::OperatorCommand>> command_out_;
+  std::optional<rt::Writer<msgs::MissionRequest>> mission_out_;
+  std::chrono::nanoseconds tick_{100'000'000};
   Counters counters_;
   std::unique_ptr<Server> server_;
   std::thread thread_;
-  std::mutex m_, run_m_;
+  std::mutex m_, run_m_, requests_m_;
   std::condition_variable run_cv_;
   bool ran_out_ = false;
   std::vector<Newest> pending_;  // under m_
   std::vector<Newest> now_;      // the server thread's
+  std::vector<Newest> kept_cdr_;  // the server thread's: latched topics' last message
+  std::vector<Kept> kept_json_;   // the server thread's: by channel index
+  std::deque<Request> requests_;  // under requests_m_
+  std::atomic<std::uint64_t> requests_accepted_{0}, requests_refused_{0};
   std::atomic<bool> flush_posted_{false};
   rt::Time last_report_{std::numeric_limits<std::int64_t>::min() / 2};
 };

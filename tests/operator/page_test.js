@@ -1,0 +1,139 @@
+// The operator page in headless Chromium against a running stack (tests/test_operator_page.cpp):
+//   node page_test.js CHROMIUM PORT TOKEN FAULT_FILE GOAL_X GOAL_Y [SCREENSHOT_DIR]
+// It loads the page with the printed token, sends a mission from it, pauses and resumes the
+// vehicle, checks that a wrong token and a missing one command nothing, then creates
+// FAULT_FILE (the stack's example_thrower named "faulty" fails once it exists) and measures
+// how long the component's row takes to turn red. Prints one JSON line; exit 0 when every
+// check held.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const { chromium } = require('playwright-core');
+
+const [chromiumPath, port, token, faultFile, goalX, goalY, shots] = process.argv.slice(2);
+const base = `http://127.0.0.1:${port}/`;
+const result = { checks: [], console_errors: [] };
+let failed = false;
+function check(name, ok, detail) {
+  result.checks.push({ name, ok: !!ok, detail });
+  if (!ok) failed = true;
+}
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function speed(page) {
+  const v = await page.getAttribute('#speed', 'data-value');
+  return v === null || v === '' ? NaN : parseFloat(v);
+}
+// Polls the page's shown speed until `pred` holds or `ms` pass; the last speed seen.
+async function waitSpeed(page, pred, ms) {
+  const end = Date.now() + ms;
+  let v = NaN;
+  while (Date.now() < end) {
+    v = await speed(page);
+    if (pred(v)) return { ok: true, v };
+    await sleep(100);
+  }
+  return { ok: false, v };
+}
+
+async function open(browser, hash) {
+  const page = await browser.newPage({ viewport: { width: 1440, height: 860 } });
+  page.on('console', (m) => { if (m.type() === 'error') result.console_errors.push(`${hash}: ${m.text()}`); });
+  page.on('pageerror', (e) => result.console_errors.push(`${hash}: ${e.message}`));
+  await page.goto(base + hash, { waitUntil: 'load' });
+  return page;
+}
+
+(async () => {
+  const browser = await chromium.launch({
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
+  });
+  try {
+    const page = await open(browser, `#token=${token}`);
+    await page.waitForSelector('#conn[data-state="connected"]', { timeout: 10000 });
+    await page.waitForSelector('.stage[data-stage="planner"]', { timeout: 10000 });
+    await page.waitForFunction(() => document.body.dataset.lanelets > 0, null, { timeout: 10000 });
+    check('the page connects, draws the map and shows the diagnostics tree', true);
+    check('commands are enabled with the printed token', !(await page.isDisabled('#pause')));
+
+    // A goal picked on the map: pick mode, a click at the view's centre (the ego, followed).
+    await page.click('#pick');
+    const box = await page.locator('#map').boundingBox();
+    await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    const picked = [parseFloat(await page.inputValue('#goal-x')), parseFloat(await page.inputValue('#goal-y'))];
+    const ego = await page.evaluate(() => JSON.parse(document.body.dataset.ego || 'null'));
+    check('a click in pick mode puts the map point under it into the goal',
+      ego && Math.hypot(picked[0] - ego[0], picked[1] - ego[1]) < 1.0, { picked, ego });
+
+    // A mission from the page: the vehicle drives off.
+    await page.fill('#goal-x', goalX);
+    await page.fill('#goal-y', goalY);
+    await page.click('#send');
+    await page.waitForSelector('#reply[data-level="0"]', { timeout: 5000 });
+    const driving = await waitSpeed(page, (v) => v > 3.0, 30000);
+    check('a mission sent from the page makes the vehicle drive', driving.ok, { speed: driving.v,
+      reply: await page.textContent('#reply'), mission: await page.textContent('#mission') });
+    if (shots) await page.screenshot({ path: path.join(shots, 'operator_page.png') });
+
+    // A wrong token and none: refused or not offered, and the vehicle keeps going.
+    const wrong = await open(browser, '#token=0123456789abcdef0123456789abcdef');
+    await wrong.waitForSelector('#conn[data-state="connected"]', { timeout: 10000 });
+    await wrong.click('#pause');
+    await wrong.waitForSelector('#reply[data-level="2"]', { timeout: 5000 });
+    const wrongReply = await wrong.textContent('#reply');
+    check('a wrong token is refused, naming the reason', /wrong token/.test(wrongReply), wrongReply);
+    const none = await open(browser, '');
+    await none.waitForSelector('#conn[data-state="connected"]', { timeout: 10000 });
+    check('without a token the command buttons are disabled', await none.isDisabled('#pause'));
+    await sleep(1500);
+    const still = await speed(page);
+    check('the vehicle keeps driving after the refused pause', still > 2.0, { speed: still });
+    await wrong.close();
+    await none.close();
+
+    // Pause from the page: the vehicle comes to a standstill and stays there; resume drives on.
+    await page.click('#pause');
+    const stopped = await waitSpeed(page, (v) => Math.abs(v) < 0.05, 15000);
+    check('a pause from the page stops the vehicle', stopped.ok, { speed: stopped.v });
+    await sleep(1500);
+    const held = await speed(page);
+    check('the paused vehicle stays stopped', Math.abs(held) < 0.05, { speed: held });
+    await page.click('#resume');
+    const resumed = await waitSpeed(page, (v) => v > 1.0, 15000);
+    check('resume from the page drives on', resumed.ok, { speed: resumed.v });
+
+    // A component fails in the running stack: its row turns red.
+    const row = '.comp[data-component="faulty"]';
+    await page.waitForSelector(`${row}, .stage[data-stage="generic"]`, { timeout: 5000 });
+    const t0 = Date.now();
+    fs.writeFileSync(faultFile, 'fail\n');
+    let latency = NaN;
+    try {
+      await page.waitForSelector(`${row}[data-level="ERROR"]`, { timeout: 5000, state: 'attached' });
+      latency = Date.now() - t0;
+    } catch (e) { /* latency stays NaN */ }
+    const colour = await page.evaluate((sel) => {
+      const e = document.querySelector(sel);
+      return e ? getComputedStyle(e).borderLeftColor : null;
+    }, row);
+    result.fault_to_red_ms = latency;
+    check('a failing component turns its row red within a second', latency <= 1000 && colour === 'rgb(229, 72, 77)',
+      { latency_ms: latency, border: colour });
+    const stageLevel = await page.getAttribute('.stage[data-stage="generic"]', 'data-level');
+    check('its stage row shows the worst level', stageLevel === 'ERROR', stageLevel);
+    await page.click(row);  // details on click
+    const details = await page.locator(`${row} + .msg`).textContent().catch(() => '');
+    check('the row opens to its message and values', /deliberate failure/.test(details) &&
+      (await page.locator('.tree table').count()) > 0, details);
+    if (shots) await page.screenshot({ path: path.join(shots, 'operator_page_fault.png') });
+    check('no console error on any page', result.console_errors.length === 0, result.console_errors);
+  } catch (e) {
+    check('the browser session ran to its end', false, String(e && e.stack || e));
+  } finally {
+    await browser.close();
+  }
+  console.log(JSON.stringify(result));
+  process.exit(failed ? 1 : 0);
+})();

@@ -1,0 +1,106 @@
+// The operator page (plugins/bridge/foxglove_ws/page) in headless Chromium against a running
+// closed loop (tests/operator/page_test.js; docs/recording.md, "Operator page").
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+}  // namespace
+
+TEST_CASE("the operator page in Chromium: mission, pause and resume from the page, a failing component's row red") {
+  INFO("needs Node.js (" ONESTACK_NODE "), Chromium (" ONESTACK_CHROMIUM ") and the npm packages of tools/install-deps");
+  REQUIRE(std::string(ONESTACK_NODE) != "");
+  REQUIRE(std::string(ONESTACK_CHROMIUM) != "");
+  REQUIRE(fs::exists(fs::path(ONESTACK_NODE_MODULES) / "playwright-core"));
+  const fs::path dir = fs::temp_directory_path() / ("onestack_page_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path src = onestack::test::source_dir();
+  const std::string configs = (src / "configs").string(), vehicle = (src / "vehicles/cocar.yaml").string();
+  const std::string scenario = configs + "/scenarios/lane_follow_curve.yaml";
+  const fs::path fault = dir / "fail_now";
+  // The closed loop in real time (ground-truth perception: the page is under test, not the
+  // LiDAR stack), a component that fails once `fault` exists, and the page with commands.
+  std::ofstream(dir / "page.yaml")
+      << "pipeline: page\nclock: system\nscheduler: {mode: realtime, threads: 2}\nlog_level: warn\n"
+         "diagnostics: {rate_hz: 4}\ncomponents:\n"
+         "  - {name: map, component: lanelet2_map_loader, params: {file: " << configs << "/maps/town_right.osm}}\n"
+         "  - {name: sim_vehicle, component: sim_vehicle, params: {scenario: " << scenario << ", vehicle: " << vehicle << "}}\n"
+         "  - {name: sim_world, component: sim_world, params: {scenario: " << scenario << "}}\n"
+         "  - {name: sim_gnss_imu, component: sim_gnss_imu, params: {scenario: " << scenario << ", vehicle: " << vehicle << "}}\n"
+         "  - {name: localization, component: ekf_gnss_odom, params: {vehicle: " << vehicle << "}}\n"
+         "  - {name: perception, component: ground_truth_perception, params: {vehicle: " << vehicle << "}}\n"
+         "  - {name: prediction, component: constant_velocity_prediction}\n"
+         "  - {name: mission, component: route_mission}\n"
+         "  - {name: maneuver, component: route_area}\n"
+         "  - {name: planner, component: centerline_planner, params: {vehicle: " << vehicle << "}}\n"
+         "  - {name: guard, component: collision_guard}\n"
+         "  - {name: controller, component: pure_pursuit, params: {vehicle: " << vehicle << "}, priority: 10}\n"
+         "  - {name: faulty, component: example_thrower, on_error: {policy: disable}, params: {fail_when_file: "
+      << fault.string() << "}}\n"
+         "  - {name: live, component: foxglove_ws, params: {port: 0, vehicle: " << vehicle
+      << ", commands: [operator/command, mission/request]}}\n";
+  const fs::path log = dir / "stack.log";
+  const pid_t stack = fork();
+  if (stack == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    const std::string pipeline = (dir / "page.yaml").string();
+    execl(ONESTACK_BINARY, ONESTACK_BINARY, "run", pipeline.c_str(), "--duration", "150", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  REQUIRE(stack > 0);
+  // The page's address and token, as printed at start (at warn level: shown whatever the
+  // log level).
+  std::string port, token;
+  const std::regex page(R"(operator page: http://127\.0\.0\.1:(\d+)/#token=([0-9a-f]{32}) )");
+  for (int i = 0; i < 150 && port.empty(); ++i) {
+    std::smatch m;
+    const std::string text = slurp(log);
+    if (std::regex_search(text, m, page)) {
+      port = m[1];
+      token = m[2];
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  INFO(slurp(log));
+  REQUIRE_FALSE(port.empty());
+  // The east leg of town_right, as in configs/dds_demo.yaml's example.
+  const char* shots = std::getenv("ONESTACK_PAGE_SCREENSHOTS");  // docs' screenshots: tools/operator-screenshots
+  const auto r = onestack::test::run_shell("NODE_PATH=\"" ONESTACK_NODE_MODULES "\" \"" ONESTACK_NODE "\" \"" +
+                                           (src / "tests/operator/page_test.js").string() + "\" \"" ONESTACK_CHROMIUM "\" " +
+                                           port + " " + token + " \"" + fault.string() + "\" 150 118.25" +
+                                           (shots ? " \"" + std::string(shots) + "\"" : std::string()));
+  kill(stack, SIGINT);
+  int status = 0;
+  waitpid(stack, &status, 0);
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"fault_to_red_ms\""));
+  // The stack saw the page's commands and the fault, and shut down cleanly.
+  const std::string text = slurp(log);
+  CHECK_THAT(text, Catch::Contains("operator pause"));
+  CHECK_THAT(text, Catch::Contains("request refused: wrong token"));
+  CHECK_THAT(text, Catch::Contains("deliberate failure"));
+  CHECK(WIFEXITED(status));
+  fs::remove_all(dir);
+}
