@@ -35,14 +35,15 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
   fs::create_directories(dir);
   const fs::path src = onestack::test::source_dir();
   const std::string configs = (src / "configs").string(), vehicle = (src / "vehicles/cocar.yaml").string();
-  const std::string scenario = configs + "/scenarios/lane_follow_curve.yaml";
+  // Traffic around the ego (the page draws the objects), on the urban map.
+  const std::string scenario = configs + "/scenarios/urban_dense_traffic.yaml";
   const fs::path fault = dir / "fail_now";
   // The closed loop in real time (ground-truth perception: the page is under test, not the
   // LiDAR stack), a component that fails once `fault` exists, and the page with commands.
   std::ofstream(dir / "page.yaml")
       << "pipeline: page\nclock: system\nscheduler: {mode: realtime, threads: 2}\nlog_level: warn\n"
          "diagnostics: {rate_hz: 4}\ncomponents:\n"
-         "  - {name: map, component: lanelet2_map_loader, params: {file: " << configs << "/maps/town_right.osm}}\n"
+         "  - {name: map, component: lanelet2_map_loader, params: {file: " << configs << "/maps/urban_right.osm}}\n"
          "  - {name: sim_vehicle, component: sim_vehicle, params: {scenario: " << scenario << ", vehicle: " << vehicle << "}}\n"
          "  - {name: sim_world, component: sim_world, params: {scenario: " << scenario << "}}\n"
          "  - {name: sim_gnss_imu, component: sim_gnss_imu, params: {scenario: " << scenario << ", vehicle: " << vehicle << "}}\n"
@@ -84,11 +85,11 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
   }
   INFO(slurp(log));
   REQUIRE_FALSE(port.empty());
-  // The east leg of town_right, as in configs/dds_demo.yaml's example.
+  // The scenario's own goal.
   const char* shots = std::getenv("ONESTACK_PAGE_SCREENSHOTS");  // docs' screenshots: tools/operator-screenshots
   const auto r = onestack::test::run_shell("NODE_PATH=\"" ONESTACK_NODE_MODULES "\" \"" ONESTACK_NODE "\" \"" +
                                            (src / "tests/operator/page_test.js").string() + "\" \"" ONESTACK_CHROMIUM "\" " +
-                                           port + " " + token + " \"" + fault.string() + "\" 150 118.25" +
+                                           port + " " + token + " \"" + fault.string() + "\" 40 -1.75" +
                                            (shots ? " \"" + std::string(shots) + "\"" : std::string()));
   kill(stack, SIGINT);
   int status = 0;

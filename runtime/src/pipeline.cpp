@@ -492,7 +492,7 @@ void ComponentSlot::handle_fault_locked(const std::string& what) {
   faults_.fetch_add(1);
   last_error_ = what;
   logger_->error("{} -> policy {}", what, to_string(config_.fault.policy));
-  status_.error(what, {{"faults", std::to_string(faults_.load())}});
+  status_.error(what);  // the summary adds the fault count beside the runtime's other values
   const FaultConfig& f = config_.fault;
   const Time now = pipeline_->clock().now();
   switch (f.policy) {

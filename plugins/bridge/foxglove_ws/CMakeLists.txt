@@ -42,3 +42,11 @@ const PageAsset* find_page_asset(std::string_view path) {
 onestack_add_plugin(foxglove_ws SOURCES src/foxglove_ws.cpp src/operator_view.cpp ${page_cpp}
   LIBRARIES onestack::dds onestack::vehicles Boost::boost Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(foxglove_ws PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+if(ONESTACK_BUILD_TESTS)
+  add_executable(test_foxglove_ws test/test_operator_view.cpp src/operator_view.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+  target_include_directories(test_foxglove_ws PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(test_foxglove_ws PRIVATE onestack::interfaces onestack::map onestack::vehicles nlohmann_json::nlohmann_json Catch2::Catch2)
+  target_compile_definitions(test_foxglove_ws PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_foxglove_ws)
+endif()

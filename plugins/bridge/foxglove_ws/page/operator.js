@@ -298,7 +298,9 @@
     state.view.cx = (minX + maxX) / 2;
     state.view.cy = (minY + maxY) / 2;
     const r = canvas.getBoundingClientRect();
-    state.view.scale = Math.max(0.5, Math.min(20, 0.9 * Math.min(r.width / (maxX - minX + 1), r.height / (maxY - minY + 1))));
+    const fit = 0.9 * Math.min(r.width / (maxX - minX + 1), r.height / (maxY - minY + 1));
+    // Following the ego, a closer view (about 150 m across); the wheel zooms out to the map.
+    state.view.scale = Math.max(0.5, Math.min(20, state.view.follow ? Math.max(fit, r.width / 150) : fit));
   }
 
   function speedColour(v, vmax) {

@@ -92,6 +92,72 @@ std::string diagnostics_json(const rt::DiagnosticSummary& s) {
   return dump({{"t", s.stamp.count()}, {"overall", rt::to_string(s.overall)}, {"stages", stages}, {"topics", topics}});
 }
 
+std::string scene_json(const SceneInputs& in, rt::Time now) {
+  json scene = {{"t", now.count()}};
+  if (const auto* p = in.pose; p && p->valid) {
+    const double x = p->pose.position.x, y = p->pose.position.y, yaw = p->pose.orientation.yaw();
+    json ego = {{"x", cm(x)}, {"y", cm(y)}, {"yaw", std::round(yaw * 1000.0) / 1000.0}};
+    if (in.vehicle) {
+      json fp = json::array();
+      for (const auto& c : in.vehicle->footprint(x, y, yaw)) fp.push_back(xy(c.x, c.y));
+      ego["footprint"] = fp;
+      ego["vehicle"] = in.vehicle->name;
+    }
+    scene["ego"] = ego;
+  }
+  if (const auto* s = in.state) {
+    scene["speed"] = cm(s->speed);
+    scene["autonomous"] = s->autonomous;
+  }
+  if (const auto* o = in.objects) {
+    json list = json::array();
+    for (const auto& ob : o->objects) {
+      json item = {{"id", ob.id},
+                   {"class", class_name(ob.classification)},
+                   {"x", cm(ob.position.x)},
+                   {"y", cm(ob.position.y)},
+                   {"yaw", std::round(ob.heading * 1000.0) / 1000.0},
+                   {"length", cm(ob.extent.x)},
+                   {"width", cm(ob.extent.y)},
+                   {"speed", cm(ob.velocity)}};
+      // The most probable prediction, at most 12 points of it.
+      const msgs::PredictedTrajectory* best = nullptr;
+      for (const auto& pr : ob.predictions)
+        if (!best || pr.probability > best->probability) best = &pr;
+      if (best && !best->points.empty()) {
+        json pts = json::array();
+        const std::size_t step = std::max<std::size_t>(1, best->points.size() / 12);
+        for (std::size_t i = 0; i < best->points.size(); i += step) pts.push_back(xy(best->points[i].x, best->points[i].y));
+        item["prediction"] = pts;
+      }
+      list.push_back(std::move(item));
+    }
+    scene["objects"] = list;
+  }
+  if (const auto* t = in.trajectory) {
+    json pts = json::array();
+    // The valid points ahead of the vehicle (from car_index), about one per metre, the last
+    // one always (the page draws a line coloured by speed).
+    const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(1.0 / std::max(t->spacing, 0.05))));
+    const std::size_t n = std::min<std::size_t>(t->num_valid, t->points.size());
+    const std::size_t first = std::min<std::size_t>(t->car_index, n);
+    auto add = [&](std::size_t i) { pts.push_back(json::array({cm(t->points[i].x), cm(t->points[i].y), cm(t->points[i].velocity)})); };
+    for (std::size_t i = first; i < n; i += step) add(i);
+    if (n > first && (n - 1 - first) % step != 0) add(n - 1);
+    scene["trajectory"] = pts;
+  }
+  if (const auto* a = in.area) scene["area"] = {{"left", polyline(a->left)}, {"right", polyline(a->right)}};
+  if (const auto* r = in.route; r && r->has_goal) scene["goal"] = xy(r->goal.x, r->goal.y);
+  if (const auto* m = in.mission)
+    scene["mission"] = {{"id", m->mission_id},
+                        {"state", mission_state(m->state)},
+                        {"reason", m->reason},
+                        {"goals_reached", m->goals_reached},
+                        {"goals_total", m->goals_total},
+                        {"remaining_m", cm(m->remaining_m)}};
+  return dump(scene);
+}
+
 OperatorView::OperatorView(rt::Context& ctx, const std::string& objects, std::optional<vehicles::VehicleDescription> vehicle)
     : vehicle_(std::move(vehicle)) {
   const auto opt = rt::ReaderOptions::latest().as_optional();
@@ -121,67 +187,16 @@ OperatorView::Update OperatorView::poll(rt::Time now) {
   fresh |= mission_->latest_if_new() != nullptr;
   if (!fresh) return u;
   scene_sent_ = true;
-  json scene = {{"t", now.count()}};
-  if (const auto p = pose_->latest(); p && p->valid) {
-    const double x = p->pose.position.x, y = p->pose.position.y, yaw = p->pose.orientation.yaw();
-    json ego = {{"x", cm(x)}, {"y", cm(y)}, {"yaw", std::round(yaw * 1000.0) / 1000.0}};
-    if (vehicle_) {
-      json fp = json::array();
-      for (const auto& c : vehicle_->footprint(x, y, yaw)) fp.push_back(xy(c.x, c.y));
-      ego["footprint"] = fp;
-      ego["vehicle"] = vehicle_->name;
-    }
-    scene["ego"] = ego;
-  }
-  if (const auto s = state_->latest()) {
-    scene["speed"] = cm(s->speed);
-    scene["autonomous"] = s->autonomous;
-  }
-  if (const auto o = objects_->latest()) {
-    json list = json::array();
-    for (const auto& ob : o->objects) {
-      json item = {{"id", ob.id},
-                   {"class", class_name(ob.classification)},
-                   {"x", cm(ob.position.x)},
-                   {"y", cm(ob.position.y)},
-                   {"yaw", std::round(ob.heading * 1000.0) / 1000.0},
-                   {"length", cm(ob.extent.x)},
-                   {"width", cm(ob.extent.y)},
-                   {"speed", cm(ob.velocity)}};
-      // The most probable prediction, at most 12 points of it.
-      const msgs::PredictedTrajectory* best = nullptr;
-      for (const auto& pr : ob.predictions)
-        if (!best || pr.probability > best->probability) best = &pr;
-      if (best && !best->points.empty()) {
-        json pts = json::array();
-        const std::size_t step = std::max<std::size_t>(1, best->points.size() / 12);
-        for (std::size_t i = 0; i < best->points.size(); i += step) pts.push_back(xy(best->points[i].x, best->points[i].y));
-        item["prediction"] = pts;
-      }
-      list.push_back(std::move(item));
-    }
-    scene["objects"] = list;
-  }
-  if (const auto t = trajectory_->latest()) {
-    json pts = json::array();
-    // About one point per metre (the page draws a line coloured by speed).
-    const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(1.0 / std::max(t->spacing, 0.05))));
-    for (std::size_t i = 0; i < t->points.size(); i += step) {
-      const auto& p = t->points[i];
-      pts.push_back(json::array({cm(p.x), cm(p.y), cm(p.velocity)}));
-    }
-    scene["trajectory"] = pts;
-  }
-  if (const auto a = area_->latest()) scene["area"] = {{"left", polyline(a->left)}, {"right", polyline(a->right)}};
-  if (const auto r = route_->latest(); r && r->has_goal) scene["goal"] = xy(r->goal.x, r->goal.y);
-  if (const auto m = mission_->latest())
-    scene["mission"] = {{"id", m->mission_id},
-                        {"state", mission_state(m->state)},
-                        {"reason", m->reason},
-                        {"goals_reached", m->goals_reached},
-                        {"goals_total", m->goals_total},
-                        {"remaining_m", cm(m->remaining_m)}};
-  u.scene = dump(scene);
+  const auto pose = pose_->latest();
+  const auto state = state_->latest();
+  const auto objects = objects_->latest();
+  const auto trajectory = trajectory_->latest();
+  const auto area = area_->latest();
+  const auto route = route_->latest();
+  const auto mission = mission_->latest();
+  u.scene = scene_json({pose.get(), state.get(), objects.get(), trajectory.get(), area.get(), route.get(), mission.get(),
+                        vehicle_ ? &*vehicle_ : nullptr},
+                       now);
   return u;
 }
 

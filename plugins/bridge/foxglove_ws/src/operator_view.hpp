@@ -29,6 +29,21 @@ inline constexpr const char* kRequestChannel = "/onestack/operator/request";  //
 // JSON of single messages, as the page draws them (metres in the map frame, 2 decimals).
 std::string map_json(const map::LaneletMap& m);
 std::string diagnostics_json(const runtime::DiagnosticSummary& s);
+// The scene from the newest of each of its topics (any may be null): the ego (its footprint
+// when the vehicle is known), speed, objects with their most probable prediction, the
+// trajectory ahead of the vehicle (from car_index), the driving area, the route's goal and
+// the mission status.
+struct SceneInputs {
+  const msgs::Pose* pose = nullptr;
+  const msgs::VehicleState* state = nullptr;
+  const msgs::ObjectList* objects = nullptr;
+  const msgs::Curvepoints* trajectory = nullptr;
+  const msgs::DrivingArea* area = nullptr;
+  const msgs::Route* route = nullptr;
+  const msgs::MissionStatus* mission = nullptr;
+  const vehicles::VehicleDescription* vehicle = nullptr;
+};
+std::string scene_json(const SceneInputs& in, runtime::Time now);
 
 // The newest of each topic the scene shows, read from the server's thread (the readers lock).
 class OperatorView {
