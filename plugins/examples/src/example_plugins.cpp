@@ -127,7 +127,7 @@ class Thrower final : public rt::Component {
     const bool file_says = !fail_file_.empty() && std::filesystem::exists(fail_file_, ec);
     if ((every_ > 0 && n_ % every_ == 0) || (fail_after_ >= 0 && n_ > fail_after_) || file_says) {
       if (non_std_) throw 42;
-      if (file_says) throw std::runtime_error("deliberate failure: " + fail_file_ + " exists");
+      if (file_says) throw std::runtime_error("deliberate failure: " + std::filesystem::path(fail_file_).filename().string() + " exists");
       throw std::runtime_error("deliberate failure at step " + std::to_string(n_));
     }
     out_.publish(Counter{ctx_->now(), n_, static_cast<double>(starts_), 0});
