@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -94,6 +95,7 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
   kill(stack, SIGINT);
   int status = 0;
   waitpid(stack, &status, 0);
+  std::printf("%s\n", r.out.c_str());  // every check with its figures, also when all pass
   INFO(r.out << r.err);
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"fault_to_red_ms\""));

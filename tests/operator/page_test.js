@@ -9,6 +9,7 @@
 const fs = require('fs');
 const path = require('path');
 const { chromium } = require('playwright-core');
+const WebSocket = require('ws');
 
 const [chromiumPath, port, token, faultFile, goalX, goalY, shots] = process.argv.slice(2);
 const base = `http://127.0.0.1:${port}/`;
@@ -42,6 +43,63 @@ async function open(browser, hash) {
   page.on('pageerror', (e) => result.console_errors.push(`${hash}: ${e.message}`));
   await page.goto(base + hash, { waitUntil: 'load' });
   return page;
+}
+
+// The request channel at the protocol level (what the page does not send): each bad
+// message gets its error status, the connection stays, and a burst beyond the 16 waiting
+// requests is refused as busy.
+async function protocolChecks() {
+  const ws = new WebSocket(`ws://127.0.0.1:${port}/`, 'foxglove.websocket.v1');
+  const statuses = [];
+  let waiting = null;
+  ws.on('message', (data, binary) => {
+    if (binary) return;
+    const m = JSON.parse(data.toString());
+    if (m.op === 'status') { statuses.push(m); if (waiting) waiting(); }
+  });
+  await new Promise((ok, fail) => { ws.once('open', ok); ws.once('error', fail); });
+  const next = (n) => new Promise((ok) => {
+    const want = statuses.length + n;
+    const done = () => { if (statuses.length >= want) { waiting = null; ok(statuses.slice(want - n)); } };
+    waiting = done;
+    setTimeout(() => { waiting = null; ok(statuses.slice(want - n)); }, 3000);
+    done();
+  });
+  const frame = (channel, text, opcode = 1) => {
+    const body = Buffer.from(text);
+    const head = Buffer.alloc(5);
+    head[0] = opcode;
+    head.writeUInt32LE(channel, 1);
+    return Buffer.concat([head, body]);
+  };
+  const text = async (obj) => { ws.send(JSON.stringify(obj)); return (await next(1))[0]; };
+  const bin = async (buf) => { ws.send(buf); return (await next(1))[0]; };
+  let r = await text({ op: 'advertise', channels: [{ id: 3, topic: '/control/command', encoding: 'json', schemaName: 'x' }] });
+  check('a client may not publish on another topic', r && r.level === 2 && /clients publish only JSON on/.test(r.message), r);
+  r = await text({ op: 'advertise', channels: [{ id: 3, topic: '/onestack/operator/request', encoding: 'cdr', schemaName: 'x' }] });
+  check('nor in another encoding', r && r.level === 2 && /\(cdr\)/.test(r.message), r);
+  const nine = Array.from({ length: 9 }, (_, i) => ({ id: 10 + i, topic: '/onestack/operator/request', encoding: 'json', schemaName: 'x' }));
+  r = await text({ op: 'advertise', channels: nine });
+  check('at most 8 channels per client', r && r.level === 2 && /at most 8 channels/.test(r.message), r);
+  r = await bin(frame(99, '{}'));
+  check('a message on a channel not advertised is refused', r && r.level === 2 && /no client channel 99/.test(r.message), r);
+  r = await bin(frame(10, '{}', 2));
+  check('a binary message of another opcode is refused', r && r.level === 2 && /opcode 1/.test(r.message), r);
+  r = await bin(frame(10, 'pause please'));
+  check('a request that is not JSON is refused', r && r.message === 'refused: a request is a JSON object', r);
+  r = await bin(frame(10, JSON.stringify({ token, mission: { id: 'x', goals: [[1, 'north']] } })));
+  check('a mission with a bad goal is refused, naming it', r && r.message === 'refused: mission.goals[0]: finite numbers', r);
+  // A burst of recorder commands (nothing records here, the guards ignore them).
+  const burst = frame(10, JSON.stringify({ token, command: 'record_stop' }));
+  for (let i = 0; i < 200; i++) ws.send(burst);
+  const replies = await next(200);
+  const busy = replies.filter((m) => /busy/.test(m.message)).length;
+  const accepted = replies.filter((m) => m.level === 0).length;
+  check('a burst beyond the waiting requests is refused as busy, the rest accepted',
+    replies.length === 200 && busy > 0 && accepted >= 16 && busy + accepted === 200, { busy, accepted, n: replies.length });
+  r = await bin(frame(10, JSON.stringify({ token, command: 'record_stop' })));
+  check('the connection stays and is served after all that', r && r.level === 0, r);
+  ws.close();
 }
 
 (async () => {
@@ -129,6 +187,7 @@ async function open(browser, hash) {
       (await page.locator('.tree table').count()) > 0, details);
     if (shots) await page.screenshot({ path: path.join(shots, 'operator_page_fault.png') });
     check('no console error on any page', result.console_errors.length === 0, result.console_errors);
+    await protocolChecks();
   } catch (e) {
     check('the browser session ran to its end', false, String(e && e.stack || e));
   } finally {

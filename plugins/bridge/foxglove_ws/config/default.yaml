@@ -5,3 +5,9 @@ foxglove_ws:
   lidar_count: 1
   max_clients: 16
   rate_hz: 100
+  page: true
+  vehicle: ""
+  objects: prediction/objects
+  scene_rate_hz: 10
+  commands: []
+  token: ""
