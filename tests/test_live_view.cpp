@@ -90,3 +90,41 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
   CHECK_THAT(slurp(held), Catch::Contains("closed 1001"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("the live view's command settings are checked: one writer per topic, known topics, a long enough token") {
+  const fs::path dir = fs::temp_directory_path() / ("onestack_live_cfg_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto check = [&](const std::string& name, const std::string& components) {
+    std::ofstream(dir / name) << "pipeline: cfg\ncomponents:\n" << components;
+    return onestack::test::run_onestack("check \"" + (dir / name).string() + "\"");
+  };
+  // A second source of operator commands (here a second page; the DDS bridge's inbound is the
+  // same case) is refused, naming both writers.
+  auto r = check("two.yaml",
+                 "  - {name: page_a, component: foxglove_ws, params: {port: 0, commands: [operator/command]}}\n"
+                 "  - {name: page_b, component: foxglove_ws, params: {port: 0, commands: [operator/command]}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("topic 'operator/command' has two writers: 'page_a' and 'page_b'"));
+  r = check("other.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [control/command]}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("commands[0]: 'control/command' is neither operator/command nor mission/request"));
+  r = check("twice.yaml",
+            "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [mission/request, mission/request]}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("commands[1]: 'mission/request' is named twice"));
+  r = check("token.yaml",
+            "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [operator/command], token: short}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("token: at least 16 characters"));
+  r = check("objects.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, objects: mission/status}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("objects: 'mission/status' is neither perception/objects nor prediction/objects"));
+  r = check("none.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, page: false}}\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("topics: nothing to offer (and page: false)"));
+  // The page alone, without CDR topics, is a valid live view.
+  r = check("page.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0}}\n");
+  CHECK(r.exit_code == 0);
+  fs::remove_all(dir);
+}

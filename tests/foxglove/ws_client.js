@@ -5,8 +5,8 @@
 // advertises the stack's channels with ros2msg schemas; subscribed messages decode with
 // @foxglove/rosmsg2-serialization and are the live stack's (poses in the map frame, times
 // increasing); a second client is served alongside; malformed requests get an error status
-// and the connection stays; after unsubscribe nothing more arrives; a plain HTTP request
-// and a WebSocket without the subprotocol are answered, not served.
+// and the connection stays; after unsubscribe nothing more arrives; plain HTTP gets the
+// operator page's files only; a WebSocket without the subprotocol is answered, not served.
 // Exit 0: all hold; 1: a check failed; 3: the packages are not installed.
 "use strict";
 let FoxgloveClient, WebSocket, parse, MessageReader;
@@ -161,9 +161,22 @@ async function hold() {
   if (a.messages.length !== before) fail(`${a.messages.length - before} messages after unsubscribing`);
   if (b.messages.length < 20) fail(`second client: ${b.messages.length} messages in all`);
 
-  // Not a Foxglove client: a plain HTTP request, a WebSocket without the subprotocol (400).
+  // Not a Foxglove client: plain HTTP gets the operator page's files and nothing else; a
+  // WebSocket without the subprotocol gets 400.
   const res = await fetch(`http://127.0.0.1:${port}/`);
-  if (res.status !== 200 || !(await res.text()).includes("Foxglove")) fail(`plain HTTP: ${res.status}`);
+  const csp = res.headers.get("content-security-policy") || "";
+  if (res.status !== 200 || !(await res.text()).includes("<title>onestack operator</title>") ||
+      !csp.startsWith("default-src 'self'") || !csp.includes("frame-ancestors 'none'") ||
+      res.headers.get("x-frame-options") !== "DENY")
+    fail(`the page: ${res.status} ${csp} ${res.headers.get("x-frame-options")}`);
+  const js = await fetch(`http://127.0.0.1:${port}/operator.js?v=1`);
+  if (js.status !== 200 || !(js.headers.get("content-type") || "").startsWith("text/javascript")) fail(`operator.js: ${js.status}`);
+  const head = await fetch(`http://127.0.0.1:${port}/`, { method: "HEAD" });
+  if (head.status !== 200 || !(Number(head.headers.get("content-length")) > 1000)) fail(`HEAD: ${head.status} ${head.headers.get("content-length")}`);
+  const missing = await fetch(`http://127.0.0.1:${port}/etc/passwd`);
+  if (missing.status !== 404) fail(`a file not of the page: HTTP ${missing.status}, expected 404`);
+  const post = await fetch(`http://127.0.0.1:${port}/`, { method: "POST" });
+  if (post.status !== 405) fail(`POST: HTTP ${post.status}, expected 405`);
   const without = await statusOf(["other.protocol"]);
   if (without !== 400) fail(`a WebSocket without the subprotocol: HTTP ${without}, expected 400`);
   // A request above the 64 KiB limit ends that client's connection, no other.
