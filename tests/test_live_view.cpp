@@ -41,7 +41,7 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
          "  - {name: guard, component: example_speed_cap_guard}\n"
          "  - {name: controller, component: example_echo_controller}\n"
          "  - {name: live, component: foxglove_ws, params: {port: 0, max_clients: 2, topics: [localization/pose, "
-         "planning/trajectory, control/command]}}\n";
+         "planning/trajectory, control/command], allowed_origins: [\"https://app.foxglove.dev\"]}}\n";
   const fs::path log = dir / "stack.log";
   const pid_t stack = fork();
   if (stack == 0) {

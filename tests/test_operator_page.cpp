@@ -105,5 +105,6 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
   CHECK_THAT(text, Catch::Contains("request refused: wrong token"));
   CHECK_THAT(text, Catch::Contains("deliberate failure"));
   CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
   fs::remove_all(dir);
 }

@@ -54,6 +54,8 @@ std::string Context::resolve_path(const std::string& path) const {
   const std::filesystem::path base = impl_->pipeline->config().file.parent_path();
   return (base / p).lexically_normal().string();
 }
+ComponentSlot::~ComponentSlot() { component_.reset(); }
+
 void Context::set_default_trigger(Trigger t) { impl_->slot->default_trigger_ = std::move(t); }
 TopicBase* Context::resolve(const std::string& port, const TypeId& type, bool as_writer, bool latched,
                             TopicMaker make) {

@@ -177,11 +177,38 @@ async function hold() {
   if (missing.status !== 404) fail(`a file not of the page: HTTP ${missing.status}, expected 404`);
   const post = await fetch(`http://127.0.0.1:${port}/`, { method: "POST" });
   if (post.status !== 405) fail(`POST: HTTP ${post.status}, expected 405`);
+  if (missing.headers.get("x-frame-options") !== "DENY") fail("a 404 without the security headers");
+  // DNS rebinding: another name for this host is not served; browsers' pages of other
+  // origins may not open the WebSocket (unless allowed_origins names them).
+  const http = require("http");
+  const hostStatus = (host) => new Promise((resolve) => {
+    http.get({ host: "127.0.0.1", port, path: "/", headers: { Host: host } }, (res) => { res.resume(); resolve(res.statusCode); })
+      .on("error", () => resolve(-1));
+  });
+  if ((await hostStatus(`evil.example:${port}`)) !== 403) fail("a foreign Host name was served");
+  if ((await hostStatus(`localhost:${port}`)) !== 200) fail("Host localhost was not served");
+  const originStatus = (origin) =>
+    new Promise((resolve) => {
+      const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], { origin });
+      ws.on("open", () => { ws.close(); resolve(101); });
+      ws.on("unexpected-response", (req, res) => resolve(res.statusCode));
+      ws.on("error", () => resolve(-1));
+    });
+  a.client.close();  // room for the probes (max_clients: 2)
+  await sleep(300);
+  const origins = {};
+  for (const o of ["http://evil.example", `http://evil.example:${port}`, `http://127.0.0.1:${port}`, `http://localhost:${port}`,
+                   "https://app.foxglove.dev"]) {
+    origins[o] = await originStatus(o);
+    await sleep(100);
+  }
+  const wantOrigins = { "http://evil.example": 403, [`http://evil.example:${port}`]: 403, [`http://127.0.0.1:${port}`]: 101,
+                        [`http://localhost:${port}`]: 101, "https://app.foxglove.dev": 101 };
+  for (const [o, code] of Object.entries(wantOrigins))
+    if (origins[o] !== code) fail(`Origin ${o}: HTTP ${origins[o]}, expected ${code}`);
   const without = await statusOf(["other.protocol"]);
   if (without !== 400) fail(`a WebSocket without the subprotocol: HTTP ${without}, expected 400`);
   // A request above the 64 KiB limit ends that client's connection, no other.
-  a.client.close();
-  await sleep(300);
   const big = await connect();
   const closed = new Promise((resolve) => big.ws.on("close", (code) => resolve(code)));
   big.ws.send("x".repeat(70 * 1024));

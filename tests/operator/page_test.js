@@ -37,6 +37,17 @@ async function waitSpeed(page, pred, ms) {
   return { ok: false, v };
 }
 
+// The guard's row on the page (its stage opened once; the page keeps it open): its level and
+// its status line ('' when it reports none).
+async function guardRow(page) {
+  return page.evaluate(() => {
+    const row = document.querySelector('.comp[data-component="guard"]');
+    if (!row) return null;
+    const next = row.nextElementSibling;
+    return { level: row.dataset.level, message: next && next.classList.contains('msg') ? next.textContent : '' };
+  });
+}
+
 async function open(browser, hash) {
   const page = await browser.newPage({ viewport: { width: 1440, height: 860 } });
   page.on('console', (m) => { if (m.type() === 'error') result.console_errors.push(`${hash}: ${m.text()}`); });
@@ -60,9 +71,11 @@ async function protocolChecks() {
   await new Promise((ok, fail) => { ws.once('open', ok); ws.once('error', fail); });
   const next = (n) => new Promise((ok) => {
     const want = statuses.length + n;
-    const done = () => { if (statuses.length >= want) { waiting = null; ok(statuses.slice(want - n)); } };
+    let timer = null;
+    const finish = () => { clearTimeout(timer); waiting = null; ok(statuses.slice(want - n)); };
+    const done = () => { if (statuses.length >= want) finish(); };
     waiting = done;
-    setTimeout(() => { waiting = null; ok(statuses.slice(want - n)); }, 3000);
+    timer = setTimeout(finish, 3000);
     done();
   });
   const frame = (channel, text, opcode = 1) => {
@@ -85,18 +98,23 @@ async function protocolChecks() {
   check('a message on a channel not advertised is refused', r && r.level === 2 && /no client channel 99/.test(r.message), r);
   r = await bin(frame(10, '{}', 2));
   check('a binary message of another opcode is refused', r && r.level === 2 && /opcode 1/.test(r.message), r);
+  r = await bin(frame(10, JSON.stringify({ command: 'pause' })));
+  check('a request without the token is refused', r && r.message === 'refused: no token (the one printed at start)', r);
   r = await bin(frame(10, 'pause please'));
   check('a request that is not JSON is refused', r && r.message === 'refused: a request is a JSON object', r);
   r = await bin(frame(10, JSON.stringify({ token, mission: { id: 'x', goals: [[1, 'north']] } })));
   check('a mission with a bad goal is refused, naming it', r && r.message === 'refused: mission.goals[0]: finite numbers', r);
-  // A burst of recorder commands (nothing records here, the guards ignore them).
+  // A burst of recorder commands (nothing records here, the guards ignore them): 8 at once
+  // (what the consumers' queues hold), then 4 a second.
+  await sleep(2100);  // the budget refills from the page's earlier requests
   const burst = frame(10, JSON.stringify({ token, command: 'record_stop' }));
   for (let i = 0; i < 200; i++) ws.send(burst);
   const replies = await next(200);
   const busy = replies.filter((m) => /busy/.test(m.message)).length;
   const accepted = replies.filter((m) => m.level === 0).length;
-  check('a burst beyond the waiting requests is refused as busy, the rest accepted',
-    replies.length === 200 && busy > 0 && accepted >= 16 && busy + accepted === 200, { busy, accepted, n: replies.length });
+  check('a burst is taken up to the consumers\' queue depth (8), the rest refused as busy',
+    replies.length === 200 && accepted >= 8 && accepted <= 9 && busy + accepted === 200, { busy, accepted, n: replies.length });
+  await sleep(600);
   r = await bin(frame(10, JSON.stringify({ token, command: 'record_stop' })));
   check('the connection stays and is served after all that', r && r.level === 0, r);
   ws.close();
@@ -115,15 +133,20 @@ async function protocolChecks() {
     await page.waitForFunction(() => document.body.dataset.lanelets > 0, null, { timeout: 10000 });
     check('the page connects, draws the map and shows the diagnostics tree', true);
     check('commands are enabled with the printed token', !(await page.isDisabled('#pause')));
+    await page.click('.stage[data-stage="guard"]');  // details on click
+    await page.waitForSelector('.comp[data-component="guard"]', { timeout: 3000 });
 
-    // A goal picked on the map: pick mode, a click at the view's centre (the ego, followed).
+    // A goal picked on the map: pick mode, a click 120 px right of and 60 px above the view's
+    // centre (the ego, followed): the point so many metres from the ego at the view's scale.
     await page.click('#pick');
     const box = await page.locator('#map').boundingBox();
-    await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.click(box.x + box.width / 2 + 120, box.y + box.height / 2 - 60);
     const picked = [parseFloat(await page.inputValue('#goal-x')), parseFloat(await page.inputValue('#goal-y'))];
     const ego = await page.evaluate(() => JSON.parse(document.body.dataset.ego || 'null'));
+    const scale = parseFloat(await page.evaluate(() => document.body.dataset.scale));
+    const expected = ego && [ego[0] + 120 / scale, ego[1] + 60 / scale];
     check('a click in pick mode puts the map point under it into the goal',
-      ego && Math.hypot(picked[0] - ego[0], picked[1] - ego[1]) < 1.0, { picked, ego });
+      ego && Math.hypot(picked[0] - expected[0], picked[1] - expected[1]) < 0.5, { picked, expected, scale });
 
     // A mission from the page: the vehicle drives off.
     await page.fill('#goal-x', goalX);
@@ -146,15 +169,19 @@ async function protocolChecks() {
     await none.waitForSelector('#conn[data-state="connected"]', { timeout: 10000 });
     check('without a token the command buttons are disabled', await none.isDisabled('#pause'));
     await sleep(1500);
-    const still = await speed(page);
-    check('the vehicle keeps driving after the refused pause', still > 2.0, { speed: still });
+    const notHeld = await guardRow(page);
+    check('the refused pause holds nothing', notHeld && notHeld.level === 'OK' && !/operator/.test(notHeld.message), notHeld);
     await wrong.close();
     await none.close();
 
     // Pause from the page: the vehicle comes to a standstill and stays there; resume drives on.
+    const before = await waitSpeed(page, (v) => v > 2.0, 15000);
+    check('the vehicle drives before the pause', before.ok, { speed: before.v });
     await page.click('#pause');
     const stopped = await waitSpeed(page, (v) => Math.abs(v) < 0.05, 15000);
-    check('a pause from the page stops the vehicle', stopped.ok, { speed: stopped.v });
+    const holding = await guardRow(page);
+    check('a pause from the page stops the vehicle: the guard holds it',
+      stopped.ok && holding && /operator pause: holding the vehicle/.test(holding.message), { speed: stopped.v, guard: holding });
     await sleep(1500);
     const held = await speed(page);
     check('the paused vehicle stays stopped', Math.abs(held) < 0.05, { speed: held });
@@ -186,8 +213,10 @@ async function protocolChecks() {
     check('the row opens to its message and values', /deliberate failure/.test(details) &&
       (await page.locator('.tree table').count()) > 0, details);
     if (shots) await page.screenshot({ path: path.join(shots, 'operator_page_fault.png') });
-    check('no console error on any page', result.console_errors.length === 0, result.console_errors);
     await protocolChecks();
+    const reply = await page.textContent('#reply');
+    check('the page read every message it got', !/unreadable/.test(reply), reply);
+    check('no console error on any page', result.console_errors.length === 0, result.console_errors);
   } catch (e) {
     check('the browser session ran to its end', false, String(e && e.stack || e));
   } finally {

@@ -61,6 +61,7 @@
         if (typeof event.data === 'string') onText(JSON.parse(event.data));
         else onBinary(event.data);
       } catch (e) {
+        console.error('operator page: unreadable message from the server', e);
         showReply(1, `unreadable message from the server: ${e.message}`);
       }
     };
@@ -98,15 +99,17 @@
     if (!topic) return;
     const data = JSON.parse(decoder.decode(new Uint8Array(buffer, 13)));
     if (topic === TOPICS.map) {
+      // The same map again (a reconnect) keeps the operator's view.
+      if (!state.map || state.map.source !== data.source) state.view.centred = false;
       state.map = data;
-      state.view.centred = false;
       document.body.dataset.lanelets = String(data.lanelets.length);
     } else if (topic === TOPICS.scene) {
+      state.sceneAt = Date.now();
       state.scene = data;
       showScene(data);
       if (data.ego) document.body.dataset.ego = JSON.stringify([data.ego.x, data.ego.y]);
     }
-    else if (topic === TOPICS.diagnostics) { state.diagnostics = data; showDiagnostics(data); }
+    else if (topic === TOPICS.diagnostics) { state.diagnosticsAt = Date.now(); state.diagnostics = data; showDiagnostics(data); }
     dirty = true;
   }
 
@@ -218,7 +221,9 @@
       const label = s.stage === 'generic' ? 'other components' : s.stage;
       row.append(el('span', '', `${open ? '▾' : '▸'} ${label} (${s.components.length})`), el('span', 'level', s.level));
       row.lastChild.dataset.level = s.level;
-      row.onclick = () => {
+      // On mousedown: the tree is rebuilt with every summary, which can fall between a
+      // click's press and release.
+      row.onmousedown = () => {
         if (state.expanded.has(s.stage)) state.expanded.delete(s.stage); else state.expanded.add(s.stage);
         showDiagnostics(state.diagnostics);
       };
@@ -230,7 +235,7 @@
         comp.dataset.level = c.level;
         comp.append(el('span', '', c.name), el('span', 'level', c.level));
         comp.lastChild.dataset.level = c.level;
-        comp.onclick = () => {
+        comp.onmousedown = () => {
           if (state.selected.has(c.name)) state.selected.delete(c.name); else state.selected.add(c.name);
           showDiagnostics(state.diagnostics);
         };
@@ -319,6 +324,7 @@
       state.view.cy = scene.ego.y;
     }
     const dpr = window.devicePixelRatio || 1;
+    document.body.dataset.scale = String(state.view.scale);
     ctx.fillStyle = '#101215';
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     ctx.lineJoin = 'round';
@@ -449,6 +455,16 @@
     state.view.scale = Math.max(0.2, Math.min(60, state.view.scale * (e.deltaY < 0 ? 1.2 : 1 / 1.2)));
     dirty = true;
   }, { passive: false });
+
+  // Data that stop coming are not shown as current: the badge says so and the page greys out
+  // (the scene comes at least once a second while the stack runs, the summary at its rate).
+  setInterval(() => {
+    if (!state.connected) { document.body.classList.add('stale'); return; }
+    const now = Date.now();
+    const stale = !state.sceneAt || now - state.sceneAt > 1500 || (state.diagnosticsAt && now - state.diagnosticsAt > 5000);
+    document.body.classList.toggle('stale', stale);
+    setConnection(stale ? 'stale' : 'connected');
+  }, 500);
 
   resize();
   updateAccess();

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <map>
@@ -66,6 +67,8 @@ bool offers_subprotocol(std::string_view list) {
   }
   return false;
 }
+
+std::string host_part(std::string_view host);
 
 struct Channel {
   enum class Kind { kCdr, kMap, kScene, kDiagnostics };
@@ -159,6 +162,21 @@ class Server {
   std::vector<Channel> channels;
   std::vector<std::shared_ptr<Session>> sessions;  // WebSocket up
   bool page = false, client_publish = false;
+  std::vector<std::string> hosts;    // Host names served besides loopback ones
+  std::vector<std::string> origins;  // browser origins allowed besides the page's own
+  bool host_allowed(const std::string& h) const {
+    if (h == "127.0.0.1" || h == "localhost" || h == "::1") return true;
+    return std::find(hosts.begin(), hosts.end(), h) != hosts.end();
+  }
+  // The page's own origin is http://<an allowed host>:<our port>.
+  bool origin_allowed(const std::string& o) const {
+    if (std::find(origins.begin(), origins.end(), o) != origins.end()) return true;
+    const std::string prefix = "http://", suffix = ":" + std::to_string(port_);
+    if (o.size() <= prefix.size() + suffix.size() || o.compare(0, prefix.size(), prefix) != 0 ||
+        o.compare(o.size() - suffix.size(), suffix.size(), suffix) != 0)
+      return false;
+    return host_allowed(host_part(o.substr(prefix.size())));
+  }
   // A subscription was made (channel, subscription id): a latched channel's last message.
   std::function<void(Session&, std::uint32_t, std::uint32_t)> on_subscribe;
   // A message the client published on its channel for the operator's requests: the status
@@ -232,8 +250,8 @@ class Server {
     tick_.expires_after(tick_period_);
     tick_.async_wait([this](beast::error_code ec) {
       if (ec || stopping_) return;
+      schedule_tick();  // first: a throwing tick must not end the ticking
       tick_fn_();
-      schedule_tick();
     });
   }
   asio::io_context ioc_;  // first: destroyed last, after everything that uses it
@@ -261,16 +279,44 @@ void Session::run() {
   });
 }
 
+// The host part of a Host header ("127.0.0.1:8765" -> "127.0.0.1", "[::1]:8765" -> "::1").
+std::string host_part(std::string_view host) {
+  if (!host.empty() && host.front() == '[') {
+    const auto end = host.find(']');
+    return end == std::string_view::npos ? std::string() : std::string(host.substr(1, end - 1));
+  }
+  return std::string(host.substr(0, host.find(':')));
+}
+
+// Browsers send security headers only from us: the page's files and every other answer.
+template <class Response>
+void security_headers(Response& res) {
+  res.set(http::field::cache_control, "no-store");
+  res.set("X-Content-Type-Options", "nosniff");
+  res.set("X-Frame-Options", "DENY");  // no page of another site wraps the operator's buttons
+  res.set("Referrer-Policy", "no-referrer");
+}
+
 void Session::on_request() {
   const auto& req = parser_->get();
   auto plain = [self = shared_from_this(), version = req.version()](http::status status, std::string body) {
     auto res = std::make_shared<http::response<http::string_body>>(status, version);
     res->set(http::field::content_type, "text/plain; charset=utf-8");
+    security_headers(*res);
+    res->set("Content-Security-Policy", "default-src 'none'; frame-ancestors 'none'");
     res->keep_alive(false);
     res->body() = std::move(body);
     res->prepare_payload();
     http::async_write(self->ws_.next_layer(), *res, [self, res](beast::error_code, std::size_t) { self->kill(); });
   };
+  // DNS rebinding: a name that resolves to this host must not make our pages and sockets
+  // another site's. Only loopback names, the listen address and `allowed_hosts` are served.
+  const std::string host(req[http::field::host]);
+  if (!server_.host_allowed(host_part(host))) {
+    server_.counters().refused.fetch_add(1, std::memory_order_relaxed);
+    plain(http::status::forbidden, "Host '" + quote(host, 64) + "' is not served here (allowed_hosts)\n");
+    return;
+  }
   if (!websocket::is_upgrade(req)) {
     if (!server_.page) {
       plain(http::status::ok, "onestack live view: connect a Foxglove WebSocket client (foxglove.websocket.v1) here\n");
@@ -288,13 +334,8 @@ void Session::on_request() {
     }
     auto res = std::make_shared<http::response<http::string_body>>(http::status::ok, req.version());
     res->set(http::field::content_type, std::string(asset->content_type));
-    res->set(http::field::cache_control, "no-store");
-    res->set("X-Content-Type-Options", "nosniff");
-    res->set("X-Frame-Options", "DENY");  // no page of another site wraps the operator's buttons
-    res->set("Referrer-Policy", "no-referrer");
-    // Scripts, styles and connections from this server only. The WebSocket's address is the
-    // Host the browser used (checked to be a plain host:port).
-    std::string host(req[http::field::host]);
+    security_headers(*res);
+    // Scripts, styles and connections from this server only (the Host was checked above).
     const bool plain_host = !host.empty() && host.size() < 256 && std::all_of(host.begin(), host.end(), [](char c) {
       return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == ':' || c == '-' || c == '[' || c == ']';
     });
@@ -309,6 +350,13 @@ void Session::on_request() {
       res->content_length(asset->body.size());
     }
     http::async_write(ws_.next_layer(), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) { self->kill(); });
+    return;
+  }
+  // A browser says which page opens the socket: only ours (and `allowed_origins`). Clients
+  // that are not browsers (Foxglove's desktop app, tools) send none and are served.
+  if (const auto origin = req.find(http::field::origin); origin != req.end() && !server_.origin_allowed(std::string(origin->value()))) {
+    server_.counters().refused.fetch_add(1, std::memory_order_relaxed);
+    plain(http::status::forbidden, "Origin '" + quote(std::string(origin->value()), 64) + "' may not connect (allowed_origins)\n");
     return;
   }
   if (!offers_subprotocol(std::string(req[http::field::sec_websocket_protocol]))) {
@@ -442,7 +490,8 @@ void Session::on_text(const std::string& text) {
     if (!j.contains("channelIds") || !j["channelIds"].is_array()) errors.push_back("unadvertise: no channelIds array");
     else
       for (const auto& c : j["channelIds"])
-        if (!c.is_number_unsigned() || client_channels_.erase(static_cast<std::uint32_t>(c.get<std::uint64_t>())) == 0) {
+        if (!c.is_number_unsigned() || c.get<std::uint64_t>() > 0xFFFFFFFFu ||
+            client_channels_.erase(static_cast<std::uint32_t>(c.get<std::uint64_t>())) == 0) {
           if (warnings.size() < 8) warnings.push_back("unadvertise: no channel " + quote(c.dump(), 20));
         }
   } else {
@@ -562,7 +611,14 @@ class FoxgloveWs final : public rt::Component {
         .add_string_list("commands", {},
                          "topics the page's requests are published on (operator/command, mission/request); each "
                          "topic has one writer, so not also taken in over DDS")
-        .add_string("token", "", "the commands' token; empty: a random one per start, printed with the page's address");
+        .add_string("token", "", "the commands' token; empty: a random one per run, printed with the page's address")
+        .add_string_list("allowed_hosts", {},
+                         "Host names served besides 127.0.0.1, localhost, ::1 and the listen address (DNS rebinding)")
+        .add_string_list("allowed_origins", {},
+                         "browser origins that may open the WebSocket besides the page's own, e.g. "
+                         "https://app.foxglove.dev")
+        .add_bool("allow_remote_commands", false,
+                  "take commands on a non-loopback address (the token then crosses the network in clear)");
     return s;
   }
 
@@ -613,7 +669,15 @@ class FoxgloveWs final : public rt::Component {
     beast::error_code ec;
     const auto a = asio::ip::make_address(address_, ec);
     if (ec) throw std::invalid_argument("address: '" + address_ + "' is not an IP address");
-    if (!a.is_loopback()) ctx.log().warn("listening on {}: the stack's topics are readable from the network", address_);
+    if (!a.is_loopback()) {
+      if ((command_out_ || mission_out_) && !p.get_bool("allow_remote_commands"))
+        throw std::invalid_argument("commands: on the non-loopback address " + address_ +
+                                    " the token would cross the network in clear; set allow_remote_commands to accept that");
+      ctx.log().warn("listening on {}: the stack's topics are readable from the network", address_);
+    }
+    hosts_ = p.get<std::vector<std::string>>("allowed_hosts");
+    if (!a.is_unspecified()) hosts_.push_back(address_);
+    origins_ = p.get<std::vector<std::string>>("allowed_origins");
     // Channels: one per form of each topic, ids from 1; then the page's JSON channels.
     json list = json::array();
     for (std::size_t t = 0; t < topics_.size(); ++t) {
@@ -656,6 +720,10 @@ class FoxgloveWs final : public rt::Component {
   }
 
   void start() override {
+    {
+      std::lock_guard l(requests_m_);
+      requests_.clear();  // nothing accepted before a restart comes out after it
+    }
     if (!server_) listen();  // a restart after stop()
     flush_posted_ = false;
     server_->accept();
@@ -665,6 +733,7 @@ class FoxgloveWs final : public rt::Component {
   }
 
   void step() override {
+    last_step_.store(std::chrono::steady_clock::now().time_since_epoch().count(), std::memory_order_relaxed);
     bool any = false;
     {
       std::lock_guard l(m_);
@@ -696,6 +765,11 @@ class FoxgloveWs final : public rt::Component {
 
   void stop() override {
     shut_down();
+    {
+      std::lock_guard l(requests_m_);
+      requests_.clear();
+    }
+    last_step_.store(0, std::memory_order_relaxed);
     report(ctx_->now());
   }
 
@@ -708,7 +782,8 @@ class FoxgloveWs final : public rt::Component {
     std::shared_ptr<const std::vector<std::uint8_t>> payload;
     std::uint64_t time = 0;
   };
-  static constexpr std::size_t kMaxWaitingRequests = 16;
+  static constexpr double kBurst = 8, kPerSecond = 4;
+  static constexpr std::chrono::milliseconds kStepSilence{500};
 
   static std::string random_token() {
     std::random_device rd;  // the kernel's random source
@@ -730,6 +805,8 @@ class FoxgloveWs final : public rt::Component {
     server_->advertise = advertise_;
     server_->server_info = server_info_;
     server_->page = page_;
+    server_->hosts = hosts_;
+    server_->origins = origins_;
     server_->client_publish = command_out_ || mission_out_;
     server_->on_subscribe = [this](Session& s, std::uint32_t channel, std::uint32_t sub) { send_kept(s, channel, sub); };
     server_->on_request = [this](std::string_view payload) { return take_request(payload); };
@@ -738,9 +815,16 @@ class FoxgloveWs final : public rt::Component {
     const std::string page = "http://" + address_ + ":" + std::to_string(server_->port()) + "/";
     // At warn level, so that it shows whatever the pipeline's log level: without it the
     // operator cannot command.
-    if (page_ && !token_.empty()) ctx_->log().warn("operator page: {}#token={} (commands need this token)", page, token_);
-    else if (page_) ctx_->log().info("operator page: {} (view only: no commands configured)", page);
-    else if (!token_.empty()) ctx_->log().warn("commands on {} need the token {}", kRequestChannel, token_);
+    std::string line;
+    if (page_ && !token_.empty()) line = "operator page: " + page + "#token=" + token_ + " (commands need this token)";
+    else if (!token_.empty()) line = std::string("commands on ") + kRequestChannel + " need the token " + token_;
+    if (line.empty()) {
+      if (page_) ctx_->log().info("operator page: {} (view only: no commands configured)", page);
+    } else if (ctx_->log().should_log(spdlog::level::warn)) {
+      ctx_->log().warn("{}", line);
+    } else {  // a log level above warn would hide it: without it the operator cannot command
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
   }
 
   void serve() {
@@ -769,8 +853,7 @@ class FoxgloveWs final : public rt::Component {
       l.unlock();
       thread_.join();
     }
-    server_.reset();
-    for (auto& k : kept_cdr_) k = {};
+    server_.reset();  // kept_cdr_ stays: its readers delivered the latched messages already
   }
 
   std::shared_ptr<const std::vector<std::uint8_t>> encode(const Channel& c, const Newest& n) {
@@ -845,11 +928,7 @@ class FoxgloveWs final : public rt::Component {
   // Server thread: a request the page published; the status it gets back.
   std::pair<int, std::string> take_request(std::string_view payload) {
     Parsed p = parse_request(payload, token_, "operator-page");
-    if (!p.request) {
-      requests_refused_.fetch_add(1, std::memory_order_relaxed);
-      ctx_->log().warn("operator page: request refused: {}", p.error);
-      return {2, "refused: " + p.error};
-    }
+    if (!p.request) return refuse(p.error);
     std::string what;
     if (const auto* c = std::get_if<msgs::OperatorCommand>(&*p.request)) {
       if (!command_out_) return refuse("commands are not taken from the page here (its commands list lacks operator/command)");
@@ -859,18 +938,39 @@ class FoxgloveWs final : public rt::Component {
       if (!mission_out_) return refuse("missions are not taken from the page here (its commands list lacks mission/request)");
       what = "mission " + m.mission_id + " (" + std::to_string(m.goals.size()) + " goals)";
     }
+    // Published by the next step, so only while steps run (not while stopped, backing off
+    // after a fault, or disabled).
+    const auto since_step = std::chrono::steady_clock::now().time_since_epoch().count() - last_step_.load(std::memory_order_relaxed);
+    if (last_step_.load(std::memory_order_relaxed) == 0 ||
+        since_step > std::chrono::duration_cast<std::chrono::steady_clock::duration>(kStepSilence).count())
+      return refuse("the live view is not stepping (stopped or faulted): nothing would be published");
+    // At most kBurst at once and kPerSecond beyond: the consumers' queues (the guards', the
+    // mission's) hold 8 and are read at 10 Hz, so nothing accepted is pushed out of them.
+    const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    budget_ = std::min(kBurst, budget_ + (now_s - budget_at_) * kPerSecond);
+    budget_at_ = now_s;
+    if (budget_ < 1.0) return refuse("busy: at most " + std::to_string(static_cast<int>(kPerSecond)) + " requests a second");
     {
       std::lock_guard l(requests_m_);
-      if (requests_.size() >= kMaxWaitingRequests) return refuse("busy: " + std::to_string(kMaxWaitingRequests) + " requests wait");
       requests_.push_back(std::move(*p.request));
     }
+    budget_ -= 1.0;
     requests_accepted_.fetch_add(1, std::memory_order_relaxed);
     ctx_->log().info("operator page: {}", what);
     return {0, "accepted: " + what};
   }
+  // Logged at most once a second (the count is in the status): anyone who can connect could
+  // otherwise fill the log. The text has its control characters replaced.
   std::pair<int, std::string> refuse(std::string why) {
-    requests_refused_.fetch_add(1, std::memory_order_relaxed);
-    ctx_->log().warn("operator page: request refused: {}", why);
+    const auto n = requests_refused_.fetch_add(1, std::memory_order_relaxed) + 1;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_refusal_log_ >= std::chrono::seconds(1)) {
+      std::string text = why;
+      for (char& c : text)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+      ctx_->log().warn("operator page: request refused: {} ({} refused in all)", text, n);
+      last_refusal_log_ = now;
+    }
     return {2, "refused: " + why};
   }
 
@@ -914,6 +1014,10 @@ class FoxgloveWs final : public rt::Component {
   std::vector<Kept> kept_json_;   // the server thread's: by channel index
   std::deque<Request> requests_;  // under requests_m_
   std::atomic<std::uint64_t> requests_accepted_{0}, requests_refused_{0};
+  std::atomic<std::int64_t> last_step_{0};  // steady clock, ns; 0: not stepping
+  double budget_ = kBurst, budget_at_ = 0;   // the server thread's request budget
+  std::chrono::steady_clock::time_point last_refusal_log_{};
+  std::vector<std::string> hosts_, origins_;
   std::atomic<bool> flush_posted_{false};
   rt::Time last_report_{std::numeric_limits<std::int64_t>::min() / 2};
 };

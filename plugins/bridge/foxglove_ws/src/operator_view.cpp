@@ -22,6 +22,12 @@ json polyline(const std::vector<msgs::Point2>& pts) {
   return a;
 }
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+// At most `n` bytes of `s`, not cutting a UTF-8 sequence.
+std::string utf8_prefix(const std::string& s, std::size_t n) {
+  if (s.size() <= n) return s;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return s.substr(0, n);
+}
 
 const char* class_name(msgs::ObjectClass c) {
   static constexpr const char* kNames[] = {"unknown", "car", "truck", "bus", "bicycle", "motorcycle", "pedestrian", "animal"};
@@ -126,7 +132,7 @@ std::string scene_json(const SceneInputs& in, rt::Time now) {
         if (!best || pr.probability > best->probability) best = &pr;
       if (best && !best->points.empty()) {
         json pts = json::array();
-        const std::size_t step = std::max<std::size_t>(1, best->points.size() / 12);
+        const std::size_t step = std::max<std::size_t>(1, (best->points.size() + 11) / 12);
         for (std::size_t i = 0; i < best->points.size(); i += step) pts.push_back(xy(best->points[i].x, best->points[i].y));
         item["prediction"] = pts;
       }
@@ -177,7 +183,9 @@ OperatorView::Update OperatorView::poll(rt::Time now) {
   if (auto m = map_->latest_if_new()) u.map = map_json(*m);
   if (auto d = diagnostics_->latest_if_new()) u.diagnostics = diagnostics_json(*d);
   // The scene: the newest of each (latest() does not consume), rebuilt when any is new.
-  bool fresh = !scene_sent_;
+  // At least once a second even when nothing changed: the page tells a quiet stack from a
+  // silent server by it.
+  bool fresh = !scene_sent_ || now - last_scene_ >= std::chrono::seconds(1);
   fresh |= pose_->latest_if_new() != nullptr;  // each marked seen; latest() below reads the newest
   fresh |= state_->latest_if_new() != nullptr;
   fresh |= objects_->latest_if_new() != nullptr;
@@ -187,6 +195,7 @@ OperatorView::Update OperatorView::poll(rt::Time now) {
   fresh |= mission_->latest_if_new() != nullptr;
   if (!fresh) return u;
   scene_sent_ = true;
+  last_scene_ = now;
   const auto pose = pose_->latest();
   const auto state = state_->latest();
   const auto objects = objects_->latest();
@@ -203,19 +212,20 @@ OperatorView::Update OperatorView::poll(rt::Time now) {
 Parsed parse_request(std::string_view payload, const std::string& token, const std::string& source) {
   const json j = json::parse(payload, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return {std::nullopt, "a request is a JSON object"};
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (it.key() != "token" && it.key() != "command" && it.key() != "mission" && it.key() != "reason")
-      return {std::nullopt, "unknown field '" + it.key().substr(0, 32) + "' (token, command, mission, reason)"};
-  // The token first: without it nothing else is looked at. Constant time over its length.
+  // The token first: without it nothing else is looked at (nor named back). Constant time
+  // over its length.
   if (!j.contains("token") || !j["token"].is_string()) return {std::nullopt, "no token (the one printed at start)"};
   const std::string given = j["token"];
   unsigned diff = given.size() == token.size() ? 0u : 1u;
   for (std::size_t i = 0; i < token.size(); ++i) diff |= static_cast<unsigned char>(token[i] ^ (i < given.size() ? given[i] : 0));
   if (diff != 0 || token.empty()) return {std::nullopt, "wrong token"};
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "token" && it.key() != "command" && it.key() != "mission" && it.key() != "reason")
+      return {std::nullopt, "unknown field '" + utf8_prefix(it.key(), 32) + "' (token, command, mission, reason)"};
   std::string reason;
   if (j.contains("reason")) {
     if (!j["reason"].is_string()) return {std::nullopt, "reason: not a string"};
-    reason = j["reason"].get<std::string>().substr(0, 200);
+    reason = utf8_prefix(j["reason"].get<std::string>(), 200);
   }
   if (j.contains("command") == j.contains("mission")) return {std::nullopt, "a request has either command or mission"};
   if (j.contains("command")) {
@@ -234,12 +244,13 @@ Parsed parse_request(std::string_view payload, const std::string& token, const s
   if (!m.is_object()) return {std::nullopt, "mission: not an object"};
   for (auto it = m.begin(); it != m.end(); ++it)
     if (it.key() != "id" && it.key() != "kind" && it.key() != "goals")
-      return {std::nullopt, "mission: unknown field '" + it.key().substr(0, 32) + "' (id, kind, goals)"};
+      return {std::nullopt, "mission: unknown field '" + utf8_prefix(it.key(), 32) + "' (id, kind, goals)"};
   msgs::MissionRequest r;
   if (!m.contains("id") || !m["id"].is_string() || m["id"].get<std::string>().empty() || m["id"].get<std::string>().size() > 64)
     return {std::nullopt, "mission.id: a string of 1 to 64 characters"};
   r.mission_id = m["id"];
-  const std::string kind = m.contains("kind") && m["kind"].is_string() ? m["kind"].get<std::string>() : "new";
+  if (m.contains("kind") && !m["kind"].is_string()) return {std::nullopt, "mission.kind: new, append or cancel"};
+  const std::string kind = m.contains("kind") ? m["kind"].get<std::string>() : "new";
   if (kind == "new") r.kind = msgs::MissionRequest::Kind::kNew;
   else if (kind == "append") r.kind = msgs::MissionRequest::Kind::kAppend;
   else if (kind == "cancel") r.kind = msgs::MissionRequest::Kind::kCancel;

@@ -51,7 +51,8 @@ class OperatorView {
   // `objects`: the object list shown (prediction/objects carries the predictions too).
   OperatorView(runtime::Context& ctx, const std::string& objects, std::optional<vehicles::VehicleDescription> vehicle);
   // What changed since the last poll, as JSON (null when unchanged); the scene is rebuilt
-  // from the newest of each of its topics whenever any of them changed.
+  // from the newest of each of its topics whenever any of them changed, and at least once a
+  // second.
   struct Update {
     std::optional<std::string> map, scene, diagnostics;
   };
@@ -69,6 +70,7 @@ class OperatorView {
   runtime::Reader<runtime::DiagnosticSummary>* diagnostics_;
   std::optional<vehicles::VehicleDescription> vehicle_;
   bool scene_sent_ = false;
+  runtime::Time last_scene_{0};
 };
 
 // A request from the page: an operator command or a mission request, ready to publish.

@@ -38,6 +38,12 @@ TEST_CASE("a page request needs the exact token, is checked field by field, and 
   CHECK(parse({{"token", kToken}, {"command", "pause"}, {"mission", json::object()}}).error ==
         "a request has either command or mission");
   CHECK(parse({{"token", kToken}, {"command", "pause"}, {"reason", 5}}).error == "reason: not a string");
+  // Without the token, nothing of the request is named back.
+  CHECK(parse({{"token", "x"}, {"speed", 3}}).error == "wrong token");
+  // A long reason is cut, not inside a UTF-8 character.
+  const auto cut = parse({{"token", kToken}, {"command", "pause"}, {"reason", std::string(199, 'a') + "\u00e9"}});
+  REQUIRE(cut.request);
+  CHECK(std::get<msgs::OperatorCommand>(*cut.request).reason == std::string(199, 'a'));
 }
 
 TEST_CASE("a mission from the page: new, append and cancel, goals checked") {
@@ -61,6 +67,7 @@ TEST_CASE("a mission from the page: new, append and cancel, goals checked") {
   CHECK(err({{"goals", {{1, 2}}}}) == "mission.id: a string of 1 to 64 characters");
   CHECK(err({{"id", std::string(65, 'a')}, {"goals", {{1, 2}}}}) == "mission.id: a string of 1 to 64 characters");
   CHECK(err({{"id", "m"}, {"kind", "later"}, {"goals", {{1, 2}}}}) == "mission.kind: new, append or cancel");
+  CHECK(err({{"id", "m"}, {"kind", 2}, {"goals", {{1, 2}}}}) == "mission.kind: new, append or cancel");
   CHECK(err({{"id", "m"}}) == "mission.goals: 1 to 64 goals");
   CHECK(err({{"id", "m"}, {"goals", json::array()}}) == "mission.goals: 1 to 64 goals");
   CHECK(err({{"id", "m"}, {"goals", std::vector<std::vector<double>>(65, {1.0, 2.0})}}) == "mission.goals: 1 to 64 goals");

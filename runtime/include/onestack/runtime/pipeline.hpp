@@ -30,6 +30,9 @@ class Pipeline;
 // One component instance with its context, trigger and fault bookkeeping.
 class ComponentSlot {
  public:
+  // The component goes first: its destructor may still use its context, logger and status
+  // (a disabled component is never stopped, so its threads may run until here).
+  ~ComponentSlot();
   const std::string& name() const { return config_.name; }
   const std::string& factory_name() const { return config_.component; }
   const SourceLocation& where() const { return config_.where; }  // in the pipeline file
