@@ -17,14 +17,7 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-}  // namespace
+using onestack::test::read_text;
 
 TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics, bad requests get a status") {
   INFO("needs Node.js (" ONESTACK_NODE ") and the npm packages of tools/install-deps");
@@ -43,25 +36,12 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
          "  - {name: live, component: foxglove_ws, params: {port: 0, max_clients: 2, topics: [localization/pose, "
          "planning/trajectory, control/command], allowed_origins: [\"https://app.foxglove.dev\"]}}\n";
   const fs::path log = dir / "stack.log";
-  const pid_t stack = fork();
-  if (stack == 0) {
-    std::freopen(log.c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    const std::string pipeline = (dir / "live.yaml").string();
-    execl(ONESTACK_BINARY, ONESTACK_BINARY, "run", pipeline.c_str(), "--duration", "30", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t stack = onestack::test::spawn_run(dir / "live.yaml", log, 30);
   REQUIRE(stack > 0);
   // The port the server chose, from its log line.
-  std::string port;
-  const std::regex url(R"(ws://127\.0\.0\.1:(\d+))");
-  for (int i = 0; i < 100 && port.empty(); ++i) {
-    std::smatch m;
-    const std::string text = slurp(log);
-    if (std::regex_search(text, m, url)) port = m[1];
-    else std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  INFO(slurp(log));
+  const auto found = onestack::test::wait_for_log(log, std::regex(R"(ws://127\.0\.0\.1:(\d+))"), 100);
+  const std::string port = found.empty() ? "" : found[1];
+  INFO(read_text(log));
   REQUIRE_FALSE(port.empty());
   const auto r = onestack::test::run_shell("NODE_PATH=\"" ONESTACK_NODE_MODULES "\" \"" ONESTACK_NODE "\" \"" +
                                            (onestack::test::source_dir() / "tests/foxglove/ws_client.js").string() +
@@ -76,7 +56,7 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
                            (onestack::test::source_dir() / "tests/foxglove/ws_client.js").string() + "\" " + port +
                            " hold > \"" + held.string() + "\" 2>&1 &";
   REQUIRE(std::system(hold.c_str()) == 0);
-  for (int i = 0; i < 100 && slurp(held).find("holding") == std::string::npos; ++i)
+  for (int i = 0; i < 100 && read_text(held).find("holding") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(stack, SIGINT);
@@ -84,10 +64,10 @@ TEST_CASE("a Foxglove client subscribes to the running stack, decodes its topics
   waitpid(stack, &status, 0);
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
-  for (int i = 0; i < 50 && slurp(held).find("closed") == std::string::npos; ++i)
+  for (int i = 0; i < 50 && read_text(held).find("closed") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  INFO(slurp(held));
-  CHECK_THAT(slurp(held), Catch::Contains("closed 1001"));
+  INFO(read_text(held));
+  CHECK_THAT(read_text(held), Catch::Contains("closed 1001"));
   fs::remove_all(dir);
 }
 

@@ -17,14 +17,7 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-}  // namespace
+using onestack::test::read_text;
 
 TEST_CASE("the operator page in Chromium: mission, pause and resume from the page, a failing component's row red") {
   INFO("needs Node.js (" ONESTACK_NODE "), Chromium (" ONESTACK_CHROMIUM ") and the npm packages of tools/install-deps");
@@ -61,30 +54,14 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
          "  - {name: live, component: foxglove_ws, params: {port: 0, vehicle: " << vehicle
       << ", commands: [operator/command, mission/request]}}\n";
   const fs::path log = dir / "stack.log";
-  const pid_t stack = fork();
-  if (stack == 0) {
-    std::freopen(log.c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    const std::string pipeline = (dir / "page.yaml").string();
-    execl(ONESTACK_BINARY, ONESTACK_BINARY, "run", pipeline.c_str(), "--duration", "150", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t stack = onestack::test::spawn_run(dir / "page.yaml", log, 150);
   REQUIRE(stack > 0);
   // The page's address and token, as printed at start (at warn level: shown whatever the
   // log level).
-  std::string port, token;
-  const std::regex page(R"(operator page: http://127\.0\.0\.1:(\d+)/#token=([0-9a-f]{32}) )");
-  for (int i = 0; i < 150 && port.empty(); ++i) {
-    std::smatch m;
-    const std::string text = slurp(log);
-    if (std::regex_search(text, m, page)) {
-      port = m[1];
-      token = m[2];
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  }
-  INFO(slurp(log));
+  const auto found = onestack::test::wait_for_log(
+      log, std::regex(R"(operator page: http://127\.0\.0\.1:(\d+)/#token=([0-9a-f]{32}) )"), 150);
+  const std::string port = found.empty() ? "" : found[1], token = found.empty() ? "" : found[2];
+  INFO(read_text(log));
   REQUIRE_FALSE(port.empty());
   // The scenario's own goal.
   const char* shots = std::getenv("ONESTACK_PAGE_SCREENSHOTS");  // docs' screenshots: tools/operator-screenshots
@@ -100,7 +77,7 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"fault_to_red_ms\""));
   // The stack saw the page's commands and the fault, and shut down cleanly.
-  const std::string text = slurp(log);
+  const std::string text = read_text(log);
   CHECK_THAT(text, Catch::Contains("operator pause"));
   CHECK_THAT(text, Catch::Contains("request refused: wrong token"));
   CHECK_THAT(text, Catch::Contains("deliberate failure"));

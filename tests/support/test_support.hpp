@@ -3,9 +3,13 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,6 +53,37 @@ inline CommandResult run_shell(const std::string& command) {
 // Runs the onestack binary with `args` (a shell-quoted string).
 inline CommandResult run_onestack(const std::string& args) {
   return run_shell(std::string("\"") + ONESTACK_BINARY + "\" " + args);
+}
+
+// A whole file as text ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// `onestack run PIPELINE --duration S` in a child process, its stderr into `log`; the pid.
+inline pid_t spawn_run(const std::filesystem::path& pipeline, const std::filesystem::path& log, int duration_s) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    const std::string file = pipeline.string(), duration = std::to_string(duration_s);
+    execl(ONESTACK_BINARY, ONESTACK_BINARY, "run", file.c_str(), "--duration", duration.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Polls `log` every 100 ms, `tries` times, until `re` matches: the match's groups (empty when
+// it never did).
+inline std::vector<std::string> wait_for_log(const std::filesystem::path& log, const std::regex& re, int tries) {
+  for (int i = 0; i < tries; ++i) {
+    std::smatch m;
+    const std::string text = read_text(log);
+    if (std::regex_search(text, m, re)) return std::vector<std::string>(m.begin(), m.end());
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return {};
 }
 
 inline void load_project_plugins(runtime::PluginRegistry& reg) { reg.scan({plugin_dir()}); }
