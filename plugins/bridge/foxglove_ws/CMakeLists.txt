@@ -40,7 +40,7 @@ const PageAsset* find_page_asset(std::string_view path) {
 ]=] @ONLY)
 
 onestack_add_plugin(foxglove_ws SOURCES src/foxglove_ws.cpp src/operator_view.cpp ${page_cpp}
-  LIBRARIES onestack::dds onestack::vehicles Boost::boost Threads::Threads nlohmann_json::nlohmann_json)
+  LIBRARIES onestack::dds onestack::map onestack::vehicles Boost::boost Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(foxglove_ws PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 if(ONESTACK_BUILD_TESTS)

@@ -813,8 +813,8 @@ class FoxgloveWs final : public rt::Component {
     url_ = "ws://" + address_ + ":" + std::to_string(server_->port());
     ctx_->log().info("Foxglove WebSocket server on {} ({} channels)", url_, channels_.size());
     const std::string page = "http://" + address_ + ":" + std::to_string(server_->port()) + "/";
-    // At warn level, so that it shows whatever the pipeline's log level: without it the
-    // operator cannot command.
+    // Without the token the operator cannot command: at warn level, or on stderr when the
+    // log level hides warnings.
     std::string line;
     if (page_ && !token_.empty()) line = "operator page: " + page + "#token=" + token_ + " (commands need this token)";
     else if (!token_.empty()) line = std::string("commands on ") + kRequestChannel + " need the token " + token_;
@@ -822,7 +822,7 @@ class FoxgloveWs final : public rt::Component {
       if (page_) ctx_->log().info("operator page: {} (view only: no commands configured)", page);
     } else if (ctx_->log().should_log(spdlog::level::warn)) {
       ctx_->log().warn("{}", line);
-    } else {  // a log level above warn would hide it: without it the operator cannot command
+    } else {
       std::fprintf(stderr, "%s\n", line.c_str());
     }
   }
