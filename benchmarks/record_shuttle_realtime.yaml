@@ -22,7 +22,7 @@ components:
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}
   - {name: planner, component: centerline_planner, params: {vehicle: ../vehicles/ez10_shuttle.yaml}}
-  - {name: guard, component: collision_guard}
+  - {name: guard, component: collision_guard, params: {vehicle: ../vehicles/ez10_shuttle.yaml}}
   - {name: controller, component: pure_pursuit, params: {vehicle: ../vehicles/ez10_shuttle.yaml}, priority: 10}
   - name: recorder
     component: mcap_recorder

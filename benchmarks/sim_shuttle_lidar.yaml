@@ -20,6 +20,6 @@ components:
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}
   - {name: planner, component: centerline_planner, params: {vehicle: ../vehicles/ez10_shuttle.yaml}}
-  - {name: guard, component: collision_guard}
+  - {name: guard, component: collision_guard, params: {vehicle: ../vehicles/ez10_shuttle.yaml}}
   - {name: controller, component: pure_pursuit, params: {vehicle: ../vehicles/ez10_shuttle.yaml}, priority: 10}
   - {name: judge, component: sim_judge, params: {scenario: ../configs/scenarios/parked_car_block.yaml, vehicle: ../vehicles/ez10_shuttle.yaml, report_dir: ""}}

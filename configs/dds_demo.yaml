@@ -22,7 +22,7 @@ components:
   - {name: mission, component: route_mission}
   - {name: maneuver, component: route_area}
   - {name: planner, component: centerline_planner, params: {vehicle: ../vehicles/cocar.yaml}}
-  - {name: guard, component: collision_guard}
+  - {name: guard, component: collision_guard, params: {vehicle: ../vehicles/cocar.yaml}}
   - {name: controller, component: pure_pursuit, params: {vehicle: ../vehicles/cocar.yaml}, priority: 10}
   - name: dds
     component: dds_bridge

@@ -5,6 +5,8 @@
 // two, remap the first one's output and the second one's input to a topic between them.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "onestack/msgs/curvepoints.hpp"
 #include "onestack/msgs/environment.hpp"
@@ -75,6 +77,8 @@ class GuardStage : public Stage {
   using ComponentFor = GuardComponent<Impl>;
   // `out` starts as a copy of the input trajectory; modify it. Return true while triggered.
   virtual bool guard(const GuardInputs& in, msgs::Curvepoints& out) = 0;
+  // Why the last guard() was triggered, for the status ("" when it gives no reason).
+  virtual std::string_view violation() const { return {}; }
 };
 
 template <class Impl>
@@ -112,7 +116,12 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     if (hold_.held)
       this->ctx_->status().warn(std::string("operator ") + msgs::to_string(hold_.last.command) + ": holding the vehicle",
                                 {{"source", hold_.last.source}, {"reason", hold_.last.reason}});
-    else if (triggered) this->ctx_->status().warn("triggered: braking profile applied");
+    else if (triggered) {
+      // Into kept storage: a triggered guard reports every cycle without allocating.
+      const std::string_view why = this->impl_.violation();
+      status_text_.assign("triggered: ").append(why.empty() ? std::string_view("braking profile applied") : why);
+      this->ctx_->status().warn(status_text_);
+    }
     else this->ctx_->status().ok();
   }
 
@@ -124,6 +133,7 @@ class GuardComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::OccupancyGrid>* costmap_ = nullptr;
   runtime::Reader<msgs::OperatorCommand>* operator_ = nullptr;
   OperatorHold hold_;
+  std::string status_text_;
   runtime::Writer<msgs::Curvepoints> out_;
   std::uint64_t generation_ = 0;
 };

@@ -1,44 +1,88 @@
 #pragma once
 // Collision guard (paper Sec. II-G1): checks the trajectory against the predicted objects
-// over a time horizon. Triggered (initially, and on a violation) it replaces the velocities
-// by a braking profile; when the violation is gone it applies an acceleration profile from
-// the vehicle's current speed up to the planned speeds, then passes the plan through.
+// over a time horizon (the ego covered by three circles along its length, each object by its
+// bounding circle, at the times the trajectory reaches each point). A missing or stale object
+// list (or costmap, when it is used) is a violation, not a pass. Triggered (initially, and on a violation) it replaces the
+// velocities by a braking profile; when the violation is gone it applies an acceleration
+// profile from the vehicle's current speed up to the planned speeds, then passes the plan
+// through. Both profiles stay within the vehicle's limits.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "onestack/stages/guard_stage.hpp"
+#include "onestack/vehicles/vehicle.hpp"
 
 namespace onestack::plugins {
 namespace rt = onestack::runtime;
 
 class CollisionGuard final : public stages::GuardStage {
  public:
+  struct Options {
+    vehicles::VehicleDescription vehicle;
+    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0,
+           max_input_age = 0.5;
+    bool use_costmap = true;
+  };
+
   static rt::ParamSchema schema() {
     rt::ParamSchema s;
-    s.add_double("horizon", 3.0, "s", "look this far ahead along the trajectory", 0.5, 20)
+    s.add_string("vehicle", "", "vehicle file: its limits bound the braking and acceleration profiles (required)")
+        .add_double("horizon", 3.0, "s", "look this far ahead along the trajectory", 0.5, 20)
         .add_double("ego_radius", 1.1, "m", "radius of each of the ego's three covering circles", 0.2, 5)
         .add_double("ego_length", 4.6, "m", "length covered by the circles", 0.5, 30)
         .add_double("margin", 0.3, "m", "extra clearance", 0, 5)
-        .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration", 0.5, 10)
-        .add_double("recover_accel", 1.0, "m/s^2", "acceleration profile after a release", 0.1, 10)
-        .add_bool("use_costmap", true, "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the body's centre line");
+        .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
+        .add_double("recover_accel", 1.0, "m/s^2",
+                    "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
+        .add_double("max_input_age", 0.5, "s", "an object list or costmap older than this (by its stamp) is a violation", 0.05, 10)
+        .add_bool("use_costmap", true,
+                  "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the "
+                  "body's centre line; a missing or stale costmap is then a violation");
     return s;
   }
+
+  CollisionGuard() = default;
+  explicit CollisionGuard(Options o) { set(std::move(o)); }
+
   void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
     const auto& p = ctx.params();
-    horizon_ = p.get_double("horizon");
-    radius_ = p.get_double("ego_radius");
-    length_ = p.get_double("ego_length");
-    margin_ = p.get_double("margin");
-    brake_ = p.get_double("brake_decel");
-    recover_ = p.get_double("recover_accel");
-    use_costmap_ = p.get_bool("use_costmap");
+    const std::string v = p.get_string("vehicle");
+    if (v.empty()) throw std::invalid_argument("vehicle: the vehicle file is needed (its limits bound the profiles)");
+    Options o;
+    o.vehicle = vehicles::VehicleDescription::load(ctx.resolve_path(v));
+    o.horizon = p.get_double("horizon");
+    o.ego_radius = p.get_double("ego_radius");
+    o.ego_length = p.get_double("ego_length");
+    o.margin = p.get_double("margin");
+    o.brake_decel = p.get_double("brake_decel");
+    o.recover_accel = p.get_double("recover_accel");
+    o.max_input_age = p.get_double("max_input_age");
+    o.use_costmap = p.get_bool("use_costmap");
+    set(std::move(o));
+    if (brake_ < o_.brake_decel) ctx.log().info("brake_decel {} m/s^2 above the vehicle's max_deceleration: {} m/s^2 used", o_.brake_decel, brake_);
   }
   void start() override { state_ = State::kTriggered; }
 
+  // The last violation's reason ("" when none).
+  std::string_view violation() const override { return why_; }
+
   bool guard(const stages::GuardInputs& in, msgs::Curvepoints& out) override {
-    const bool violation = (in.objects && collides(*in.trajectory, *in.objects)) ||
-                           (use_costmap_ && in.costmap && blocked(*in.trajectory, *in.costmap));
+    why_ = inputs_missing(in);
+    if (!*why_ && collides(*in.trajectory, *in.objects)) why_ = kObjectAhead;
+    if (!*why_ && o_.use_costmap && blocked(*in.trajectory, *in.costmap)) why_ = kObstacleAhead;
+    const bool violation = *why_ != '\0';
+    if (ctx_ && why_ != logged_) {  // each change of reason once (static texts: compared by address)
+      // Inputs gone missing or stale are a fault of the stack (warn); an object ahead is not.
+      const bool input_fault = violation && why_ != kObjectAhead && why_ != kObstacleAhead;
+      ctx_->log().log(input_fault ? spdlog::level::warn : spdlog::level::info, "{}{}", violation ? "triggered: " : "released",
+                      why_);
+      logged_ = why_;
+    }
     const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0;
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
@@ -55,19 +99,41 @@ class CollisionGuard final : public stages::GuardStage {
 
  private:
   enum class State { kTriggered, kRecovering, kNominal };
+  static constexpr const char* kObjectAhead = "an object within the margin along the trajectory";
+  static constexpr const char* kObstacleAhead = "an obstacle in the costmap on the path";
+
+  void set(Options o) {
+    o_ = std::move(o);
+    // The profiles stay within what the vehicle can do.
+    brake_ = o_.vehicle.max_deceleration > 0 ? std::min(o_.brake_decel, o_.vehicle.max_deceleration) : o_.brake_decel;
+    recover_ = o_.vehicle.max_acceleration > 0 ? std::min(o_.recover_accel, o_.vehicle.max_acceleration) : o_.recover_accel;
+  }
+
+  // Missing, stale or unusable inputs: what is wrong, or "".
+  const char* inputs_missing(const stages::GuardInputs& in) const {
+    const auto age = [&](rt::Time stamp) { return rt::to_seconds(in.now - stamp); };
+    if (!in.objects) return "no object list yet";
+    if (age(in.objects->stamp) > o_.max_input_age) return "the object list is stale";
+    if (o_.use_costmap) {
+      if (!in.costmap) return "no costmap yet";
+      if (age(in.costmap->stamp) > o_.max_input_age) return "the costmap is stale";
+      if (!in.costmap->valid()) return "the costmap is unusable";
+    }
+    return "";
+  }
 
   bool collides(const msgs::Curvepoints& t, const msgs::ObjectList& objects) const {
     double time = 0;
-    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= horizon_; ++i) {
+    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
       for (const auto& o : objects.objects) {
         const auto pos = predicted(o, time);
-        const double r = radius_ + std::hypot(o.extent.x, o.extent.y) / 2 * 0.8 + margin_;
-        for (double off : {-length_ / 3, 0.0, length_ / 3}) {
-          const double cx = p.x + (off + length_ / 2 - 1.0) * std::cos(p.heading);
-          const double cy = p.y + (off + length_ / 2 - 1.0) * std::sin(p.heading);
+        const double r = o_.ego_radius + std::hypot(o.extent.x, o.extent.y) / 2 * 0.8 + o_.margin;
+        for (double off : {-o_.ego_length / 3, 0.0, o_.ego_length / 3}) {
+          const double cx = p.x + (off + o_.ego_length / 2 - 1.0) * std::cos(p.heading);
+          const double cy = p.y + (off + o_.ego_length / 2 - 1.0) * std::sin(p.heading);
           if (std::hypot(cx - pos.x, cy - pos.y) < r) return true;
         }
       }
@@ -79,18 +145,17 @@ class CollisionGuard final : public stages::GuardStage {
   // The costmap is inflated by the vehicle's inscribed radius: a cell of 253 or 254 on the
   // body's centre line means the body touches an obstacle there (255, unknown, does not).
   bool blocked(const msgs::Curvepoints& t, const msgs::OccupancyGrid& g) const {
-    if (!g.valid()) return false;  // an unusable grid: the objects still guard (the planner reports the grid)
     const auto cost = [&](double x, double y) -> int {
       const std::uint8_t* c = g.cell_at(x, y);
       return c ? *c : 0;
     };
     double time = 0;
-    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= horizon_; ++i) {
+    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
       const double c = std::cos(p.heading), s = std::sin(p.heading);
-      for (double along = -1.0; along <= length_ - 1.0 + 1e-9; along += g.resolution) {
+      for (double along = -1.0; along <= o_.ego_length - 1.0 + 1e-9; along += g.resolution) {
         const int k = cost(p.x + along * c, p.y + along * s);
         if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return true;
       }
@@ -112,9 +177,13 @@ class CollisionGuard final : public stages::GuardStage {
     return {o.position.x + o.velocity * std::cos(o.heading) * t, o.position.y + o.velocity * std::sin(o.heading) * t};
   }
 
-  double horizon_ = 3, radius_ = 1.1, length_ = 4.6, margin_ = 0.3, brake_ = 4, recover_ = 1;
-  bool use_costmap_ = true;
+
+  Options o_;
+  double brake_ = 4, recover_ = 1;
   State state_ = State::kTriggered;
+  const char* why_ = "";  // static texts: reporting allocates nothing
+  const char* logged_ = "";
+  rt::Context* ctx_ = nullptr;
 };
 
 }  // namespace onestack::plugins

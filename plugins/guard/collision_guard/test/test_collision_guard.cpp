@@ -18,16 +18,36 @@ msgs::Object standing(double x, double y) {
   o.extent = {4.5, 1.8, 1.5};
   return o;
 }
-}  // namespace
-
-TEST_CASE("the guard starts triggered, brakes on a predicted collision and recovers") {
-  plugins::CollisionGuard g;
-  g.start();
+vehicles::VehicleDescription vehicle(const std::string& name) {
+  return vehicles::VehicleDescription::load(std::string(ONESTACK_SOURCE_DIR) + "/vehicles/" + name + ".yaml");
+}
+plugins::CollisionGuard::Options options(const std::string& name = "cocar") {
+  plugins::CollisionGuard::Options o;
+  o.vehicle = vehicle(name);
+  return o;
+}
+// Inputs with a fresh, empty object list and costmap at time 0.
+stages::GuardInputs inputs(double speed = 8.0) {
   stages::GuardInputs in;
   in.trajectory = straight();
   auto state = std::make_shared<msgs::VehicleState>();
-  state->speed = 8.0;
+  state->speed = speed;
   in.vehicle = state;
+  in.objects = std::make_shared<msgs::ObjectList>();
+  auto grid = std::make_shared<msgs::OccupancyGrid>();
+  grid->resolution = 0.2, grid->width = grid->height = 200;
+  grid->origin.position = {-5, -20, 0};
+  grid->cells.assign(200 * 200, msgs::OccupancyGrid::kFree);
+  in.costmap = grid;
+  return in;
+}
+}  // namespace
+
+TEST_CASE("the guard starts triggered, brakes on a predicted collision and recovers") {
+  plugins::CollisionGuard g(options());
+  g.start();
+  stages::GuardInputs in = inputs();
+  auto state = std::const_pointer_cast<msgs::VehicleState>(in.vehicle);
   auto objects = std::make_shared<msgs::ObjectList>();
   in.objects = objects;
 
@@ -63,21 +83,13 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
 }
 
 TEST_CASE("the guard brakes for the costmap: an inscribed or lethal cell under the body's path, not for unknown") {
-  plugins::CollisionGuard g;
+  plugins::CollisionGuard g(options());
   g.start();
-  stages::GuardInputs in;
-  in.trajectory = straight();
-  auto state = std::make_shared<msgs::VehicleState>();
-  state->speed = 8.0;
-  in.vehicle = state;
-  auto grid = std::make_shared<msgs::OccupancyGrid>();
-  grid->resolution = 0.2, grid->width = grid->height = 200;
-  grid->origin.position = {-5, -20, 0};
-  grid->cells.assign(200 * 200, msgs::OccupancyGrid::kFree);
+  stages::GuardInputs in = inputs();
+  auto grid = std::const_pointer_cast<msgs::OccupancyGrid>(in.costmap);
   const auto cell = [&](double x, double y) -> std::uint8_t& {
     return grid->cells[static_cast<std::size_t>((y + 20) / 0.2) * 200 + static_cast<std::size_t>((x + 5) / 0.2)];
   };
-  in.costmap = grid;
   msgs::Curvepoints out = *in.trajectory;
   CHECK_FALSE(g.guard(in, out));  // all free: the plan passes (after the initial recovery)
   // unknown ahead (behind an obstacle, never seen) is no reason to brake
@@ -98,4 +110,63 @@ TEST_CASE("the guard brakes for the costmap: an inscribed or lethal cell under t
   }
   out = *in.trajectory;
   CHECK_FALSE(g.guard(in, out));
+}
+
+TEST_CASE("a missing or stale object list or costmap is a violation, not a pass") {
+  plugins::CollisionGuard g(options());
+  g.start();
+  auto check = [&](stages::GuardInputs in, const std::string& why) {
+    msgs::Curvepoints out = *in.trajectory;
+    CHECK(g.guard(in, out));
+    CHECK(g.violation() == why);
+    CHECK(out.points[40].velocity == 0);  // 20 m at 4 m/s^2 from 8 m/s: a standstill
+  };
+  auto in = inputs();
+  in.now = runtime::from_seconds(10.0);
+  std::const_pointer_cast<msgs::ObjectList>(in.objects)->stamp = runtime::from_seconds(9.8);
+  std::const_pointer_cast<msgs::OccupancyGrid>(in.costmap)->stamp = runtime::from_seconds(9.8);
+  msgs::Curvepoints out = *in.trajectory;
+  CHECK_FALSE(g.guard(in, out));  // fresh (0.2 s old) and empty: the plan passes
+  CHECK(g.violation().empty());
+  auto none = in;
+  none.objects.reset();
+  check(none, "no object list yet");
+  auto old = in;
+  auto stale = std::make_shared<msgs::ObjectList>();
+  stale->stamp = runtime::from_seconds(9.4);  // 0.6 s > max_input_age 0.5 s
+  old.objects = stale;
+  check(old, "the object list is stale");
+  auto no_grid = in;
+  no_grid.costmap.reset();
+  check(no_grid, "no costmap yet");
+  auto old_grid = in;
+  auto grid = std::make_shared<msgs::OccupancyGrid>(*in.costmap);
+  grid->stamp = runtime::from_seconds(9.0);
+  old_grid.costmap = grid;
+  check(old_grid, "the costmap is stale");
+  auto bad_grid = in;
+  auto empty = std::make_shared<msgs::OccupancyGrid>();
+  empty->stamp = in.now;
+  bad_grid.costmap = empty;
+  check(bad_grid, "the costmap is unusable");
+  // Without the costmap in use, none is needed.
+  auto o = options();
+  o.use_costmap = false;
+  plugins::CollisionGuard without(o);
+  without.start();
+  out = *no_grid.trajectory;
+  without.guard(no_grid, out);
+  out = *no_grid.trajectory;
+  CHECK_FALSE(without.guard(no_grid, out));
+}
+
+TEST_CASE("the braking profile stays within the vehicle's deceleration limit") {
+  // The shuttle brakes at most 3 m/s^2 (its file), whatever brake_decel says (4).
+  plugins::CollisionGuard g(options("ez10_shuttle"));
+  g.start();
+  auto in = inputs(5.0);
+  std::const_pointer_cast<msgs::ObjectList>(in.objects)->objects = {standing(10, 0)};
+  msgs::Curvepoints out = *in.trajectory;
+  REQUIRE(g.guard(in, out));
+  CHECK(out.points[4].velocity == Approx(std::sqrt(25 - 2 * 3.0 * 2.0)).margin(1e-6));  // 3 m/s^2 over 2 m
 }
