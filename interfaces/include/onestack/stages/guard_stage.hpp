@@ -92,6 +92,7 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap, true);
     operator_ = this->template input<msgs::OperatorCommand>(ctx, topics::kOperatorCommand, true);
     out_ = ctx.writer<msgs::Curvepoints>(topics::kGuardedTrajectory, {.pool_slots = 4});
+    status_text_.reserve(runtime::StatusReporter::kMessageReserve);  // no allocation when a reason first shows
     this->configure_impl(ctx, runtime::Trigger::on_message(topics::kPlannedTrajectory));
   }
   void step() override {
