@@ -1,15 +1,14 @@
 #pragma once
 // Collision guard (paper Sec. II-G1): checks the trajectory against the predicted objects
 // over a time horizon (the ego covered by three circles along its length, each object by its
-// bounding circle, at the times the trajectory reaches each point). A missing or stale object
-// list (or costmap, when it is used) is a violation, not a pass. Triggered (initially, and on a violation) it replaces the
-// velocities by a braking profile; when the violation is gone it applies an acceleration
-// profile from the vehicle's current speed up to the planned speeds, then passes the plan
-// through. Both profiles stay within the vehicle's limits.
+// bounding circle, at the times the trajectory reaches each point). A missing or stale
+// object list (or costmap, when it is used) is a violation, not a pass. Triggered
+// (initially, and on a violation) it replaces the velocities by a braking profile; when the
+// violation is gone it applies an acceleration profile from the vehicle's current speed up
+// to the planned speeds, then passes the plan through. Both profiles stay within the
+// vehicle's limits.
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <optional>
 #include <string>
 #include <string_view>
 
