@@ -47,7 +47,7 @@ TEST_CASE("the operator page in Chromium: mission, pause and resume from the pag
          "  - {name: mission, component: route_mission}\n"
          "  - {name: maneuver, component: route_area}\n"
          "  - {name: planner, component: centerline_planner, params: {vehicle: " << vehicle << "}}\n"
-         "  - {name: guard, component: collision_guard, params: {vehicle: " << vehicle << ", use_costmap: false}}\n"
+         "  - {name: guard, component: collision_guard, params: {vehicle: " << vehicle << "}}\n"
          "  - {name: controller, component: pure_pursuit, params: {vehicle: " << vehicle << "}, priority: 10}\n"
          "  - {name: faulty, component: example_thrower, on_error: {policy: disable}, params: {fail_when_file: "
       << fault.string() << "}}\n"

@@ -25,6 +25,9 @@ struct GuardInputs {
   std::shared_ptr<const msgs::VehicleState> vehicle;
   std::shared_ptr<const msgs::ObjectList> objects;
   std::shared_ptr<const msgs::OccupancyGrid> costmap;
+  // Whether the pipeline has a writer of perception/costmap at all (a perception stand-in
+  // may publish none): a guard can tell "not yet" from "never".
+  bool costmap_written = true;
 };
 
 // Caps velocities from the car index on by sqrt(v0^2 + 2 a s) (a < 0 brakes to a stop)
@@ -97,7 +100,7 @@ class GuardComponent final : public StageAdapterBase<Impl> {
   }
   void step() override {
     GuardInputs in{this->ctx_->now(), in_->latest(), pose_->latest(), vehicle_->latest(), objects_->latest(),
-                   costmap_->latest()};
+                   costmap_->latest(), costmap_->topic().has_writer()};
     while (auto c = operator_->take()) {
       using K = msgs::OperatorCommand::Kind;
       if (c->command == K::kRecordStart || c->command == K::kRecordStop) continue;  // the recorder's

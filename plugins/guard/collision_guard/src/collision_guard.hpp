@@ -40,7 +40,7 @@ class CollisionGuard final : public stages::GuardStage {
         .add_double("max_input_age", 0.5, "s", "an object list or costmap older than this (by its stamp) is a violation", 0.05, 10)
         .add_bool("use_costmap", true,
                   "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the "
-                  "body's centre line; a missing or stale costmap is then a violation");
+                  "body's centre line; a missing or stale costmap is then a violation (unless no component writes one)");
     return s;
   }
 
@@ -73,7 +73,7 @@ class CollisionGuard final : public stages::GuardStage {
   bool guard(const stages::GuardInputs& in, msgs::Curvepoints& out) override {
     why_ = inputs_missing(in);
     if (!*why_ && collides(*in.trajectory, *in.objects)) why_ = kObjectAhead;
-    if (!*why_ && o_.use_costmap && blocked(*in.trajectory, *in.costmap)) why_ = kObstacleAhead;
+    if (!*why_ && o_.use_costmap && in.costmap && blocked(*in.trajectory, *in.costmap)) why_ = kObstacleAhead;
     const bool violation = *why_ != '\0';
     if (ctx_ && why_ != logged_) {  // each change of reason once (static texts: compared by address)
       // Inputs gone missing or stale are a fault of the stack (warn); an object ahead is not.
@@ -113,7 +113,7 @@ class CollisionGuard final : public stages::GuardStage {
     const auto age = [&](rt::Time stamp) { return rt::to_seconds(in.now - stamp); };
     if (!in.objects) return "no object list yet";
     if (age(in.objects->stamp) > o_.max_input_age) return "the object list is stale";
-    if (o_.use_costmap) {
+    if (o_.use_costmap && (in.costmap || in.costmap_written)) {  // a pipeline without a costmap source checks objects only
       if (!in.costmap) return "no costmap yet";
       if (age(in.costmap->stamp) > o_.max_input_age) return "the costmap is stale";
       if (!in.costmap->valid()) return "the costmap is unusable";

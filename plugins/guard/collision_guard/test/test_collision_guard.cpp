@@ -149,6 +149,11 @@ TEST_CASE("a missing or stale object list or costmap is a violation, not a pass"
   empty->stamp = in.now;
   bad_grid.costmap = empty;
   check(bad_grid, "the costmap is unusable");
+  // A pipeline with no writer of the costmap (the ground-truth stand-in) checks objects only.
+  auto unwritten = no_grid;
+  unwritten.costmap_written = false;
+  out = *unwritten.trajectory;
+  CHECK_FALSE(g.guard(unwritten, out));
   // Without the costmap in use, none is needed.
   auto o = options();
   o.use_costmap = false;
