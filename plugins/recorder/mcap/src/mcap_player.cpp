@@ -2,16 +2,18 @@
 // recorded publication times. `onestack replay` puts one in the place of each component
 // whose outputs are fed from the recording, with that component's name and trigger, so the
 // deterministic scheduler orders every step as in the recorded run.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <limits>
 #include <deque>
-#include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "onestack/dds/convert.hpp"
+#include "onestack/dds/edge.hpp"
 #include "onestack/dds/schema.hpp"
 #include "onestack/mcap/reader.hpp"
 #include "onestack/runtime/numbers.hpp"
@@ -52,20 +54,24 @@ struct ReplayForm<msgs::OperatorCommand> {
   static constexpr const char* kType = "onestack_msgs/msg/OperatorCommand";
 };
 
+// A type replays when it has a ReplayForm.
+template <class Msg, class = void>
+struct Replays : std::false_type {};
+template <class Msg>
+struct Replays<Msg, std::void_t<typename ReplayForm<Msg>::Sample>> : std::true_type {};
+
 // Calls `f.template operator()<Msg>()` for the message type of a topic table type that
-// replays; false for any other.
+// replays; false for any other (the edge's type switch, dds::with_edge_message, filtered).
 template <class F>
 bool with_replay_message(std::string_view type, F&& f) {
-  auto call = [&]<class Msg>() {
-    f.template operator()<Msg>();
-    return true;
-  };
-  if (type == msgs::PointCloud::kTypeName) return call.template operator()<msgs::PointCloud>();
-  if (type == msgs::Pose::kTypeName) return call.template operator()<msgs::Pose>();
-  if (type == msgs::VehicleState::kTypeName) return call.template operator()<msgs::VehicleState>();
-  if (type == msgs::MissionRequest::kTypeName) return call.template operator()<msgs::MissionRequest>();
-  if (type == msgs::OperatorCommand::kTypeName) return call.template operator()<msgs::OperatorCommand>();
-  return false;
+  bool replays = false;
+  dds::with_edge_message(type, [&]<class Msg>() {
+    if constexpr (Replays<Msg>::value) {
+      f.template operator()<Msg>();
+      replays = true;
+    }
+  });
+  return replays;
 }
 
 std::vector<double> numbers(const std::string& text) {
