@@ -86,23 +86,19 @@ TEST_CASE("the live view's command settings are checked: one writer per topic, k
                  "  - {name: page_b, component: foxglove_ws, params: {port: 0, commands: [operator/command]}}\n");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("topic 'operator/command' has two writers: 'page_a' and 'page_b'"));
-  r = check("other.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [control/command]}}\n");
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("commands[0]: 'control/command' is neither operator/command nor mission/request"));
-  r = check("twice.yaml",
-            "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [mission/request, mission/request]}}\n");
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("commands[1]: 'mission/request' is named twice"));
-  r = check("token.yaml",
-            "  - {name: page, component: foxglove_ws, params: {port: 0, commands: [operator/command], token: short}}\n");
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("token: at least 16 characters"));
-  r = check("objects.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, objects: mission/status}}\n");
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("objects: 'mission/status' is neither perception/objects nor prediction/objects"));
-  r = check("none.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0, page: false}}\n");
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::Contains("topics: nothing to offer (and page: false)"));
+  // Settings refused at configure, each with its reason.
+  const std::pair<std::string, std::string> refused[] = {
+      {"{port: 0, commands: [control/command]}", "commands[0]: 'control/command' is neither operator/command nor mission/request"},
+      {"{port: 0, commands: [mission/request, mission/request]}", "commands[1]: 'mission/request' is named twice"},
+      {"{port: 0, commands: [operator/command], token: short}", "token: at least 16 characters"},
+      {"{port: 0, objects: mission/status}", "objects: 'mission/status' is neither perception/objects nor prediction/objects"},
+      {"{port: 0, page: false}", "topics: nothing to offer (and page: false)"}};
+  for (const auto& [params, why] : refused) {
+    INFO(params);
+    r = check("refused.yaml", "  - {name: page, component: foxglove_ws, params: " + params + "}\n");
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(why));
+  }
   // The page alone, without CDR topics, is a valid live view.
   r = check("page.yaml", "  - {name: page, component: foxglove_ws, params: {port: 0}}\n");
   CHECK(r.exit_code == 0);
