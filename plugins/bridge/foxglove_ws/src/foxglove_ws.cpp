@@ -744,13 +744,13 @@ class FoxgloveWs final : public rt::Component {
         }
     }
     if (any && server_ && !flush_posted_.exchange(true)) asio::post(server_->ioc(), [this] { flush(); });
-    // The page's requests, in the order they came.
-    std::deque<Request> requests;
+    // The page's requests, in the order they came (swapped into a kept deque: a step with
+    // none allocates nothing).
     {
       std::lock_guard l(requests_m_);
-      requests.swap(requests_);
+      publishing_.swap(requests_);
     }
-    for (auto& r : requests) {
+    for (auto& r : publishing_) {
       if (auto* c = std::get_if<msgs::OperatorCommand>(&r)) {
         c->stamp = ctx_->now();
         command_out_->publish(std::move(*c));
@@ -759,6 +759,7 @@ class FoxgloveWs final : public rt::Component {
         mission_out_->publish(std::move(*m));
       }
     }
+    publishing_.clear();
     const rt::Time now = ctx_->now();
     if (now - last_report_ >= std::chrono::milliseconds(100)) report(now);
   }
@@ -1013,6 +1014,7 @@ class FoxgloveWs final : public rt::Component {
   std::vector<Newest> kept_cdr_;  // the server thread's: latched topics' last message
   std::vector<Kept> kept_json_;   // the server thread's: by channel index
   std::deque<Request> requests_;  // under requests_m_
+  std::deque<Request> publishing_;  // the step's
   std::atomic<std::uint64_t> requests_accepted_{0}, requests_refused_{0};
   std::atomic<std::int64_t> last_step_{0};  // steady clock, ns; 0: not stepping
   double budget_ = kBurst, budget_at_ = 0;   // the server thread's request budget
