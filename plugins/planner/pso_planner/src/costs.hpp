@@ -1,0 +1,152 @@
+#pragma once
+// The PSO planner's cost terms: an open set of classes. A term looks at one rollout (its
+// poses and their projections onto the reference) and the scene, and returns a soft cost
+// (weighted by the term) and a hard violation (> 0: the rollout is infeasible by that
+// much). A partner adds a term by deriving from CostTerm and handing it to the optimiser;
+// nothing in the optimiser changes. Weights are parameters of the plugin (README).
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "rollout.hpp"
+#include "scene.hpp"
+
+namespace onestack::pso {
+
+struct Cost {
+  double soft = 0;  // unweighted; the optimiser multiplies by the term's weight
+  double hard = 0;  // >= 0; any > 0 makes the rollout infeasible
+};
+
+struct Evaluated {
+  const std::vector<PoseSample>& poses;
+  const std::vector<Frenet>& frenet;
+  double dt = 0.1;
+};
+
+class CostTerm {
+ public:
+  explicit CostTerm(double weight) : weight_(weight) {}
+  virtual ~CostTerm() = default;
+  virtual std::string_view name() const = 0;
+  virtual Cost evaluate(const Evaluated& e, const Scene& s) const = 0;
+  double weight() const { return weight_; }
+
+ private:
+  double weight_;
+};
+
+// Minus the distance gained along the reference (m).
+class ProgressTerm final : public CostTerm {
+ public:
+  using CostTerm::CostTerm;
+  std::string_view name() const override { return "progress"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+};
+
+// Integral of the squared lateral offset from the lane centre (m² s).
+class LaneOffsetTerm final : public CostTerm {
+ public:
+  using CostTerm::CostTerm;
+  std::string_view name() const override { return "lane_offset"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+};
+
+// Integral of a², jerk² and (v²κ)² with their own factors; hard above the lateral bound.
+class ComfortTerm final : public CostTerm {
+ public:
+  ComfortTerm(double weight, double accel_factor, double jerk_factor, double lateral_factor, double lateral_bound)
+      : CostTerm(weight), fa_(accel_factor), fj_(jerk_factor), fl_(lateral_factor), lat_bound_(lateral_bound) {}
+  std::string_view name() const override { return "comfort"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  double fa_, fj_, fl_, lat_bound_;
+};
+
+// Integral of (v − v_ref)² above the reference speed, `under_factor` × (v_ref − v)² below
+// it (small, so that a clearance or a stop outweighs it) and `overspeed_factor` × (v − limit)²
+// above the legal limit.
+class SpeedTerm final : public CostTerm {
+ public:
+  SpeedTerm(double weight, double under_factor, double overspeed_factor)
+      : CostTerm(weight), under_(under_factor), over_(overspeed_factor) {}
+  std::string_view name() const override { return "speed"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  double under_, over_;
+};
+
+// A required stop (red light's stop line, the route's goal): passing it is hard, unless the
+// start state cannot stop before it at `max_decel` (then the overshoot is soft).
+class StopTerm final : public CostTerm {
+ public:
+  StopTerm(double weight, double max_decel) : CostTerm(weight), d_max_(max_decel) {}
+  std::string_view name() const override { return "stop"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  double d_max_;
+};
+
+struct ClearanceParams {
+  double collision_margin = 0.3;  // m between boxes that is hard up to hard_horizon
+  double vru_margin = 0.5;        // m added for pedestrians and cyclists
+  double soft_clearance = 1.0;    // m beyond the margin where the soft cost starts
+  double hard_horizon = 4.0;      // s
+  double time_gap = 1.5;          // s to an object ahead in the path
+  double min_gap = 4.0;           // m at standstill
+  double gap_factor = 1.0;        // of (shortfall + shortfall²) of the gap against the clearance²
+  double lateral_overlap = 0.3;   // m: an object this close sideways is "in the path"
+};
+
+// Clearance of the footprint box to every predicted object box at the same time; the time
+// gap to objects ahead in the path.
+class ClearanceTerm final : public CostTerm {
+ public:
+  ClearanceTerm(double weight, ClearanceParams p) : CostTerm(weight), p_(p) {}
+  std::string_view name() const override { return "clearance"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  ClearanceParams p_;
+};
+
+// Cells under the body's axis (sampled every half width): inscribed or lethal is hard
+// (after the first `grace` m, so a start inside an inflated zone can still leave it),
+// unknown costs `unknown_cost`, free cost 0.
+class CostmapTerm final : public CostTerm {
+ public:
+  CostmapTerm(double weight, double unknown_cost, double grace) : CostTerm(weight), unknown_(unknown_cost), grace_(grace) {}
+  std::string_view name() const override { return "costmap"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  double unknown_, grace_;
+};
+
+// The footprint's corners against the driving area's free widths: outside is hard (beyond
+// where the start already was), closer than `margin` to an edge is soft.
+class AreaTerm final : public CostTerm {
+ public:
+  AreaTerm(double weight, double margin) : CostTerm(weight), margin_(margin) {}
+  std::string_view name() const override { return "driving_area"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+
+ private:
+  double margin_;
+};
+
+// Squared distance to the previous best at the same times (no jitter between cycles).
+class ConsistencyTerm final : public CostTerm {
+ public:
+  using CostTerm::CostTerm;
+  std::string_view name() const override { return "consistency"; }
+  Cost evaluate(const Evaluated& e, const Scene& s) const override;
+};
+
+// How far the footprint at `p` reaches beyond the area (m; <= 0 inside).
+double area_violation(const PoseSample& p, const Frenet& f, const Scene& s);
+
+}  // namespace onestack::pso
