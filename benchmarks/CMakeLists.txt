@@ -26,3 +26,5 @@ target_include_directories(onestack_bench_lidar PRIVATE ${CMAKE_SOURCE_DIR}/plug
 target_include_directories(onestack_bench_lidar SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
 target_link_libraries(onestack_bench_lidar PRIVATE onestack::lidar ${ONESTACK_PCL_LIBS} Boost::boost nlohmann_json::nlohmann_json)
 target_compile_definitions(onestack_bench_lidar PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(onestack_bench_pso pso_bench.cpp)
+target_link_libraries(onestack_bench_pso PRIVATE onestack::pso)

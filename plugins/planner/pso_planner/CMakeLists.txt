@@ -1,5 +1,5 @@
 # The PSO planner's core (no runtime) and its plugin.
-add_library(onestack_pso STATIC src/scene.cpp src/costs.cpp src/planner.cpp)
+add_library(onestack_pso STATIC src/scene.cpp src/costs.cpp src/planner.cpp src/capture.cpp)
 add_library(onestack::pso ALIAS onestack_pso)
 target_include_directories(onestack_pso PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(onestack_pso PUBLIC onestack::interfaces Threads::Threads)

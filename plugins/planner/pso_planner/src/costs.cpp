@@ -7,7 +7,7 @@ namespace onestack::pso {
 namespace {
 
 msgs::Point2 body_centre(const PoseSample& p, const EgoShape& e) {
-  return {p.x + e.to_centre * std::cos(p.heading), p.y + e.to_centre * std::sin(p.heading)};
+  return {p.x + e.to_centre * p.ch, p.y + e.to_centre * p.sh};
 }
 
 }  // namespace
@@ -72,10 +72,8 @@ Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
       // The time gap to an object ahead along the reference, when the rollout is beside it
       // (within the overlap band) where it reaches the object: a plan that steers round a
       // standing car owes it no gap, one that stays in the lane does.
-      if (!o.s.empty() && o.s[i] > e.frenet[i].s) {
-        const double rel = oh - s.reference.stations()[e.frenet[i].station].heading;
-        const double o_long = std::abs(o.half_length * std::cos(rel)) + std::abs(o.half_width * std::sin(rel));
-        const double o_lat = std::abs(o.half_length * std::sin(rel)) + std::abs(o.half_width * std::cos(rel));
+      if (i < o.s.size() && o.s[i] > e.frenet[i].s) {
+        const double o_long = o.along[i], o_lat = o.across[i];
         const double reach_s = o.s[i] - o_long - front;
         const auto it = std::partition_point(e.frenet.begin() + static_cast<std::ptrdiff_t>(i), e.frenet.end() - 1,
                                              [reach_s](const Frenet& f) { return f.s < reach_s; });
@@ -106,7 +104,7 @@ Cost CostmapTerm::evaluate(const Evaluated& e, const Scene& s) const {
   const int n = std::max(1, static_cast<int>(std::ceil(2 * reach / std::max(0.1, ego.half_width)))) + 1;
   for (std::size_t i = 1; i < e.poses.size(); ++i) {
     const auto& p = e.poses[i];
-    const double ch = std::cos(p.heading), sh = std::sin(p.heading);
+    const double ch = p.ch, sh = p.sh;
     for (int j = 0; j < n; ++j) {
       const double off = ego.to_centre - reach + (n > 1 ? 2 * reach * j / (n - 1) : 0.0);
       const std::uint8_t* cell = g.cell_at(p.x + off * ch, p.y + off * sh);
@@ -123,8 +121,7 @@ Cost CostmapTerm::evaluate(const Evaluated& e, const Scene& s) const {
 
 double area_violation(const PoseSample& p, const Frenet& f, const Scene& s) {
   const auto& st = s.reference.stations()[f.station];
-  const double nx = -std::sin(st.heading), ny = std::cos(st.heading);
-  const double ch = std::cos(p.heading), sh = std::sin(p.heading);
+  const double nx = st.nx, ny = st.ny, ch = p.ch, sh = p.sh;
   const EgoShape& e = s.ego;
   double worst = -1e9;
   for (double lx : {e.to_centre + e.half_length, e.to_centre - e.half_length})
@@ -154,6 +151,20 @@ Cost ConsistencyTerm::evaluate(const Evaluated& e, const Scene& s) const {
     c += (dx * dx + dy * dy) * e.dt;
   }
   return {c, 0};
+}
+
+std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double max_decel, double costmap_grace) {
+  std::vector<std::unique_ptr<CostTerm>> t;
+  t.push_back(std::make_unique<ProgressTerm>(w.progress));
+  t.push_back(std::make_unique<LaneOffsetTerm>(w.lane));
+  t.push_back(std::make_unique<ComfortTerm>(w.comfort, w.comfort_accel, w.comfort_jerk, w.comfort_lateral, w.lateral_bound));
+  t.push_back(std::make_unique<SpeedTerm>(w.speed, w.under_factor, w.overspeed_factor));
+  t.push_back(std::make_unique<StopTerm>(w.stop, max_decel));
+  t.push_back(std::make_unique<ClearanceTerm>(w.clearance, w.clearance_params));
+  t.push_back(std::make_unique<CostmapTerm>(w.costmap, w.unknown_cost, costmap_grace));
+  t.push_back(std::make_unique<AreaTerm>(w.area, w.area_margin));
+  t.push_back(std::make_unique<ConsistencyTerm>(w.consistency));
+  return t;
 }
 
 }  // namespace onestack::pso

@@ -97,7 +97,7 @@ struct ClearanceParams {
   double hard_horizon = 4.0;      // s
   double time_gap = 1.5;          // s to an object ahead in the path
   double min_gap = 4.0;           // m at standstill
-  double gap_factor = 1.0;        // of (shortfall + shortfall²) of the gap against the clearance²
+  double gap_factor = 0.2;        // of (shortfall + shortfall²) of the gap against the clearance²
   double lateral_overlap = 0.3;   // m: an object this close sideways is "in the path"
 };
 
@@ -145,6 +145,22 @@ class ConsistencyTerm final : public CostTerm {
   std::string_view name() const override { return "consistency"; }
   Cost evaluate(const Evaluated& e, const Scene& s) const override;
 };
+
+// The shipped set of terms and their weights (the plugin's parameters; README).
+struct TermWeights {
+  double progress = 0.5, lane = 1.0;
+  double comfort = 1.0, comfort_accel = 0.2, comfort_jerk = 0.2, comfort_lateral = 0.2, lateral_bound = 4.0;
+  double speed = 1.0, under_factor = 0.1, overspeed_factor = 20;
+  double stop = 10;
+  double clearance = 20;
+  ClearanceParams clearance_params;
+  double costmap = 5, unknown_cost = 0.05;
+  double area = 20, area_margin = 0.2;
+  double consistency = 0.2;
+};
+// The shipped terms in their order; `max_decel` bounds the stop term's "can still stop",
+// `costmap_grace` is the distance after which an occupied cell is hard (the half width).
+std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double max_decel, double costmap_grace);
 
 // How far the footprint at `p` reaches beyond the area (m; <= 0 inside).
 double area_violation(const PoseSample& p, const Frenet& f, const Scene& s);

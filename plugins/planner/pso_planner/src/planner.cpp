@@ -86,7 +86,7 @@ void Planner::set_stage(const Scene& scene, const StartState& start, const Node&
   const auto& st = scene.reference.stations();
   const std::size_t n = cs.knots, first = m * n / stages;
   const double seg = cs.horizon / static_cast<double>(n);
-  child.knots.assign(parent.knots.begin(), parent.knots.end());
+  if (&parent != &child) child.knots.assign(parent.knots.begin(), parent.knots.end());
   const auto pose_at = [&](double t) {
     return std::min(parent.poses.size() - 1, static_cast<std::size_t>(std::lround(t / cs.dt)));
   };
@@ -130,6 +130,12 @@ std::span<const std::vector<double>> Planner::tree_seeds(const StartState& s, co
       child.action = kActions[b % 3];
       set_stage(scene, s, parent, m, stages, child);
       rollout(cs, p_.limits, scene.reference, scene.start_station, s, child.knots.data(), child.poses, child.frenet, false);
+      // Cruise reads the reference speed where the vehicle is at each knot: once more from
+      // the child's own rollout (the parent's positions differ once the speed changes).
+      if (child.action == SpeedAction::kCruise) {
+        set_stage(scene, s, child, m, stages, child);
+        rollout(cs, p_.limits, scene.reference, scene.start_station, s, child.knots.data(), child.poses, child.frenet, false);
+      }
       child.cost = score(child.poses, child.frenet, scene, nullptr);
     };
     pool_.run(children, expand);

@@ -5,6 +5,7 @@
 // file turns the stage's inputs into its scene and its best rollout into Curvepoints.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@
 #include "onestack/map/routing_graph.hpp"
 #include "onestack/stages/planner_stage.hpp"
 #include "onestack/vehicles/vehicle.hpp"
+#include "capture.hpp"
 #include "planner.hpp"
 #include "to_curvepoints.hpp"
 
@@ -81,7 +83,9 @@ class PsoPlanner final : public stages::PlannerStage {
         .add_bool("use_costmap", true, "read perception/costmap")
         .add_double("w_area", 20, "1/(m^2 s)", "weight: footprint closer than area_margin to the driving area's edge", 0, 1000)
         .add_double("area_margin", 0.2, "m", "distance to the driving area's edge that starts to cost", 0, 2)
-        .add_double("w_consistency", 0.2, "1/(m^2 s)", "weight: squared distance to the previous plan at the same times", 0, 100);
+        .add_double("w_consistency", 0.2, "1/(m^2 s)", "weight: squared distance to the previous plan at the same times", 0, 100)
+        .add_string("capture", "", "file the planning inputs of every capture_every-th cycle go to (for onestack_bench_pso); empty: none")
+        .add_int("capture_every", 10, "", "capture every n-th cycle", 1, 100000);
     return s;
   }
 
@@ -127,26 +131,23 @@ class PsoPlanner final : public stages::PlannerStage {
       throw std::invalid_argument("dt: the horizon must hold at least one rollout step per knot");
     planner_.emplace(pp);
     auto& pl = *planner_;
-    pl.add_term(std::make_unique<pso::ProgressTerm>(p.get_double("w_progress")));
-    pl.add_term(std::make_unique<pso::LaneOffsetTerm>(p.get_double("w_lane")));
-    pl.add_term(std::make_unique<pso::ComfortTerm>(p.get_double("w_comfort"), p.get_double("comfort_accel"),
-                                                   p.get_double("comfort_jerk"), p.get_double("comfort_lateral"),
-                                                   p.get_double("lateral_bound")));
-    pl.add_term(std::make_unique<pso::SpeedTerm>(p.get_double("w_speed"), p.get_double("under_factor"),
-                                                 p.get_double("overspeed_factor")));
-    pl.add_term(std::make_unique<pso::StopTerm>(p.get_double("w_stop"), pp.limits.d_max));
-    pso::ClearanceParams cp;
-    cp.collision_margin = p.get_double("collision_margin");
-    cp.vru_margin = p.get_double("vru_margin");
-    cp.soft_clearance = p.get_double("soft_clearance");
-    cp.hard_horizon = p.get_double("hard_horizon");
-    cp.time_gap = p.get_double("time_gap");
-    cp.min_gap = p.get_double("min_gap");
-    cp.gap_factor = p.get_double("gap_factor");
-    pl.add_term(std::make_unique<pso::ClearanceTerm>(p.get_double("w_clearance"), cp));
-    pl.add_term(std::make_unique<pso::CostmapTerm>(p.get_double("w_costmap"), p.get_double("unknown_cost"), v.width / 2));
-    pl.add_term(std::make_unique<pso::AreaTerm>(p.get_double("w_area"), p.get_double("area_margin")));
-    pl.add_term(std::make_unique<pso::ConsistencyTerm>(p.get_double("w_consistency")));
+    pso::TermWeights w;
+    w.progress = p.get_double("w_progress"), w.lane = p.get_double("w_lane");
+    w.comfort = p.get_double("w_comfort"), w.comfort_accel = p.get_double("comfort_accel");
+    w.comfort_jerk = p.get_double("comfort_jerk"), w.comfort_lateral = p.get_double("comfort_lateral");
+    w.lateral_bound = p.get_double("lateral_bound");
+    w.speed = p.get_double("w_speed"), w.under_factor = p.get_double("under_factor");
+    w.overspeed_factor = p.get_double("overspeed_factor");
+    w.stop = p.get_double("w_stop");
+    w.clearance = p.get_double("w_clearance");
+    auto& cp = w.clearance_params;
+    cp.collision_margin = p.get_double("collision_margin"), cp.vru_margin = p.get_double("vru_margin");
+    cp.soft_clearance = p.get_double("soft_clearance"), cp.hard_horizon = p.get_double("hard_horizon");
+    cp.time_gap = p.get_double("time_gap"), cp.min_gap = p.get_double("min_gap"), cp.gap_factor = p.get_double("gap_factor");
+    w.costmap = p.get_double("w_costmap"), w.unknown_cost = p.get_double("unknown_cost");
+    w.area = p.get_double("w_area"), w.area_margin = p.get_double("area_margin");
+    w.consistency = p.get_double("w_consistency");
+    for (auto& t : pso::standard_terms(w, pp.limits.d_max, v.width / 2)) pl.add_term(std::move(t));
     scene_.ego.to_centre = v.reference_to_center();
     scene_.ego.half_length = v.length / 2, scene_.ego.half_width = v.width / 2;
     scene_.ego.radius = std::hypot(scene_.ego.half_length, scene_.ego.half_width);
@@ -161,6 +162,11 @@ class PsoPlanner final : public stages::PlannerStage {
     use_costmap_ = p.get_bool("use_costmap");
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     route_in_ = ctx.reader<msgs::Route>(topics::kRoute);
+    if (const std::string c = p.get_string("capture"); !c.empty()) {
+      capture_.open(ctx.resolve_path(c), std::ios::binary | std::ios::trunc);
+      if (!capture_) throw std::invalid_argument("capture: cannot write " + c);
+      capture_every_ = static_cast<std::uint64_t>(p.get_int("capture_every"));
+    }
     const std::size_t steps = pp.space.steps() + 1;
     scene_.previous.resize(steps);
     scene_.obstacles.reserve(64);
@@ -223,7 +229,7 @@ class PsoPlanner final : public stages::PlannerStage {
     scene_.costmap = use_costmap_ && in.costmap && in.costmap->valid() ? in.costmap.get() : nullptr;
     const pso::Frenet f0 = ref.project_global(start.x, start.y);
     scene_.start_station = f0.station;
-    pso::PoseSample p0{0, start.x, start.y, start.heading, start.kappa, start.v, start.a, 0};
+    const pso::PoseSample p0 = pso::PoseSample::at(start.x, start.y, start.heading, start.kappa, start.v, start.a);
     scene_.start_area_violation = pso::area_violation(p0, f0, scene_);
     // The previous best, shifted by the time since it was planned.
     const std::vector<double>* previous = nullptr;
@@ -244,6 +250,7 @@ class PsoPlanner final : public stages::PlannerStage {
         }
       }
     }
+    if (capture_.is_open() && cycle_ % capture_every_ == 0) pso::write_capture(capture_, pp.limits, start, scene_, previous);
     const pso::Result& r = planner_->plan(start, scene_, previous, cycle_++);
     prev_knots_.assign(r.knots.begin(), r.knots.end());
     prev_d0_ = f0.d, prev_v0_ = start.v, prev_time_ = in.now;
@@ -299,6 +306,8 @@ class PsoPlanner final : public stages::PlannerStage {
   std::vector<pso::PoseSample> prev_poses_;
   double prev_d0_ = 0, prev_v0_ = 0;
   rt::Time prev_time_{0};
+  std::ofstream capture_;
+  std::uint64_t capture_every_ = 10;
 };
 
 }  // namespace onestack::plugins

@@ -30,6 +30,10 @@ struct StartState {
 
 struct PoseSample {
   double t = 0, x = 0, y = 0, heading = 0, kappa = 0, v = 0, a = 0, s = 0;  // s: arc length driven
+  double ch = 1, sh = 0;  // cos and sin of the heading (kept by the rollout; the costs read them)
+  static PoseSample at(double x, double y, double heading, double kappa, double v, double a) {
+    return {0, x, y, heading, kappa, v, a, 0, std::cos(heading), std::sin(heading)};
+  }
 };
 
 // Horizon T split into N knots at t_k = k T / N (k = 1..N). A particle holds N lateral
@@ -61,16 +65,14 @@ inline double knot_value(const double* knots, std::size_t n, double start, doubl
 
 // One step of the bicycle-free point model: exact arc for curvature kappa over distance ds.
 inline void advance(PoseSample& p, double ds, double kappa) {
-  if (std::abs(kappa) * ds < 1e-6) {
-    const double h = p.heading + 0.5 * kappa * ds;
-    p.x += ds * std::cos(h), p.y += ds * std::sin(h);
-    p.heading += kappa * ds;
+  const double h1 = p.heading + kappa * ds, c1 = std::cos(h1), s1 = std::sin(h1);
+  if (std::abs(kappa) * ds < 1e-6) {  // the chord at the mean heading, to second order
+    p.x += ds * 0.5 * (p.ch + c1), p.y += ds * 0.5 * (p.sh + s1);
   } else {
-    const double h1 = p.heading + kappa * ds;
-    p.x += (std::sin(h1) - std::sin(p.heading)) / kappa;
-    p.y -= (std::cos(h1) - std::cos(p.heading)) / kappa;
-    p.heading = h1;
+    p.x += (s1 - p.sh) / kappa;
+    p.y -= (c1 - p.ch) / kappa;
   }
+  p.heading = h1, p.ch = c1, p.sh = s1;
   p.s += ds;
 }
 

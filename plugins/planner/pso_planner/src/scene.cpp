@@ -63,6 +63,7 @@ void Reference::build(const std::vector<msgs::Point2>& line, const std::vector<d
     const std::size_t a = k > 0 ? k - 1 : 0, b = std::min(n - 1, k + 1);
     if (b > a) st_[k].heading = std::atan2(st_[b].y - st_[a].y, st_[b].x - st_[a].x);
   }
+  for (auto& t : st_) t.nx = -std::sin(t.heading), t.ny = std::cos(t.heading);
 }
 
 Frenet Reference::project(double x, double y, std::size_t hint, std::size_t window) const {
@@ -90,6 +91,31 @@ Frenet Reference::project(double x, double y, std::size_t hint, std::size_t wind
   f.d = (hx * (y - a.y) - hy * (x - a.x)) / len;
   f.heading_error = 0;
   return f;
+}
+
+Frenet Reference::project_near(double x, double y, std::size_t hint) const {
+  if (st_.size() < 2) return {};
+  const auto dist2 = [&](std::size_t k) {  // segment k-1..k
+    const auto& a = st_[k - 1];
+    const auto& b = st_[k];
+    const double t = seg_param(a.x, a.y, b.x, b.y, x, y);
+    const double px = a.x + t * (b.x - a.x) - x, py = a.y + t * (b.y - a.y) - y;
+    return px * px + py * py;
+  };
+  std::size_t k = std::clamp<std::size_t>(hint, 1, st_.size() - 1);
+  double best = dist2(k);
+  while (k + 1 < st_.size()) {
+    const double d = dist2(k + 1);
+    if (d > best) break;
+    best = d, ++k;
+  }
+  while (k > 1) {
+    const double d = dist2(k - 1);
+    if (d >= best) break;
+    best = d, --k;
+  }
+  // The window search over this one segment gives the coordinates.
+  return project(x, y, k, 1);
 }
 
 Frenet Reference::project_global(double x, double y) const { return project(x, y, st_.size() / 2, st_.size()); }
@@ -202,13 +228,17 @@ void Scene::set_objects(const msgs::ObjectList* list, double age, std::size_t st
 void Scene::project_objects() {
   for (std::size_t k = 0; k < obstacle_count; ++k) {
     auto& o = obstacles[k];
-    o.s.resize(o.centre.size()), o.d.resize(o.centre.size());
+    const std::size_t n = o.centre.size();
+    o.s.resize(n), o.d.resize(n), o.along.resize(n), o.across.resize(n);
     if (reference.empty()) continue;
     std::size_t hint = 0;
-    for (std::size_t i = 0; i < o.centre.size(); ++i) {
-      const Frenet f = i == 0 ? reference.project_global(o.centre[i].x, o.centre[i].y) : reference.project(o.centre[i].x, o.centre[i].y, hint, 12);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Frenet f = i == 0 ? reference.project_global(o.centre[i].x, o.centre[i].y) : reference.project_near(o.centre[i].x, o.centre[i].y, hint);
       hint = f.station;
       o.s[i] = f.s, o.d[i] = f.d;
+      const double rel = o.heading[i] - reference.stations()[f.station].heading, c = std::abs(std::cos(rel)), sn = std::abs(std::sin(rel));
+      o.along[i] = o.half_length * c + o.half_width * sn;
+      o.across[i] = o.half_length * sn + o.half_width * c;
     }
   }
 }
@@ -220,7 +250,7 @@ void rollout(const ControlSpace& cs, const Limits& lim, const Reference& ref, st
   const double* vk = particle + n;
   const auto& st = ref.stations();
   poses.resize(steps + 1), frenet.resize(steps + 1);
-  PoseSample p{0, s0.x, s0.y, s0.heading, std::clamp(s0.kappa, -lim.kappa_max, lim.kappa_max), std::max(0.0, s0.v), s0.a, 0};
+  PoseSample p = PoseSample::at(s0.x, s0.y, s0.heading, std::clamp(s0.kappa, -lim.kappa_max, lim.kappa_max), std::max(0.0, s0.v), s0.a);
   Frenet f = ref.project(p.x, p.y, start_station, 40);
   const double d0 = f.d;
   poses[0] = p, frenet[0] = f;
@@ -235,11 +265,11 @@ void rollout(const ControlSpace& cs, const Limits& lim, const Reference& ref, st
     const std::size_t j = std::min(st.size() - 1, f.station + static_cast<std::size_t>(std::lround(look / ref.ds())));
     const double d = knot_value(dk, n, d0, t1 + look / std::max(1.0, p.v), cs.horizon);
     const auto& a = st[j];
-    const double tx = a.x - std::sin(a.heading) * d - p.x, ty = a.y + std::cos(a.heading) * d - p.y;
-    const double ly = -tx * std::sin(p.heading) + ty * std::cos(p.heading);
+    const double tx = a.x + a.nx * d - p.x, ty = a.y + a.ny * d - p.y;
+    const double ly = -tx * p.sh + ty * p.ch;
     const double kappa = 2 * ly / std::max(1.0, tx * tx + ty * ty);
     step_pose(p, lim, cs.dt, kappa, knot_value(vk, n, s0.v, t1, cs.horizon), (vk[k] - va) / seg, cs.tau_v);
-    f = ref.project(p.x, p.y, f.station, 12);
+    f = ref.project_near(p.x, p.y, f.station);
     poses[i] = p, frenet[i] = f;
   }
   if (!write_back) return;

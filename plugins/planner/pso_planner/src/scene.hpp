@@ -15,6 +15,7 @@ namespace onestack::pso {
 
 struct Station {
   double x = 0, y = 0, heading = 0, kappa = 0;
+  double nx = 0, ny = 1;  // unit normal to the left
   double s = 0;           // m along the reference (0 at its first station)
   double limit = 0;       // m/s legal limit here (lane, maneuver, vehicle)
   double v_ref = 0;       // m/s the speed term aims for: limit, curve and stop bounds
@@ -43,8 +44,12 @@ class Reference {
   // Projection with a monotone window search around `hint` (a station index).
   Frenet project(double x, double y, std::size_t hint, std::size_t window = 40) const;
   Frenet project_global(double x, double y) const;
+  // Local descent from `hint` (a point that moved at most a few stations since): walks to
+  // the nearest segment while the distance falls. For consecutive rollout poses.
+  Frenet project_near(double x, double y, std::size_t hint) const;
 
   const std::vector<Station>& stations() const { return st_; }
+  void assign(std::vector<Station> stations, double ds) { st_ = std::move(stations), ds_ = ds; }  // a captured reference
   double ds() const { return ds_; }
   bool empty() const { return st_.size() < 2; }
 
@@ -59,6 +64,7 @@ struct ObstacleTrack {
   std::vector<msgs::Point2> centre;
   std::vector<double> heading;
   std::vector<double> s, d;  // the centre projected onto the reference (Scene::project_objects)
+  std::vector<double> along, across;  // half extents along and across the reference there
   double half_length = 0, half_width = 0, radius = 0;
   double probability = 1;
   bool vulnerable = false;  // pedestrian or cyclist: the VRU margin applies

@@ -44,16 +44,9 @@ PlannerParams car_params(std::size_t threads = 1) {
   return p;
 }
 
+// The shipped terms and weights (the plugin's defaults).
 void add_default_terms(Planner& pl, double d_max) {
-  pl.add_term(std::make_unique<ProgressTerm>(0.5));
-  pl.add_term(std::make_unique<LaneOffsetTerm>(1.0));
-  pl.add_term(std::make_unique<ComfortTerm>(1.0, 0.2, 0.2, 0.2, 4.0));
-  pl.add_term(std::make_unique<SpeedTerm>(1.0, 0.1, 20));
-  pl.add_term(std::make_unique<StopTerm>(10, d_max));
-  pl.add_term(std::make_unique<ClearanceTerm>(20, ClearanceParams{}));
-  pl.add_term(std::make_unique<CostmapTerm>(5, 0.05, 0.95));
-  pl.add_term(std::make_unique<AreaTerm>(20, 0.2));
-  pl.add_term(std::make_unique<ConsistencyTerm>(0.2));
+  for (auto& t : standard_terms(TermWeights{}, d_max, 0.95)) pl.add_term(std::move(t));
 }
 
 // A standing box at (x, y) with the scene's steps.
@@ -85,7 +78,7 @@ TEST_CASE("rollout: zero offset and constant speed is a straight line at that sp
 TEST_CASE("rollout: the vehicle step at constant curvature is a circle of radius 1/kappa") {
   Limits lim = car_limits();
   const double kappa = 0.05, v = 5.0;  // 30 m driven on a 20 m radius
-  PoseSample p{0, 0, 0, 0, kappa, v, 0, 0};
+  PoseSample p = PoseSample::at(0, 0, 0, kappa, v, 0);
   for (int i = 0; i < 60; ++i) {
     step_pose(p, lim, 0.1, kappa, v, 0, 0.6);
     CHECK(std::hypot(p.x, p.y - 1 / kappa) == Approx(1 / kappa).margin(0.01));

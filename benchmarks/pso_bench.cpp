@@ -1,0 +1,94 @@
+// PSO planner: plan time per cycle and final cost against swarm size and iterations, on
+// planning inputs captured from scenario runs (pso_planner's `capture` parameter; the script
+// tools/bench-pso makes them from the suite).
+//   onestack_bench_pso CAPTURE... [--threads N] [--json FILE]
+// Every configuration plans every captured scene with a fresh planner (the shipped terms
+// and weights), one thread unless --threads; times are wall time of Planner::plan.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "capture.hpp"
+#include "planner.hpp"
+
+using Clock = std::chrono::steady_clock;
+using namespace onestack::pso;
+
+namespace {
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> files;
+  std::size_t threads = 1;
+  std::string json;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--threads" && i + 1 < argc) threads = std::stoul(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) json = argv[++i];
+    else files.push_back(a);
+  }
+  std::vector<Capture> scenes;
+  try {
+    for (const auto& f : files) {
+      std::ifstream in(f, std::ios::binary);
+      if (!in) {
+        std::fprintf(stderr, "error: cannot read %s\n", f.c_str());
+        return 2;
+      }
+      for (std::size_t k = 0;; ++k) {
+        Capture c;
+        if (!read_capture(in, c, k)) break;
+        scenes.push_back(std::move(c));
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  if (scenes.empty()) {
+    std::printf("skipped: no captured scenes given\n");
+    return 0;
+  }
+  for (auto& c : scenes) c.scene.costmap = c.scene.costmap ? &c.costmap : nullptr;  // after the vector moved
+  std::printf("%zu scenes, %zu thread(s)\n", scenes.size(), threads);
+  std::printf("%9s %10s %10s %10s %10s %12s %9s\n", "particles", "iterations", "median_ms", "p99_ms", "max_ms", "mean_cost", "feasible");
+  std::string out = "[";
+  for (std::size_t particles : {20, 40, 80})
+    for (std::size_t iterations : {5, 10, 20, 40}) {
+      std::vector<double> ms, cost;
+      std::size_t feasible = 0;
+      for (const auto& c : scenes) {
+        PlannerParams p;
+        p.limits = c.limits;
+        p.threads = threads;
+        p.swarm.particles = particles;
+        p.swarm.iterations = iterations;
+        Planner pl(p);
+        for (auto& t : standard_terms(TermWeights{}, c.limits.d_max, c.scene.ego.half_width)) pl.add_term(std::move(t));
+        const auto t0 = Clock::now();
+        const Result& r = pl.plan(c.start, c.scene, c.previous.empty() ? nullptr : &c.previous, 1);
+        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        cost.push_back(r.cost);
+        feasible += r.feasible;
+      }
+      double mean = 0;
+      for (double x : cost) mean += x / static_cast<double>(cost.size());
+      const double med = quantile(ms, 0.5), p99 = quantile(ms, 0.99), mx = *std::max_element(ms.begin(), ms.end());
+      std::printf("%9zu %10zu %10.2f %10.2f %10.2f %12.2f %8.1f%%\n", particles, iterations, med, p99, mx, mean,
+                  100.0 * static_cast<double>(feasible) / static_cast<double>(scenes.size()));
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%s{\"particles\":%zu,\"iterations\":%zu,\"median_ms\":%.3f,\"p99_ms\":%.3f,\"max_ms\":%.3f,\"mean_cost\":%.3f,\"feasible\":%zu}",
+                    out.size() > 1 ? "," : "", particles, iterations, med, p99, mx, mean, feasible);
+      out += buf;
+    }
+  out += "]\n";
+  if (!json.empty()) std::ofstream(json) << out;
+  return 0;
+}
