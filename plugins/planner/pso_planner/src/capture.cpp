@@ -6,7 +6,7 @@ namespace onestack::pso {
 namespace {
 
 constexpr std::uint32_t kMagic = 0x43534f50;  // "PSOC"
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 4;
 constexpr std::uint64_t kMaxCount = 1u << 26;
 
 template <class T>
@@ -53,6 +53,7 @@ void write_capture(std::ostream& out, const Limits& limits, const StartState& st
     const auto& o = s.obstacles[k];
     put_vec(out, o.centre, o.centre.size()), put_vec(out, o.heading, o.heading.size());
     put_vec(out, o.s, o.s.size()), put_vec(out, o.d, o.d.size());
+    put_vec(out, o.along, o.along.size()), put_vec(out, o.across, o.across.size());
     put(out, o.half_length), put(out, o.half_width), put(out, o.radius), put(out, o.probability);
     put<std::uint8_t>(out, o.vulnerable), put(out, o.id);
   }
@@ -62,6 +63,7 @@ void write_capture(std::ostream& out, const Limits& limits, const StartState& st
     put(out, g.resolution), put(out, g.width), put(out, g.height), put(out, g.origin.position.x), put(out, g.origin.position.y);
     put_vec(out, g.cells, g.cells.size());
   }
+  put_vec(out, s.lethal_begin, s.lethal_begin.size()), put_vec(out, s.lethal_d, s.lethal_d.size());
   put<std::uint8_t>(out, s.has_stop), put(out, s.stop_s);
   put_vec(out, s.previous, s.previous_count);
   put(out, s.ego);
@@ -86,8 +88,9 @@ bool read_capture(std::istream& in, Capture& c, std::size_t index) {
   c.scene.obstacles.resize(n);
   c.scene.obstacle_count = n;
   for (auto& o : c.scene.obstacles) {
-    r.get_vec(o.centre), r.get_vec(o.heading), r.get_vec(o.s), r.get_vec(o.d);
-    if (o.heading.size() != o.centre.size() || o.s.size() != o.centre.size() || o.d.size() != o.centre.size() || o.centre.empty())
+    r.get_vec(o.centre), r.get_vec(o.heading), r.get_vec(o.s), r.get_vec(o.d), r.get_vec(o.along), r.get_vec(o.across);
+    const std::size_t n = o.centre.size();
+    if (n == 0 || o.heading.size() != n || o.s.size() != n || o.d.size() != n || o.along.size() != n || o.across.size() != n)
       r.fail("obstacle arrays of different lengths");
     o.half_length = r.get<double>(), o.half_width = r.get<double>(), o.radius = r.get<double>(), o.probability = r.get<double>();
     o.vulnerable = r.get<std::uint8_t>() != 0, o.id = r.get<std::uint64_t>();
@@ -101,6 +104,12 @@ bool read_capture(std::istream& in, Capture& c, std::size_t index) {
     if (!g.valid()) r.fail("unusable costmap");
     c.scene.costmap = &c.costmap;
   }
+  r.get_vec(c.scene.lethal_begin), r.get_vec(c.scene.lethal_d);
+  if (!c.scene.lethal_begin.empty() && (c.scene.lethal_begin.size() != c.scene.reference.stations().size() + 1 ||
+                                        c.scene.lethal_begin.back() != c.scene.lethal_d.size()))
+    r.fail("lethal cells do not match the reference");
+  for (std::size_t k = 1; k < c.scene.lethal_begin.size(); ++k)
+    if (c.scene.lethal_begin[k] < c.scene.lethal_begin[k - 1]) r.fail("lethal cell offsets not increasing");
   c.scene.has_stop = r.get<std::uint8_t>() != 0, c.scene.stop_s = r.get<double>();
   r.get_vec(c.scene.previous);
   c.scene.previous_count = c.scene.previous.size();

@@ -72,7 +72,7 @@ Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
       // The time gap to an object ahead along the reference, when the rollout is beside it
       // (within the overlap band) where it reaches the object: a plan that steers round a
       // standing car owes it no gap, one that stays in the lane does.
-      if (i < o.s.size() && o.s[i] > e.frenet[i].s) {
+      if (i < o.along.size() && o.s[i] > e.frenet[i].s) {
         const double o_long = o.along[i], o_lat = o.across[i];
         const double reach_s = o.s[i] - o_long - front;
         const auto it = std::partition_point(e.frenet.begin() + static_cast<std::ptrdiff_t>(i), e.frenet.end() - 1,
@@ -97,24 +97,43 @@ Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
 
 Cost CostmapTerm::evaluate(const Evaluated& e, const Scene& s) const {
   Cost c;
-  if (!s.costmap) return c;
-  const auto& g = *s.costmap;
+  if (!s.costmap || s.lethal_begin.empty()) return c;
+  const auto& st = s.reference.stations();
   const EgoShape& ego = s.ego;
-  const double reach = std::max(0.0, ego.half_length - ego.half_width);
-  const int n = std::max(1, static_cast<int>(std::ceil(2 * reach / std::max(0.1, ego.half_width)))) + 1;
+  const double ds = s.reference.ds();
   for (std::size_t i = 1; i < e.poses.size(); ++i) {
     const auto& p = e.poses[i];
-    const double ch = p.ch, sh = p.sh;
-    for (int j = 0; j < n; ++j) {
-      const double off = ego.to_centre - reach + (n > 1 ? 2 * reach * j / (n - 1) : 0.0);
-      const std::uint8_t* cell = g.cell_at(p.x + off * ch, p.y + off * sh);
-      if (!cell) continue;
-      if (*cell == msgs::OccupancyGrid::kUnknown) c.soft += unknown_ * e.dt;
-      else if (*cell >= msgs::OccupancyGrid::kInscribed) {
-        c.soft += e.dt;
-        if (p.s > grace_) c.hard += e.dt;
-      } else c.soft += (*cell / 253.0) * e.dt;
+    const Frenet& f = e.frenet[i];
+    const auto& ref = st[f.station];
+    // The footprint in the reference frame: its extent along and across at this heading.
+    const double rel_c = std::abs(p.ch * std::cos(ref.heading) + p.sh * std::sin(ref.heading));
+    const double rel_s = std::abs(p.sh * std::cos(ref.heading) - p.ch * std::sin(ref.heading));
+    const double along = ego.half_length * rel_c + ego.half_width * rel_s;
+    const double across = ego.half_length * rel_s + ego.half_width * rel_c;
+    const double centre_s = f.s + ego.to_centre * rel_c;
+    const auto k0 = static_cast<std::ptrdiff_t>(std::floor((centre_s - along - margin_ - st.front().s) / ds));
+    const auto k1 = static_cast<std::ptrdiff_t>(std::ceil((centre_s + along + margin_ - st.front().s) / ds));
+    double worst = 0;  // deepest reach into margin + soft
+    for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(0, k0); k <= std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(st.size()) - 1, k1); ++k)
+      for (std::uint32_t q = s.lethal_begin[static_cast<std::size_t>(k)]; q < s.lethal_begin[static_cast<std::size_t>(k) + 1]; ++q)
+        worst = std::max(worst, across + margin_ + soft_ - std::abs(static_cast<double>(s.lethal_d[q]) - f.d));
+    if (worst > soft_ && p.s > grace_) c.hard += (worst - soft_) * e.dt;
+    c.soft += worst * e.dt;
+    // The gap to cells ahead in the lane the footprint covers.
+    const double need = gap_.min_gap + gap_.time_gap * p.v, front = centre_s + along;
+    const auto g1 = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(st.size()) - 1,
+                                             static_cast<std::ptrdiff_t>(std::ceil((front + need - st.front().s) / ds)));
+    for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(0, k1 + 1); k <= g1; ++k) {
+      bool hit = false;
+      for (std::uint32_t q = s.lethal_begin[static_cast<std::size_t>(k)]; q < s.lethal_begin[static_cast<std::size_t>(k) + 1] && !hit; ++q)
+        hit = std::abs(static_cast<double>(s.lethal_d[q]) - f.d) < across + gap_.lateral_overlap;
+      if (!hit) continue;
+      const double short_m = need - (st[static_cast<std::size_t>(k)].s - front);
+      if (short_m > 0) c.soft += gap_.gap_factor * (short_m + short_m * short_m) * e.dt;
+      break;
     }
+    const std::uint8_t* cell = s.costmap->cell_at(p.x + ego.to_centre * p.ch, p.y + ego.to_centre * p.sh);
+    if (cell && *cell == msgs::OccupancyGrid::kUnknown) c.soft += unknown_ * e.dt;
   }
   return c;
 }
@@ -147,8 +166,8 @@ Cost ConsistencyTerm::evaluate(const Evaluated& e, const Scene& s) const {
   double c = 0;
   const std::size_t n = std::min(s.previous_count, e.poses.size());
   for (std::size_t i = 1; i < n; ++i) {
-    const double dx = e.poses[i].x - s.previous[i].x, dy = e.poses[i].y - s.previous[i].y;
-    c += (dx * dx + dy * dy) * e.dt;
+    const double dd = e.frenet[i].d - s.previous[i];
+    c += dd * dd * e.dt;
   }
   return {c, 0};
 }
@@ -161,7 +180,10 @@ std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, doub
   t.push_back(std::make_unique<SpeedTerm>(w.speed, w.under_factor, w.overspeed_factor));
   t.push_back(std::make_unique<StopTerm>(w.stop, max_decel));
   t.push_back(std::make_unique<ClearanceTerm>(w.clearance, w.clearance_params));
-  t.push_back(std::make_unique<CostmapTerm>(w.costmap, w.unknown_cost, costmap_grace));
+  // The costmap's gap costs what an object's gap costs: its factor rescaled to this weight.
+  ClearanceParams gap = w.clearance_params;
+  gap.gap_factor = w.costmap > 0 ? gap.gap_factor * w.clearance / w.costmap : 0.0;
+  t.push_back(std::make_unique<CostmapTerm>(w.costmap, w.costmap_margin, w.costmap_soft, w.unknown_cost, costmap_grace, gap));
   t.push_back(std::make_unique<AreaTerm>(w.area, w.area_margin));
   t.push_back(std::make_unique<ConsistencyTerm>(w.consistency));
   return t;

@@ -113,17 +113,23 @@ class ClearanceTerm final : public CostTerm {
   ClearanceParams p_;
 };
 
-// Cells under the body's axis (sampled every half width): inscribed or lethal is hard
-// (after the first `grace` m, so a start inside an inflated zone can still leave it),
-// unknown costs `unknown_cost`, free cost 0.
+// Lethal costmap cells inside the driving area (Scene::set_costmap) under the footprint
+// grown by `margin`: hard (after the first `grace` m driven, so that a start already that
+// close can still leave); within `margin + soft` they cost (linear in the shortfall). Cells
+// ahead in the footprint's lane closer than the gap (min_gap + time_gap · v) cost
+// gap_factor · (shortfall + shortfall²) (ClearanceParams; standard_terms rescales the factor
+// so that it costs what an object's gap costs). An unknown cell under the body's centre costs
+// `unknown_cost` per second.
 class CostmapTerm final : public CostTerm {
  public:
-  CostmapTerm(double weight, double unknown_cost, double grace) : CostTerm(weight), unknown_(unknown_cost), grace_(grace) {}
+  CostmapTerm(double weight, double margin, double soft, double unknown_cost, double grace, ClearanceParams gap)
+      : CostTerm(weight), margin_(margin), soft_(soft), unknown_(unknown_cost), grace_(grace), gap_(gap) {}
   std::string_view name() const override { return "costmap"; }
   Cost evaluate(const Evaluated& e, const Scene& s) const override;
 
  private:
-  double unknown_, grace_;
+  double margin_, soft_, unknown_, grace_;
+  ClearanceParams gap_;
 };
 
 // The footprint's corners against the driving area's free widths: outside is hard (beyond
@@ -138,7 +144,8 @@ class AreaTerm final : public CostTerm {
   double margin_;
 };
 
-// Squared distance to the previous best at the same times (no jitter between cycles).
+// Squared lateral distance to the previous best at the same times (no path jitter between
+// cycles; lateral only, so that the previous plan's speed never holds the vehicle back).
 class ConsistencyTerm final : public CostTerm {
  public:
   using CostTerm::CostTerm;
@@ -154,7 +161,7 @@ struct TermWeights {
   double stop = 10;
   double clearance = 20;
   ClearanceParams clearance_params;
-  double costmap = 5, unknown_cost = 0.05;
+  double costmap = 5, costmap_margin = 0.3, costmap_soft = 0.7, unknown_cost = 0.05;
   double area = 20, area_margin = 0.2;
   double consistency = 0.2;
 };

@@ -23,7 +23,7 @@ struct TreeParams {
   std::size_t stages = 4;               // M stages over the horizon (at most the knots)
   std::size_t beam = 8;                 // nodes kept per stage
   std::size_t seeds = 6;                // distinct leaves that become particles
-  std::vector<double> lateral = {-1.0, -0.5, 0.0, 0.5, 1.0};  // targets, fractions of the free width per side
+  std::vector<double> lateral = {-1.0, -0.7, -0.4, 0.0, 0.4, 0.7, 1.0};  // targets, fractions of the free width per side
   double comfort_decel = 2.0;           // m/s^2 of the stop action
   double distinct_offset = 0.5;         // m apart at the end (or 2 m/s) for two seeds to be distinct
   double edge_margin = 0.3;             // m kept from the area's edge by the ±1 targets

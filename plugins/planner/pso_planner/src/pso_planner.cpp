@@ -78,12 +78,15 @@ class PsoPlanner final : public stages::PlannerStage {
         .add_double("time_gap", 1.5, "s", "time gap to an object ahead in the path", 0, 5)
         .add_double("min_gap", 4.0, "m", "gap to an object ahead at standstill", 0.5, 20)
         .add_double("gap_factor", 0.2, "", "clearance: factor of (shortfall + shortfall^2) of the time gap, m", 0, 100)
-        .add_double("w_costmap", 5, "1/s", "weight: costmap cells under the body", 0, 1000)
-        .add_double("unknown_cost", 0.05, "", "costmap: cost of an unknown cell against an occupied one", 0, 1)
+        .add_double("w_costmap", 5, "1/s", "weight: lethal costmap cells near the footprint", 0, 1000)
+        .add_double("unknown_cost", 0.05, "1/s", "costmap: cost of an unknown cell under the body's centre", 0, 1)
+        .add_double("costmap_margin", 0.3, "m", "costmap: distance of a lethal cell to the footprint below which a rollout is infeasible", 0, 3)
+        .add_double("costmap_soft", 0.7, "m", "costmap: distance beyond the margin that still costs", 0, 5)
+        .add_double("costmap_inset", 0.4, "m", "costmap: lethal cells nearer than this to the driving area's edge (kerbs) are left to the area", 0, 3)
         .add_bool("use_costmap", true, "read perception/costmap")
         .add_double("w_area", 20, "1/(m^2 s)", "weight: footprint closer than area_margin to the driving area's edge", 0, 1000)
         .add_double("area_margin", 0.2, "m", "distance to the driving area's edge that starts to cost", 0, 2)
-        .add_double("w_consistency", 0.2, "1/(m^2 s)", "weight: squared distance to the previous plan at the same times", 0, 100)
+        .add_double("w_consistency", 0.2, "1/(m^2 s)", "weight: squared lateral distance to the previous plan at the same times", 0, 100)
         .add_string("capture", "", "file the planning inputs of every capture_every-th cycle go to (for onestack_bench_pso); empty: none")
         .add_int("capture_every", 10, "", "capture every n-th cycle", 1, 100000);
     return s;
@@ -145,6 +148,8 @@ class PsoPlanner final : public stages::PlannerStage {
     cp.soft_clearance = p.get_double("soft_clearance"), cp.hard_horizon = p.get_double("hard_horizon");
     cp.time_gap = p.get_double("time_gap"), cp.min_gap = p.get_double("min_gap"), cp.gap_factor = p.get_double("gap_factor");
     w.costmap = p.get_double("w_costmap"), w.unknown_cost = p.get_double("unknown_cost");
+    w.costmap_margin = p.get_double("costmap_margin"), w.costmap_soft = p.get_double("costmap_soft");
+    costmap_inset_ = p.get_double("costmap_inset");
     w.area = p.get_double("w_area"), w.area_margin = p.get_double("area_margin");
     w.consistency = p.get_double("w_consistency");
     for (auto& t : pso::standard_terms(w, pp.limits.d_max, v.width / 2)) pl.add_term(std::move(t));
@@ -226,7 +231,7 @@ class PsoPlanner final : public stages::PlannerStage {
     const double age = in.objects ? rt::to_seconds(in.now - in.objects->stamp) : 0.0;
     scene_.set_objects(in.objects.get(), std::max(0.0, age), steps, pp.space.dt, min_probability_);
     scene_.project_objects();
-    scene_.costmap = use_costmap_ && in.costmap && in.costmap->valid() ? in.costmap.get() : nullptr;
+    scene_.set_costmap(use_costmap_ && in.costmap && in.costmap->valid() ? in.costmap.get() : nullptr, costmap_inset_);
     const pso::Frenet f0 = ref.project_global(start.x, start.y);
     scene_.start_station = f0.station;
     const pso::PoseSample p0 = pso::PoseSample::at(start.x, start.y, start.heading, start.kappa, start.v, start.a);
@@ -239,13 +244,18 @@ class PsoPlanner final : public stages::PlannerStage {
       if (elapsed > 0 && elapsed < pp.space.horizon / 2) {
         pso::Planner::shift_knots(pp.space, prev_knots_, prev_d0_, prev_v0_, elapsed, shifted_);
         previous = &shifted_;
+        std::size_t hint = f0.station;
         for (std::size_t i = 0; i <= steps; ++i) {
           const double t = static_cast<double>(i) * pp.space.dt + elapsed;
           const auto j = static_cast<std::size_t>(t / pp.space.dt);
           if (j + 1 >= prev_poses_.size()) break;
           const double f = t / pp.space.dt - static_cast<double>(j);
-          scene_.previous[i] = {prev_poses_[j].x + f * (prev_poses_[j + 1].x - prev_poses_[j].x),
-                                prev_poses_[j].y + f * (prev_poses_[j + 1].y - prev_poses_[j].y)};
+          const double x = prev_poses_[j].x + f * (prev_poses_[j + 1].x - prev_poses_[j].x);
+          const double y = prev_poses_[j].y + f * (prev_poses_[j + 1].y - prev_poses_[j].y);
+          hint = i == 0 ? ref.project(x, y, f0.station, 40).station : hint;
+          const pso::Frenet fp = ref.project_near(x, y, hint);
+          hint = fp.station;
+          scene_.previous[i] = fp.d;
           scene_.previous_count = i + 1;
         }
       }
@@ -294,6 +304,7 @@ class PsoPlanner final : public stages::PlannerStage {
   double ds_ = 0.5, a_lat_comfort_ = 2, comfort_decel_ = 2, stop_margin_ = 2.5, goal_margin_ = 1, min_probability_ = 0.05;
   double front_ = 3.7;
   bool use_costmap_ = true;
+  double costmap_inset_ = 0.4;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<msgs::Route>* route_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;

@@ -225,6 +225,23 @@ void Scene::set_objects(const msgs::ObjectList* list, double age, std::size_t st
   }
 }
 
+void Scene::set_costmap(const msgs::OccupancyGrid* grid, double inset) {
+  costmap = grid;
+  const auto& st = reference.stations();
+  lethal_begin.assign(st.size() + 1, 0);
+  lethal_d.clear();
+  if (!grid) return;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    lethal_begin[k] = static_cast<std::uint32_t>(lethal_d.size());
+    const auto& t = st[k];
+    for (double d = -t.right + inset; d <= t.left - inset + 1e-9; d += grid->resolution) {
+      const std::uint8_t* c = grid->cell_at(t.x + t.nx * d, t.y + t.ny * d);
+      if (c && *c == msgs::OccupancyGrid::kLethal) lethal_d.push_back(static_cast<float>(d));
+    }
+  }
+  lethal_begin[st.size()] = static_cast<std::uint32_t>(lethal_d.size());
+}
+
 void Scene::project_objects() {
   for (std::size_t k = 0; k < obstacle_count; ++k) {
     auto& o = obstacles[k];

@@ -81,9 +81,14 @@ struct Scene {
   std::vector<ObstacleTrack> obstacles;
   std::size_t obstacle_count = 0;  // tracks in use (the vector keeps its buffers)
   const msgs::OccupancyGrid* costmap = nullptr;
+  // Lethal costmap cells inside the driving area (at least `inset` from its edges: kerbs are
+  // the area's business), as lateral offsets per station: station k's are
+  // lethal_d[lethal_begin[k] .. lethal_begin[k + 1]).
+  std::vector<std::uint32_t> lethal_begin;
+  std::vector<float> lethal_d;
   double stop_s = 0;               // m along the reference the reference point must not pass; inf = none
   bool has_stop = false;
-  std::vector<msgs::Point2> previous;  // the previous best's positions at this cycle's step times
+  std::vector<double> previous;  // the previous best's lateral offsets at this cycle's step times
   std::size_t previous_count = 0;
   EgoShape ego;
   std::size_t start_station = 0;
@@ -95,6 +100,8 @@ struct Scene {
   void set_objects(const msgs::ObjectList* list, double age, std::size_t steps, double dt, double min_probability);
   // Projects every track's centres onto the reference (after set_objects and the reference).
   void project_objects();
+  // Collects the lethal cells (after the reference and its widths); nullptr clears them.
+  void set_costmap(const msgs::OccupancyGrid* grid, double inset);
 };
 
 // Rolls a particle (N offsets, N speeds) out into `poses` and their projections `frenet`

@@ -340,9 +340,39 @@ TEST_CASE("to_curvepoints: equidistant points with one history point, and a tail
   CHECK(still.contract_violation() == "");
 }
 
+
 TEST_CASE("box_distance: apart, touching and overlapping boxes") {
   CHECK(box_distance({0, 0}, 0, 1, 1, {5, 0}, 0, 1, 1) == Approx(3.0));
   CHECK(box_distance({0, 0}, 0, 1, 1, {2, 0}, 0, 1, 1) == Approx(0.0).margin(1e-12));
   CHECK(box_distance({0, 0}, 0, 1, 1, {1, 1}, 0.5, 1, 1) == 0.0);
   CHECK(box_distance({0, 0}, 0, 1, 1, {0, 4}, M_PI / 4, 1, 1) == Approx(3.0 - std::sqrt(2.0)));
+}
+
+TEST_CASE("costmap: a lethal cell inside the area blocks, one at the kerb does not") {
+  Planner pl(car_params());
+  add_default_terms(pl, 3.0);
+  Scene s = straight_scene(1.75, 1.75, 8.0);
+  msgs::OccupancyGrid g;
+  g.resolution = 0.2, g.width = 1000, g.height = 100;
+  g.origin.position = {-20, -10, 0};
+  g.cells.assign(static_cast<std::size_t>(g.width) * g.height, msgs::OccupancyGrid::kFree);
+  const auto mark = [&](double x, double y) {
+    g.cells[static_cast<std::size_t>((y + 10) / 0.2) * g.width + static_cast<std::size_t>((x + 20) / 0.2)] = msgs::OccupancyGrid::kLethal;
+  };
+  SECTION("a kerb along the area's edge: driven past at speed") {
+    for (double x = 0; x < 200; x += 0.2) mark(x, 1.72), mark(x, -1.72);
+    s.set_costmap(&g, 0.4);
+    const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
+    REQUIRE(r.feasible);
+    CHECK(r.poses.back().v > 7.5);
+  }
+  SECTION("a block across the lane 30 m ahead: stops before it") {
+    for (double y = -1.2; y <= 1.2; y += 0.2) mark(30, y);
+    s.set_costmap(&g, 0.4);
+    REQUIRE(s.lethal_d.size() > 5);
+    const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
+    REQUIRE(r.feasible);
+    for (const auto& p : r.poses) CHECK(p.x + 1.35 + 2.3 < 30 - 0.3);
+    CHECK(r.poses.back().v < 1.0);
+  }
 }
