@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       p.limits = c.limits;
       p.threads = threads;
       Planner pl(p);
-      for (auto& t : standard_terms(TermWeights{}, c.limits.d_max, c.scene.ego.half_width)) pl.add_term(std::move(t));
+      for (auto& t : standard_terms(TermWeights{}, c.scene.ego.half_width)) pl.add_term(std::move(t));
       const Result& r = pl.plan(c.start, c.scene, c.previous.empty() ? nullptr : &c.previous, 1);
       std::printf("scene %zu: v0 %.2f at (%.1f, %.1f) objects %zu stop %.1f  cost %.2f %s, end v %.2f after %.1f m\n", k,
                   c.start.v, c.start.x, c.start.y, c.scene.obstacle_count, c.scene.has_stop ? c.scene.stop_s : -1.0, r.cost,
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
         p.swarm.particles = particles;
         p.swarm.iterations = iterations;
         Planner pl(p);
-        for (auto& t : standard_terms(TermWeights{}, c.limits.d_max, c.scene.ego.half_width)) pl.add_term(std::move(t));
+        for (auto& t : standard_terms(TermWeights{}, c.scene.ego.half_width)) pl.add_term(std::move(t));
         const auto t0 = Clock::now();
         const Result& r = pl.plan(c.start, c.scene, c.previous.empty() ? nullptr : &c.previous, 1);
         ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());

@@ -22,16 +22,19 @@ void put_vec(std::ostream& o, const std::vector<T>& v, std::size_t n) {
 struct Reader {
   std::istream& in;
   std::size_t index;
+  std::streamoff left;  // bytes to the end of the stream: a count beyond them is refused before any allocation
   template <class T>
   T get() {
     T v{};
     if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) fail("truncated");
+    left -= static_cast<std::streamoff>(sizeof v);
     return v;
   }
   template <class T>
   void get_vec(std::vector<T>& v) {
     const auto n = get<std::uint64_t>();
-    if (n > kMaxCount) fail("count " + std::to_string(n) + " too large");
+    if (n > kMaxCount || static_cast<std::streamoff>(n * sizeof(T)) > left) fail("count " + std::to_string(n) + " beyond the file");
+    left -= static_cast<std::streamoff>(n * sizeof(T));
     v.resize(n);
     if (n && !in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)))) fail("truncated");
   }
@@ -74,7 +77,11 @@ void write_capture(std::ostream& out, const Limits& limits, const StartState& st
 
 bool read_capture(std::istream& in, Capture& c, std::size_t index) {
   if (in.peek() == std::char_traits<char>::eof()) return false;
-  Reader r{in, index};
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(here);
+  Reader r{in, index, end - here};
   if (r.get<std::uint32_t>() != kMagic) r.fail("not a planning capture (magic)");
   if (r.get<std::uint32_t>() != kVersion) r.fail("unknown version");
   c.limits = r.get<Limits>();
@@ -82,6 +89,11 @@ bool read_capture(std::istream& in, Capture& c, std::size_t index) {
   std::vector<Station> st;
   r.get_vec(st);
   const double ds = r.get<double>();
+  if (!(ds > 0.01 && ds < 10)) r.fail("station spacing out of range");
+  for (const auto& t : st)
+    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.heading) || !std::isfinite(t.s) || !std::isfinite(t.left) ||
+        !std::isfinite(t.right) || !std::isfinite(t.v_ref))
+      r.fail("a station is not finite");
   c.scene.reference.assign(std::move(st), ds);
   const auto n = r.get<std::uint64_t>();
   if (n > 100000) r.fail("too many obstacles");

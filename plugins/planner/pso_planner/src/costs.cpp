@@ -46,11 +46,9 @@ Cost SpeedTerm::evaluate(const Evaluated& e, const Scene& s) const {
 
 Cost StopTerm::evaluate(const Evaluated& e, const Scene& s) const {
   if (!s.has_stop) return {};
-  const double s0 = e.frenet.front().s, v0 = e.poses.front().v;
   const double overshoot = std::max(0.0, e.frenet.back().s - s.stop_s);
   if (overshoot <= 0) return {};
-  const bool can_stop = s.stop_s - s0 >= v0 * v0 / (2 * d_max_);
-  return can_stop ? Cost{overshoot, overshoot} : Cost{overshoot, 0};
+  return s.can_stop ? Cost{overshoot, overshoot} : Cost{overshoot, 0};
 }
 
 Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
@@ -89,7 +87,8 @@ Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
       if (centre > ego.radius + o.radius + reach) continue;
       const double d = box_distance(ce, p.heading, ego.half_length, ego.half_width, co, oh, o.half_length, o.half_width);
       if (d < reach) c.soft += o.probability * (reach - d) * (reach - d) * e.dt;
-      if (d < margin && hard_now) c.hard += (margin - d) * e.dt;
+      const bool ahead = dx * p.ch + dy * p.sh > 0;
+      if (d < margin && hard_now && ahead) c.hard += (margin - d) * e.dt;
     }
   }
   return c;
@@ -172,13 +171,13 @@ Cost ConsistencyTerm::evaluate(const Evaluated& e, const Scene& s) const {
   return {c, 0};
 }
 
-std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double max_decel, double costmap_grace) {
+std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double costmap_grace) {
   std::vector<std::unique_ptr<CostTerm>> t;
   t.push_back(std::make_unique<ProgressTerm>(w.progress));
   t.push_back(std::make_unique<LaneOffsetTerm>(w.lane));
   t.push_back(std::make_unique<ComfortTerm>(w.comfort, w.comfort_accel, w.comfort_jerk, w.comfort_lateral, w.lateral_bound));
   t.push_back(std::make_unique<SpeedTerm>(w.speed, w.under_factor, w.overspeed_factor));
-  t.push_back(std::make_unique<StopTerm>(w.stop, max_decel));
+  t.push_back(std::make_unique<StopTerm>(w.stop));
   t.push_back(std::make_unique<ClearanceTerm>(w.clearance, w.clearance_params));
   // The costmap's gap costs what an object's gap costs: its factor rescaled to this weight.
   ClearanceParams gap = w.clearance_params;

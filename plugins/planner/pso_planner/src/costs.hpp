@@ -79,15 +79,13 @@ class SpeedTerm final : public CostTerm {
 };
 
 // A required stop (red light's stop line, the route's goal): passing it is hard, unless the
-// start state cannot stop before it at `max_decel` (then the overshoot is soft).
+// start state cannot stop before it any more (Scene::can_stop, from braking_distance with
+// the jerk limit): then the overshoot is soft.
 class StopTerm final : public CostTerm {
  public:
-  StopTerm(double weight, double max_decel) : CostTerm(weight), d_max_(max_decel) {}
+  using CostTerm::CostTerm;
   std::string_view name() const override { return "stop"; }
   Cost evaluate(const Evaluated& e, const Scene& s) const override;
-
- private:
-  double d_max_;
 };
 
 struct ClearanceParams {
@@ -101,8 +99,9 @@ struct ClearanceParams {
   double lateral_overlap = 0.3;   // m: an object this close sideways is "in the path"
 };
 
-// Clearance of the footprint box to every predicted object box at the same time; the time
-// gap to objects ahead in the path.
+// Clearance of the footprint box to every predicted object box at the same time (hard only
+// for objects ahead of the body's centre: braking for one closing from behind makes it
+// worse); the time gap to objects ahead in the path.
 class ClearanceTerm final : public CostTerm {
  public:
   ClearanceTerm(double weight, ClearanceParams p) : CostTerm(weight), p_(p) {}
@@ -165,9 +164,9 @@ struct TermWeights {
   double area = 20, area_margin = 0.2;
   double consistency = 0.2;
 };
-// The shipped terms in their order; `max_decel` bounds the stop term's "can still stop",
-// `costmap_grace` is the distance after which an occupied cell is hard (the half width).
-std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double max_decel, double costmap_grace);
+// The shipped terms in their order; `costmap_grace` is the distance after which an occupied
+// cell is hard (the half width).
+std::vector<std::unique_ptr<CostTerm>> standard_terms(const TermWeights& w, double costmap_grace);
 
 // How far the footprint at `p` reaches beyond the area (m; <= 0 inside).
 double area_violation(const PoseSample& p, const Frenet& f, const Scene& s);

@@ -5,11 +5,16 @@
 #include <numeric>
 
 namespace onestack::pso {
+namespace {
+constexpr double kWorst = 1e300;
+}  // namespace
 
 Planner::Planner(PlannerParams p) : p_(std::move(p)), pool_(p_.threads) {
   p_.tree.stages = std::clamp<std::size_t>(p_.tree.stages, 1, p_.space.knots);
   const std::size_t branches = p_.tree.lateral.size() * 3;
-  const std::size_t slots = std::max(p_.swarm.particles, std::max<std::size_t>(1, p_.tree.beam) * branches);
+  // The beam keeps at least one node per action and per target (3 + targets).
+  const std::size_t kept = std::max<std::size_t>(std::max<std::size_t>(1, p_.tree.beam), 3 + p_.tree.lateral.size());
+  const std::size_t slots = std::max(p_.swarm.particles, kept * branches);
   const std::size_t steps = p_.space.steps() + 1, dims = p_.space.dims();
   poses_.resize(slots), frenet_.resize(slots);
   for (auto& v : poses_) v.reserve(steps);
@@ -67,6 +72,12 @@ double Planner::score(const std::vector<PoseSample>& poses, const std::vector<Fr
     total += t->weight() * c.soft;
     violation += c.hard;
     if (per_term) per_term->push_back({t->name(), t->weight() * c.soft, c.hard});
+  }
+  // A term that returns NaN or infinity (bad input it did not catch) makes the rollout the
+  // worst infeasible one, never the best.
+  if (!std::isfinite(total) || !std::isfinite(violation)) {
+    if (hard) *hard = kWorst;
+    return kWorst;
   }
   if (hard) *hard = violation;
   if (violation > 0) total += p_.infeasible_cost + p_.violation_factor * violation;
@@ -143,8 +154,11 @@ std::span<const std::vector<double>> Planner::tree_seeds(const StartState& s, co
     // rest by cost: the swarm starts with stop, follow and both sides.
     order_.resize(children);
     std::iota(order_.begin(), order_.end(), 0);
-    const auto cheaper = [&](std::size_t a, std::size_t b) { return next_[a].cost < next_[b].cost; };
-    std::stable_sort(order_.begin(), order_.end(), cheaper);
+    // By cost, ties by index (std::sort: stable_sort allocates a buffer on every call).
+    const auto cheaper = [&](std::size_t a, std::size_t b) {
+      return next_[a].cost < next_[b].cost || (next_[a].cost == next_[b].cost && a < b);
+    };
+    std::sort(order_.begin(), order_.end(), cheaper);
     std::size_t front = 0;
     const auto promote = [&](auto same) {
       for (std::size_t q = 0; q < front; ++q)
@@ -159,8 +173,8 @@ std::span<const std::vector<double>> Planner::tree_seeds(const StartState& s, co
     };
     for (SpeedAction a : kActions) promote([a](const Node& x) { return x.action == a; });
     for (double l : tp.lateral) promote([l](const Node& x) { return x.lateral == l; });
-    std::stable_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(front), cheaper);
-    alive = m + 1 < stages ? std::min(tp.beam, children) : children;
+    std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(front), cheaper);
+    alive = m + 1 < stages ? std::max(front, std::min(tp.beam, children)) : children;
     for (std::size_t k = 0; k < alive; ++k) std::swap(nodes_[k], next_[order_[k]]);
   }
   // Distinct leaves in that order.
@@ -231,12 +245,26 @@ const Result& Planner::plan(const StartState& start, const Scene& scene, const s
   result_.feasible = best_hard <= 0;
   result_.fallback = false;
   if (!result_.feasible) {
-    // Nothing feasible: brake along the best path's offsets; never the least-bad colliding plan.
-    fallback_knots_ = result_.knots;
-    for (std::size_t k = 0; k < n; ++k) fallback_knots_[n + k] = std::max(0.0, start.v - p_.fallback_decel * cs.knot_time(k));
+    // Nothing feasible: brake at the fallback deceleration and jerk, along the best path's
+    // offsets or holding the current offset, whichever violates less; never the least-bad
+    // colliding plan at speed.
     Limits braking = p_.limits;
     braking.d_max = std::max(braking.d_max, p_.fallback_decel);
-    rollout(cs, braking, scene.reference, scene.start_station, start, fallback_knots_.data(), result_.poses, frenet_scratch_, false);
+    braking.jerk_max = std::max(braking.jerk_max, p_.fallback_jerk);
+    const double d0 = scene.reference.project(start.x, start.y, scene.start_station, 40).d;
+    double best = kWorst;
+    for (int option = 0; option < 2; ++option) {
+      fallback_knots_ = result_.knots;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (option == 1) fallback_knots_[k] = d0;
+        fallback_knots_[n + k] = 0.0;
+      }
+      rollout(cs, braking, scene.reference, scene.start_station, start, fallback_knots_.data(), poses_[option], frenet_[option], false);
+      double hard = 0;
+      score(poses_[option], frenet_[option], scene, &hard);
+      if (hard < best) best = hard, result_.poses.assign(poses_[option].begin(), poses_[option].end()),
+                                   frenet_scratch_.assign(frenet_[option].begin(), frenet_[option].end());
+    }
     result_.fallback = true;
   }
   score(result_.poses, frenet_scratch_, scene, nullptr, &result_.terms);

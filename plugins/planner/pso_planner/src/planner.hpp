@@ -39,6 +39,7 @@ struct PlannerParams {
   double violation_factor = 1e3;       // times the summed hard violation
   double sample_spread = 0.5;          // random particles: increments of this share of the rate limits
   double fallback_decel = 3.0;         // m/s^2 braking when nothing is feasible
+  double fallback_jerk = 5.0;          // m/s^3 jerk of that braking
   double deadline = 0;                 // s of wall time for the PSO loop (0: none; stops it early)
 };
 

@@ -23,6 +23,7 @@ using msgs::Point2;
 
 class PsoPlanner final : public stages::PlannerStage {
  public:
+  static constexpr bool kReportsOwnStatus = true;  // the adapter keeps this plan's status (a fallback's WARN)
   static rt::ParamSchema schema() {
     rt::ParamSchema s;
     s.add_string("vehicle", "", "vehicle file: limits, steering, footprint (required)")
@@ -57,7 +58,7 @@ class PsoPlanner final : public stages::PlannerStage {
         .add_double("steer_rate_share", 0.75, "", "share of the vehicle's steering rate the plan may use", 0.1, 1)
         .add_double("stop_margin", 2.5, "m", "stop the front this far before a stop line", 0, 20)
         .add_double("goal_margin", 1.0, "m", "stop the reference point this far before the goal", 0, 20)
-        .add_double("fallback_decel", 3.0, "m/s^2", "braking when no particle is feasible", 0.5, 10)
+        .add_double("fallback_decel", 4.0, "m/s^2", "braking when no particle is feasible (at most the vehicle's; its jerk limit)", 0.5, 10)
         .add_double("min_probability", 0.05, "", "prediction hypotheses below this are ignored", 0, 1)
         .add_double("w_progress", 0.5, "1/m", "weight: distance along the route (negative cost)", 0, 100)
         .add_double("w_lane", 1.0, "1/(m^2 s)", "weight: squared offset from the lane centre", 0, 100)
@@ -129,6 +130,7 @@ class PsoPlanner final : public stages::PlannerStage {
     pp.threads = static_cast<std::size_t>(p.get_int("threads"));
     pp.sample_spread = p.get_double("sample_spread");
     pp.fallback_decel = std::min(p.get_double("fallback_decel"), v.max_deceleration);
+    pp.fallback_jerk = v.max_jerk > 0 ? v.max_jerk : 5.0;
     pp.deadline = p.get_double("deadline");
     if (pp.space.steps() < pp.space.knots)
       throw std::invalid_argument("dt: the horizon must hold at least one rollout step per knot");
@@ -152,7 +154,7 @@ class PsoPlanner final : public stages::PlannerStage {
     costmap_inset_ = p.get_double("costmap_inset");
     w.area = p.get_double("w_area"), w.area_margin = p.get_double("area_margin");
     w.consistency = p.get_double("w_consistency");
-    for (auto& t : pso::standard_terms(w, pp.limits.d_max, v.width / 2)) pl.add_term(std::move(t));
+    for (auto& t : pso::standard_terms(w, v.width / 2)) pl.add_term(std::move(t));
     scene_.ego.to_centre = v.reference_to_center();
     scene_.ego.half_length = v.length / 2, scene_.ego.half_width = v.width / 2;
     scene_.ego.radius = std::hypot(scene_.ego.half_length, scene_.ego.half_width);
@@ -194,16 +196,26 @@ class PsoPlanner final : public stages::PlannerStage {
       return false;
     }
     if (route->revision != revision_) rebuild(*route);
-    if (line_.size() < 2) return false;
+    if (line_.size() < 2) {
+      ctx_->status().warn("the route's centre line is shorter than two points");
+      return false;
+    }
     const auto& pose = in.pose->pose;
     pso::StartState start;
     start.x = pose.position.x, start.y = pose.position.y, start.heading = pose.orientation.yaw();
-    start.v = std::max(0.0, in.vehicle ? in.vehicle->speed : in.pose->linear_velocity.x);
+    start.v = in.vehicle ? in.vehicle->speed : in.pose->linear_velocity.x;  // clamped after the finiteness check
     start.a = in.vehicle ? in.vehicle->acceleration : 0.0;
     start.kappa = in.vehicle ? vehicle_->curvature_for_steering(in.vehicle->front_steering, in.vehicle->rear_steering) : 0.0;
     if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.heading) || !std::isfinite(start.v) ||
         !std::isfinite(start.a) || !std::isfinite(start.kappa)) {
       ctx_->status().error("start state is not finite (pose or vehicle state)");
+      return false;
+    }
+    start.v = std::max(0.0, start.v);
+    const auto finite = [](const Point2& q) { return std::isfinite(q.x) && std::isfinite(q.y); };
+    if (!std::all_of(in.area->left.begin(), in.area->left.end(), finite) ||
+        !std::all_of(in.area->right.begin(), in.area->right.end(), finite)) {
+      ctx_->status().error("maneuver/driving_area has a non-finite point: not planning with it");
       return false;
     }
     const auto& pp = planner_->params();
@@ -212,7 +224,10 @@ class PsoPlanner final : public stages::PlannerStage {
     const double reach = std::max(40.0, pp.limits.v_max * pp.space.horizon + 20.0);
     auto& ref = scene_.reference;
     ref.build(line_, s_, limits_, s0, s_here + reach, 0.5);
-    if (ref.empty()) return false;
+    if (ref.empty()) {
+      ctx_->status().warn("no route left ahead of the vehicle");
+      return false;
+    }
     if (!ref.set_area(in.area->left, in.area->right, 0.0)) {
       ctx_->status().warn("the driving area does not cover the route ahead");
       return false;
@@ -225,6 +240,7 @@ class PsoPlanner final : public stages::PlannerStage {
     if (in.limits && in.limits->stop_distance >= 0)
       stop = std::min(stop, s_here - s0 + in.limits->stop_distance - front_ - stop_margin_ - reaction);
     scene_.has_stop = true, scene_.stop_s = stop;
+    scene_.can_stop = stop - (s_here - s0) >= pso::braking_distance(start, pp.limits);
     const double cap = std::min(pp.limits.v_max, in.limits && in.limits->max_speed > 0 ? in.limits->max_speed : pp.limits.v_max);
     ref.set_speed(cap, a_lat_comfort_, comfort_decel_, stop);
     const std::size_t steps = pp.space.steps();
@@ -265,6 +281,7 @@ class PsoPlanner final : public stages::PlannerStage {
     prev_knots_.assign(r.knots.begin(), r.knots.end());
     prev_d0_ = f0.d, prev_v0_ = start.v, prev_time_ = in.now;
     prev_poses_.assign(r.poses.begin(), r.poses.end());
+    scene_.set_costmap(nullptr, 0);  // the grid is the input's; not kept past this cycle
     pso::to_curvepoints(r.poses, ds_, out);
     const char* what = r.fallback ? "no feasible plan: braking along the best path" : "planned";
     ctx_->status().report(r.fallback ? rt::Level::kWarn : rt::Level::kOk, what,

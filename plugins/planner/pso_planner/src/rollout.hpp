@@ -36,6 +36,13 @@ struct PoseSample {
   }
 };
 
+// The first pose of every rollout: the start state within the limits (speed, acceleration,
+// the curvature allowed at that speed).
+inline PoseSample start_pose(const StartState& s, const Limits& lim) {
+  const double v = std::clamp(s.v, 0.0, lim.v_max), kl = lim.kappa_limit(v);
+  return PoseSample::at(s.x, s.y, s.heading, std::clamp(s.kappa, -kl, kl), v, std::clamp(s.a, -lim.d_max, lim.a_max));
+}
+
 // Horizon T split into N knots at t_k = k T / N (k = 1..N). A particle holds N lateral
 // offsets from the reference (m, left positive) then N speeds (m/s). The rollout steers
 // towards the offset line with a pure-pursuit law (look-ahead max(min_lookahead, v ·
@@ -98,7 +105,7 @@ inline void step_pose(PoseSample& p, const Limits& lim, double dt, double kappa_
   // The lateral bound at the new speed must be reachable at the curvature rate: the speed
   // waits for the steering, not the other way round.
   const double k_reach = std::abs(p.kappa) - lim.kappa_rate_max * dt;
-  if (k_reach > 0 && v1 * v1 * k_reach > lim.a_lat_max) v1 = std::max(p.v, std::sqrt(lim.a_lat_max / k_reach)), a = (v1 - p.v) / dt;
+  if (k_reach > 0 && v1 * v1 * k_reach > lim.a_lat_max) v1 = std::min(v1, std::max(p.v, std::sqrt(lim.a_lat_max / k_reach))), a = (v1 - p.v) / dt;
   if (v1 > lim.v_max) v1 = lim.v_max, a = (v1 - p.v) / dt;
   if (v1 < 0) v1 = 0, a = -p.v / dt;
   const double ds = 0.5 * (p.v + v1) * dt;
@@ -108,6 +115,13 @@ inline void step_pose(PoseSample& p, const Limits& lim, double dt, double kappa_
   k = std::clamp(k, -kl, kl);
   advance(p, ds, 0.5 * (p.kappa + k));
   p.kappa = k, p.v = v1, p.a = a, p.t += dt;
+}
+
+// Distance to a standstill braking as hard as the limits allow (jerk included) from `s`.
+inline double braking_distance(const StartState& s, const Limits& lim, double dt = 0.05) {
+  PoseSample p = start_pose(s, lim);
+  for (int i = 0; i < 100000 && p.v > 0; ++i) step_pose(p, lim, dt, p.kappa, 0.0, -lim.d_max, 1e-3);
+  return p.s;
 }
 
 }  // namespace onestack::pso

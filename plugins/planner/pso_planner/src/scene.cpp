@@ -68,11 +68,11 @@ void Reference::build(const std::vector<msgs::Point2>& line, const std::vector<d
 
 Frenet Reference::project(double x, double y, std::size_t hint, std::size_t window) const {
   Frenet f;
-  if (st_.size() < 2) return f;
+  if (st_.size() < 2 || !std::isfinite(x) || !std::isfinite(y)) return f;
   hint = std::min(hint, st_.size() - 1);
   const std::size_t lo = hint > window ? hint - window : 0, hi = std::min(st_.size() - 1, hint + window);
   double best = kInf;
-  std::size_t bi = lo;
+  std::size_t bi = std::max<std::size_t>(lo, 1);
   double bt = 0;
   for (std::size_t k = std::max<std::size_t>(lo, 1); k <= hi; ++k) {
     const auto& a = st_[k - 1];
@@ -94,7 +94,7 @@ Frenet Reference::project(double x, double y, std::size_t hint, std::size_t wind
 }
 
 Frenet Reference::project_near(double x, double y, std::size_t hint) const {
-  if (st_.size() < 2) return {};
+  if (st_.size() < 2 || !std::isfinite(x) || !std::isfinite(y)) return {};
   const auto dist2 = [&](std::size_t k) {  // segment k-1..k
     const auto& a = st_[k - 1];
     const auto& b = st_[k];
@@ -181,8 +181,14 @@ void Scene::set_objects(const msgs::ObjectList* list, double age, std::size_t st
     o.centre.resize(steps + 1), o.heading.resize(steps + 1);
     return o;
   };
+  const auto finite_point = [](const msgs::PredictedPoint& q) {
+    return std::isfinite(q.t) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.heading);
+  };
   for (const auto& ob : list->objects) {
-    if (!std::isfinite(ob.position.x) || !std::isfinite(ob.position.y) || !std::isfinite(ob.heading)) continue;
+    // An object that cannot be placed is skipped (the guards see the same list).
+    if (!std::isfinite(ob.position.x) || !std::isfinite(ob.position.y) || !std::isfinite(ob.heading) ||
+        !std::isfinite(ob.extent.x) || !std::isfinite(ob.extent.y) || ob.extent.x > 100 || ob.extent.y > 100)
+      continue;
     const auto fill_shape = [&](ObstacleTrack& o, double p) {
       o.half_length = std::max(0.1, 0.5 * ob.extent.x), o.half_width = std::max(0.1, 0.5 * ob.extent.y);
       o.radius = std::hypot(o.half_length, o.half_width);
@@ -192,7 +198,9 @@ void Scene::set_objects(const msgs::ObjectList* list, double age, std::size_t st
     };
     bool any = false;
     for (const auto& pr : ob.predictions) {
-      if (pr.probability < min_probability || pr.points.empty()) continue;
+      if (!(pr.probability >= min_probability) || pr.probability > 1 + 1e-9 || pr.points.empty() ||
+          !std::all_of(pr.points.begin(), pr.points.end(), finite_point))
+        continue;
       any = true;
       auto& o = take();
       fill_shape(o, pr.probability);
@@ -267,7 +275,7 @@ void rollout(const ControlSpace& cs, const Limits& lim, const Reference& ref, st
   const double* vk = particle + n;
   const auto& st = ref.stations();
   poses.resize(steps + 1), frenet.resize(steps + 1);
-  PoseSample p = PoseSample::at(s0.x, s0.y, s0.heading, std::clamp(s0.kappa, -lim.kappa_max, lim.kappa_max), std::max(0.0, s0.v), s0.a);
+  PoseSample p = start_pose(s0, lim);
   Frenet f = ref.project(p.x, p.y, start_station, 40);
   const double d0 = f.d;
   poses[0] = p, frenet[0] = f;

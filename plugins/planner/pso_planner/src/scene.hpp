@@ -88,6 +88,7 @@ struct Scene {
   std::vector<float> lethal_d;
   double stop_s = 0;               // m along the reference the reference point must not pass; inf = none
   bool has_stop = false;
+  bool can_stop = true;            // the start state can still stop before stop_s (braking_distance)
   std::vector<double> previous;  // the previous best's lateral offsets at this cycle's step times
   std::size_t previous_count = 0;
   EgoShape ego;

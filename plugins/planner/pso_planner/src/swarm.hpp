@@ -53,27 +53,30 @@ class WorkPool {
       for (std::size_t i = 0; i < n; ++i) f(i);
       return;
     }
+    const auto call = [](void* p, std::size_t i) { (*static_cast<F*>(p))(i); };
     {
       std::lock_guard lock(mu_);
       job_ = &f;
-      call_ = [](void* p, std::size_t i) { (*static_cast<F*>(p))(i); };
+      call_ = call;
       n_ = n;
       next_.store(0);
       done_ = 0;
       ++generation_;
     }
     cv_.notify_all();
-    const std::size_t mine = drain();
+    const std::size_t mine = drain(&f, call, n);
     std::unique_lock lock(mu_);
     done_ += mine;
-    finished_.wait(lock, [&] { return done_ == n_; });
+    // Every item done and every worker that joined this round out of it: no late worker can
+    // touch the next round's counter.
+    finished_.wait(lock, [&] { return done_ == n_ && active_ == 0; });
     job_ = nullptr;
   }
 
  private:
-  std::size_t drain() {
+  std::size_t drain(void* job, void (*call)(void*, std::size_t), std::size_t n) {
     std::size_t count = 0;
-    for (std::size_t i; (i = next_.fetch_add(1)) < n_; ++count) call_(job_, i);
+    for (std::size_t i; (i = next_.fetch_add(1)) < n; ++count) call(job, i);
     return count;
   }
   void work() {
@@ -83,11 +86,16 @@ class WorkPool {
       cv_.wait(lock, [&] { return quit_ || (generation_ != seen && job_); });
       if (quit_) return;
       seen = generation_;
+      void* job = job_;
+      auto* call = call_;
+      const std::size_t n = n_;
+      ++active_;
       lock.unlock();
-      const std::size_t mine = drain();
+      const std::size_t mine = drain(job, call, n);
       lock.lock();
       done_ += mine;
-      if (done_ == n_) finished_.notify_one();
+      --active_;
+      if (done_ == n_ && active_ == 0) finished_.notify_one();
     }
   }
 
@@ -96,7 +104,7 @@ class WorkPool {
   std::condition_variable cv_, finished_;
   void* job_ = nullptr;
   void (*call_)(void*, std::size_t) = nullptr;
-  std::size_t n_ = 0, done_ = 0;
+  std::size_t n_ = 0, done_ = 0, active_ = 0;
   std::atomic<std::size_t> next_{0};
   std::uint64_t generation_ = 0;
   bool quit_ = false;

@@ -2,6 +2,7 @@
 // terms on small scenes, determinism across thread counts, the fallback, Curvepoints.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -46,7 +47,7 @@ PlannerParams car_params(std::size_t threads = 1) {
 
 // The shipped terms and weights (the plugin's defaults).
 void add_default_terms(Planner& pl, double d_max) {
-  for (auto& t : standard_terms(TermWeights{}, d_max, 0.95)) pl.add_term(std::move(t));
+  for (auto& t : standard_terms(TermWeights{}, 0.95)) pl.add_term(std::move(t));
 }
 
 // A standing box at (x, y) with the scene's steps.
@@ -119,14 +120,21 @@ TEST_CASE("rollout: every rollout of random particles keeps the internal limits"
   int checked = 0;
   for (int n = 0; n < 10000; ++n) {
     for (std::size_t q = 0; q < cs.knots; ++q) x[q] = d(rng), x[cs.knots + q] = v(rng);
-    const StartState s{0, d(rng) / 3, k(rng), v0(rng), 0, std::clamp(k(rng), -lim.kappa_limit(16.7), lim.kappa_limit(16.7))};
+    // Any start: speed, acceleration and curvature anywhere, even beyond the limits.
+    std::uniform_real_distribution<double> acc(-6, 4);
+    const StartState s{0, d(rng) / 3, k(rng), v0(rng), acc(rng), k(rng)};
     rollout(cs, lim, sc.reference, sc.start_station, s, x.data(), poses, fr);
+    {  // the first pose is the start within the limits
+      const auto& a = poses[0];
+      if (!(a.a >= -lim.d_max && a.a <= lim.a_max && std::abs(a.kappa) <= lim.kappa_limit(a.v) + 1e-12)) FAIL("start pose outside the limits");
+    }
     for (std::size_t i = 1; i < poses.size(); ++i) {
       const auto& a = poses[i - 1];
       const auto& b = poses[i];
       const bool ok = b.v >= 0 && b.v <= lim.v_max + 1e-9 && b.a <= lim.a_max + 1e-9 && b.a >= -lim.d_max - 1e-9 &&
-                      // the step that lands on v_max or standstill may exceed the jerk by a share (discrete ramp)
-                      std::abs(b.a - a.a) <= lim.jerk_max * cs.dt * (b.v == lim.v_max || b.v == 0 ? 1.25 : 1.0) + 1e-9 &&
+                      // the step that lands on v_max or standstill ends the acceleration at once (as a
+                      // stopping vehicle's deceleration does); every other step keeps the jerk
+                      (b.v == 0 || b.v == lim.v_max || std::abs(b.a - a.a) <= lim.jerk_max * cs.dt + 1e-9) &&
                       std::abs(b.kappa - a.kappa) <= lim.kappa_rate_max * cs.dt + 1e-9 &&
                       std::abs(b.kappa) <= lim.kappa_limit(std::max(a.v, b.v)) + 1e-9;
       if (!ok) FAIL("pose " << i << " of particle " << n << " breaks a limit: v " << a.v << " -> " << b.v << " a " << a.a << " -> " << b.a << " kappa " << a.kappa << " -> " << b.kappa);
@@ -139,14 +147,64 @@ TEST_CASE("rollout: every rollout of random particles keeps the internal limits"
   CHECK(checked == 10000 * static_cast<int>(cs.steps()));
 }
 
-TEST_CASE("bounds: every knot's box is non-empty for a start within the limits") {
+TEST_CASE("bounds: offsets within the widest free width, speeds within what the limits reach") {
   Planner pl(car_params());
+  const auto& cs = pl.params().space;
+  const Limits lim = car_limits();
   std::vector<double> lo, hi;
-  for (double v : {0.0, 3.0, 16.7})
-    for (double kappa : {-0.2, 0.0, 0.1}) {
-      pl.bounds(StartState{0, 0, 0, v, 0, kappa}, straight_scene(1.75, 1.75, 10), lo, hi);
-      for (std::size_t d = 0; d < lo.size(); ++d) CHECK(lo[d] <= hi[d]);
+  for (double v : {0.0, 3.0, 16.7}) {
+    pl.bounds(StartState{0, 0, 0, v, 0, 0}, straight_scene(5.25, 1.75, 10), lo, hi);
+    for (std::size_t k = 0; k < cs.knots; ++k) {
+      CHECK(lo[k] == Approx(-(1.75 - 0.95)));
+      CHECK(hi[k] == Approx(5.25 - 0.95));
+      const double t = cs.knot_time(k);
+      CHECK(lo[cs.knots + k] == Approx(std::max(0.0, v - lim.d_max * t)));
+      CHECK(hi[cs.knots + k] == Approx(std::min(lim.v_max, v + lim.a_max * t)));
     }
+  }
+}
+
+TEST_CASE("WorkPool: every index runs exactly once, round after round of changing sizes") {
+  WorkPool pool(3);
+  std::vector<std::atomic<int>> hits(200);
+  for (int round = 0; round < 3000; ++round) {
+    const std::size_t n = std::size_t{21} + static_cast<std::size_t>(round % 3) * 70;
+    for (auto& h : hits) h.store(0);
+    auto f = [&](std::size_t i) { hits[i].fetch_add(1); };
+    pool.run(n, f);
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      if (hits[i].load() != (i < n ? 1 : 0)) FAIL("round " << round << " index " << i << " ran " << hits[i].load() << " times");
+  }
+}
+
+TEST_CASE("plan: objects and predictions that are not finite are skipped, the plan stays feasible") {
+  Planner pl(car_params());
+  add_default_terms(pl, 3.0);
+  Scene s = straight_scene(1.75, 1.75, 10.0);
+  msgs::ObjectList list;
+  msgs::Object o;
+  o.position = {30, 0, 0}, o.extent = {4.5, 1.8, 1.5};
+  msgs::PredictedTrajectory bad;
+  bad.probability = NAN;
+  bad.points = {{0, 30, 0, 0, 0}, {1, 30, 0, 0, 0}};
+  msgs::PredictedTrajectory nanpoint;
+  nanpoint.probability = 0.5;
+  nanpoint.points = {{0, 30, 0, 0, 0}, {1, NAN, 0, 0, 0}};
+  o.predictions = {bad, nanpoint};
+  list.objects.push_back(o);  // both hypotheses skipped: the object stands still at 30 m
+  msgs::Object inf = o;
+  inf.extent.x = INFINITY;
+  list.objects.push_back(inf);  // skipped
+  msgs::Object nan = o;
+  nan.position.x = NAN;
+  list.objects.push_back(nan);  // skipped
+  s.set_objects(&list, 0, pl.params().space.steps(), pl.params().space.dt, 0.05);
+  s.project_objects();
+  REQUIRE(s.obstacle_count == 1);
+  const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
+  CHECK(r.feasible);
+  CHECK(std::isfinite(r.cost));
+  for (const auto& p : r.poses) CHECK(p.x + 1.35 + 2.3 < 30 - 2.25);  // stops for the standing one
 }
 
 TEST_CASE("swarm: converges on the sphere and Rosenbrock functions in 10-D, g never worse") {
@@ -233,6 +291,7 @@ TEST_CASE("plan: passes a parked car with the margin when the area allows, stops
     const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
     REQUIRE(r.feasible);
     for (const auto& p : r.poses) CHECK(p.x + 1.35 + 2.3 < 30 - 2.25 - 4.0 + 0.5);  // about the standstill gap, or more
+    CHECK(r.poses.back().x + 1.35 + 2.3 > 30 - 2.25 - 4.0 - 3.0);                 // and not far short of it
     CHECK(r.poses.back().v < 1.0);
   }
 }
@@ -362,6 +421,7 @@ TEST_CASE("costmap: a lethal cell inside the area blocks, one at the kerb does n
   SECTION("a kerb along the area's edge: driven past at speed") {
     for (double x = 0; x < 200; x += 0.2) mark(x, 1.72), mark(x, -1.72);
     s.set_costmap(&g, 0.4);
+    REQUIRE(s.lethal_d.empty());  // the kerb is the area's, not an obstacle
     const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
     REQUIRE(r.feasible);
     CHECK(r.poses.back().v > 7.5);
