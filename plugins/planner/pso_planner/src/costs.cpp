@@ -87,8 +87,9 @@ Cost ClearanceTerm::evaluate(const Evaluated& e, const Scene& s) const {
       if (centre > ego.radius + o.radius + reach) continue;
       const double d = box_distance(ce, p.heading, ego.half_length, ego.half_width, co, oh, o.half_length, o.half_width);
       if (d < reach) c.soft += o.probability * (reach - d) * (reach - d) * e.dt;
-      const bool ahead = dx * p.ch + dy * p.sh > 0;
-      if (d < margin && hard_now && ahead) c.hard += (margin - d) * e.dt;
+      // Hard unless the object is behind the body (closing from behind: braking would not help).
+      const bool behind = dx * p.ch + dy * p.sh < -ego.half_length;
+      if (d < margin && hard_now && !behind) c.hard += (margin - d) * e.dt;
     }
   }
   return c;

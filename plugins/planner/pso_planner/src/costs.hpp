@@ -92,16 +92,16 @@ struct ClearanceParams {
   double collision_margin = 0.3;  // m between boxes that is hard up to hard_horizon
   double vru_margin = 0.5;        // m added for pedestrians and cyclists
   double soft_clearance = 1.0;    // m beyond the margin where the soft cost starts
-  double hard_horizon = 4.0;      // s
+  double hard_horizon = 6.0;      // s
   double time_gap = 1.5;          // s to an object ahead in the path
   double min_gap = 4.0;           // m at standstill
   double gap_factor = 0.2;        // of (shortfall + shortfall²) of the gap against the clearance²
   double lateral_overlap = 0.3;   // m: an object this close sideways is "in the path"
 };
 
-// Clearance of the footprint box to every predicted object box at the same time (hard only
-// for objects ahead of the body's centre: braking for one closing from behind makes it
-// worse); the time gap to objects ahead in the path.
+// Clearance of the footprint box to every predicted object box at the same time (hard unless
+// the object is behind the body: braking for one closing from behind makes it worse); the
+// time gap to objects ahead in the path.
 class ClearanceTerm final : public CostTerm {
  public:
   ClearanceTerm(double weight, ClearanceParams p) : CostTerm(weight), p_(p) {}
