@@ -1,6 +1,6 @@
 #pragma once
 // The PSO planner's core (docs/pso_planner.md), free of the runtime: a tree pre-planner
-// seeds the swarm, PSO optimises (κ, v) knots against the sum of the cost terms, and the
+// seeds the swarm, PSO optimises (offset, speed) knots against the sum of the cost terms, and the
 // best rollout is the plan (a braking rollout along it when no particle is feasible).
 #include <chrono>
 #include <memory>

@@ -30,7 +30,7 @@ class PsoPlanner final : public stages::PlannerStage {
         .add_string("rules", "de", "traffic rules location", {"de", "gb", "jp"})
         .add_double("spacing", 0.5, "m", "distance between trajectory points", 0.1, 2)
         .add_double("horizon", 8.0, "s", "planning horizon T", 2, 15)
-        .add_int("knots", 8, "", "curvature and speed knots N over the horizon", 2, 32)
+        .add_int("knots", 8, "", "lateral-offset and speed knots N over the horizon", 2, 32)
         .add_double("dt", 0.1, "s", "rollout step between equitemporal poses", 0.02, 0.5)
         .add_double("speed_tracking_time", 0.6, "s", "time constant the rollout follows the speed knots with", 0.1, 5)
         .add_int("particles", 40, "", "swarm size", 4, 1000)
@@ -341,4 +341,4 @@ class PsoPlanner final : public stages::PlannerStage {
 }  // namespace onestack::plugins
 
 ONESTACK_PLUGIN("pso_planner", ONESTACK_STAGE(onestack::plugins::PsoPlanner, "pso_planner",
-                                               "particle swarm planner over curvature and speed knots, seeded by a tree pre-planner"))
+                                               "particle swarm planner over lateral-offset and speed knots, seeded by a tree pre-planner"))

@@ -1,7 +1,7 @@
 #pragma once
 // The PSO planner's control space and the vehicle-model step of its rollout
 // (docs/pso_planner.md): a particle is lateral-offset and speed knots over the horizon; the
-// rollout (rollout.cpp, it needs the reference) integrates equitemporal poses from the start
+// rollout (scene.cpp, it needs the reference) integrates equitemporal poses from the start
 // state with the vehicle's internal limits saturated.
 #include <algorithm>
 #include <cmath>

@@ -121,7 +121,7 @@ struct SwarmParams {
 };
 
 // A swarm over dimension `dims` with box bounds. `eval(particle, x)` returns the cost of
-// the position x (it may move x onto what it achieved: a repair); it is called
+// the position x (it may move x, a repair; the planner does not); it is called
 // concurrently for different particles. `improved(particle)` is called serially when that
 // particle became the global best.
 class Swarm {
