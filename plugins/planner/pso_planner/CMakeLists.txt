@@ -10,5 +10,5 @@ onestack_add_plugin(pso_planner SOURCES src/pso_planner.cpp LIBRARIES onestack::
 if(ONESTACK_BUILD_TESTS)
   add_executable(test_pso_planner test/test_pso.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
   target_link_libraries(test_pso_planner PRIVATE onestack::pso Catch2::Catch2)
-  catch_discover_tests(test_pso_planner)
+  catch_discover_tests(test_pso_planner PROPERTIES TIMEOUT 120)  # a work-pool deadlock fails, not hangs
 endif()

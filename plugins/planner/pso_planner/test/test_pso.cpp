@@ -201,6 +201,7 @@ TEST_CASE("plan: objects and predictions that are not finite are skipped, the pl
   s.set_objects(&list, 0, pl.params().space.steps(), pl.params().space.dt, 0.05);
   s.project_objects();
   REQUIRE(s.obstacle_count == 1);
+  CHECK(s.obstacles[0].probability == 1.0);  // the constant-velocity stand-in, not the NaN hypothesis
   const auto& r = pl.plan(StartState{0, 0, 0, 8.0, 0, 0}, s, nullptr, 1);
   CHECK(r.feasible);
   CHECK(std::isfinite(r.cost));
@@ -434,5 +435,45 @@ TEST_CASE("costmap: a lethal cell inside the area blocks, one at the kerb does n
     REQUIRE(r.feasible);
     for (const auto& p : r.poses) CHECK(p.x + 1.35 + 2.3 < 30 - 0.3);
     CHECK(r.poses.back().v < 1.0);
+  }
+}
+
+TEST_CASE("terms: a required stop is hard while it can be made, the clearance hard unless the object is behind") {
+  const Scene base = straight_scene(5, 5, 10.0, 30.0);  // stop at x = 20
+  ControlSpace cs;
+  std::vector<double> x(cs.dims(), 0.0);
+  for (std::size_t k = 0; k < cs.knots; ++k) x[cs.knots + k] = 8.0;  // 8 m/s straight on: 64 m
+  std::vector<PoseSample> poses;
+  std::vector<Frenet> fr;
+  rollout(cs, car_limits(), base.reference, base.start_station, StartState{0, 0, 0, 8.0, 0, 0}, x.data(), poses, fr, false);
+  const Evaluated e{poses, fr, cs.dt};
+  SECTION("stop") {
+    Scene s = base;
+    StopTerm stop(1.0);
+    s.can_stop = true;
+    CHECK(stop.evaluate(e, s).hard > 40);
+    s.can_stop = false;  // too late to stop: the overshoot only costs
+    CHECK(stop.evaluate(e, s).hard == 0);
+    CHECK(stop.evaluate(e, s).soft > 40);
+    CHECK(braking_distance(StartState{0, 0, 0, 8.0, 0, 0}, car_limits()) > 8.0 * 8.0 / (2 * 3.0));  // the jerk adds to v²/2d
+  }
+  SECTION("clearance") {
+    ClearanceTerm c(1.0, ClearanceParams{});
+    Scene s = base;
+    add_box(s, 30, 0, 4.5, 1.8, cs.steps());  // standing ahead: driven into
+    CHECK(c.evaluate(e, s).hard > 0);
+    Scene side = base;
+    ObstacleTrack o;  // crossing from the left at 3 m/s into the car's side: at t = 3.6 s it is beside the body's centre
+    for (std::size_t i = 0; i <= cs.steps(); ++i) {
+      const double t = 0.1 * static_cast<double>(i);
+      o.centre.push_back({30.0, 14.24 - 3.0 * t}), o.heading.push_back(-M_PI / 2);
+    }
+    o.half_length = 2.25, o.half_width = 0.9, o.radius = std::hypot(2.25, 0.9);
+    side.obstacles.push_back(o), side.obstacle_count = 1, side.project_objects();
+    CHECK(c.evaluate(e, side).hard > 0);
+    Scene rear = base;
+    add_box(rear, -8, 0, 4.5, 1.8, cs.steps(), 9.0);  // closing from behind at 1 m/s: overlaps the rear after 4.8 s
+    CHECK(c.evaluate(e, rear).hard == 0);
+    CHECK(c.evaluate(e, rear).soft > 0);
   }
 }
