@@ -92,7 +92,7 @@ struct ClearanceParams {
   double collision_margin = 0.3;  // m between boxes that is hard up to hard_horizon
   double vru_margin = 0.5;        // m added for pedestrians and cyclists
   double soft_clearance = 1.0;    // m beyond the margin where the soft cost starts
-  double hard_horizon = 6.0;      // s
+  double hard_horizon = 4.0;      // s
   double time_gap = 1.5;          // s to an object ahead in the path
   double min_gap = 4.0;           // m at standstill
   double gap_factor = 0.2;        // of (shortfall + shortfall²) of the gap against the clearance²

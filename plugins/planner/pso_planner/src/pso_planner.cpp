@@ -75,7 +75,7 @@ class PsoPlanner final : public stages::PlannerStage {
         .add_double("collision_margin", 0.3, "m", "box distance to an object below which a rollout is infeasible", 0, 3)
         .add_double("vru_margin", 0.5, "m", "added to the margin for pedestrians and cyclists", 0, 3)
         .add_double("soft_clearance", 1.0, "m", "clearance beyond the margin that still costs", 0, 5)
-        .add_double("hard_horizon", 6.0, "s", "collisions later than this only cost", 0, 15)
+        .add_double("hard_horizon", 4.0, "s", "collisions later than this only cost", 0, 15)
         .add_double("time_gap", 1.5, "s", "time gap to an object ahead in the path", 0, 5)
         .add_double("min_gap", 4.0, "m", "gap to an object ahead at standstill", 0.5, 20)
         .add_double("gap_factor", 0.2, "", "clearance: factor of (shortfall + shortfall^2) of the time gap, m", 0, 100)

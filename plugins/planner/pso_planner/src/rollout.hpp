@@ -36,11 +36,13 @@ struct PoseSample {
   }
 };
 
-// The first pose of every rollout: the start state within the limits (speed, acceleration,
-// the curvature allowed at that speed).
+// The first pose of every rollout: the start state with speed and curvature within the
+// limits (the curvature allowed at that speed). The acceleration is the measured one: a
+// vehicle braking harder than the plan's limit (a guard's braking profile) returns to the
+// limits at the jerk rate instead of letting go of the brake at once.
 inline PoseSample start_pose(const StartState& s, const Limits& lim) {
   const double v = std::clamp(s.v, 0.0, lim.v_max), kl = lim.kappa_limit(v);
-  return PoseSample::at(s.x, s.y, s.heading, std::clamp(s.kappa, -kl, kl), v, std::clamp(s.a, -lim.d_max, lim.a_max));
+  return PoseSample::at(s.x, s.y, s.heading, std::clamp(s.kappa, -kl, kl), v, s.a);
 }
 
 // Horizon T split into N knots at t_k = k T / N (k = 1..N). A particle holds N lateral
@@ -92,7 +94,8 @@ inline void step_pose(PoseSample& p, const Limits& lim, double dt, double kappa_
   // Speed: follow the target's slope plus a correction, within acceleration and jerk.
   double a = v_slope + (v_target - p.v) / tau_v;
   if (v_target <= 0) a = std::min(a, -kStopDecel);  // reach a standstill, not only approach it
-  a = std::clamp(a, -lim.d_max, lim.a_max);
+  // Within the limits, or, from a start outside them, no further out than the last step.
+  a = std::clamp(a, std::min(-lim.d_max, p.a), std::max(lim.a_max, p.a));
   // Within the jerk limit the acceleration can still fall to zero (in steps of jerk·dt)
   // before v_max, and the deceleration before standstill: a²/2j + a·dt/2 <= the speed left.
   const auto ramp = [&](double left) {
