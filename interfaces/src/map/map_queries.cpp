@@ -124,4 +124,25 @@ std::vector<msgs::Point2> route_centerline(const RoutingGraph& g, const RoutePat
   return out;
 }
 
+RouteLine route_line(const RoutingGraph& graph, const msgs::Route& route) {
+  RouteLine r;
+  const RoutePath path = route_path(graph, route);
+  r.line = route_centerline(graph, path);
+  r.s.assign(r.line.size(), 0);
+  for (std::size_t i = 1; i < r.line.size(); ++i)
+    r.s[i] = r.s[i - 1] + std::hypot(r.line[i].x - r.line[i - 1].x, r.line[i].y - r.line[i - 1].y);
+  r.goal_s = r.line.empty() ? 0 : r.s.back();
+  if (route.has_goal && !r.line.empty()) r.goal_s = std::min(r.goal_s, project(r.line, route.goal).s);
+  r.limit.assign(r.line.size(), 0.0);
+  for (std::size_t i = 0; i < r.line.size(); ++i) {
+    double best = INFINITY;
+    for (const auto& st : path.steps) {
+      const auto& l = graph.map().lanelets[st.vertex.lanelet];
+      const double d = std::abs(project(l.centerline, r.line[i]).d);
+      if (d < best) best = d, r.limit[i] = graph.rules().speed_limit(graph.map(), l);
+    }
+  }
+  return r;
+}
+
 }  // namespace onestack::map

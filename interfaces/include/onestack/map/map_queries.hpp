@@ -45,6 +45,16 @@ RoutePath route_path(const RoutingGraph& graph, const msgs::Route& route, std::s
 // The concatenated centerline of a route (lane changes cross between 40 % and 60 %).
 std::vector<msgs::Point2> route_centerline(const RoutingGraph& graph, const RoutePath& route);
 
+// A route as the planners drive it: its centre line (route_centerline), the arc length at
+// each point, the legal speed limit at each point (of the nearest route lanelet) and where it
+// ends: at the mission's goal projected onto the line, or at the line's end.
+struct RouteLine {
+  std::vector<msgs::Point2> line;
+  std::vector<double> s, limit;
+  double goal_s = 0;
+};
+RouteLine route_line(const RoutingGraph& graph, const msgs::Route& route);
+
 bool point_in_polygon(const std::vector<msgs::Point2>& ring, msgs::Point2 p);
 
 }  // namespace onestack::map

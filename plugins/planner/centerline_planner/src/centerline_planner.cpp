@@ -343,22 +343,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
 
   void rebuild(const msgs::Route& route) {
     revision_ = route.revision;
-    const map::RoutePath path = map::route_path(*graph_, route);
-    line_ = map::route_centerline(*graph_, path);
-    s_.assign(line_.size(), 0);
-    for (std::size_t i = 1; i < line_.size(); ++i) s_[i] = s_[i - 1] + std::hypot(line_[i].x - line_[i - 1].x, line_[i].y - line_[i - 1].y);
-    goal_s_ = line_.empty() ? 0 : s_.back() - 1.0;
-    if (route.has_goal && !line_.empty()) goal_s_ = std::min(goal_s_, map::project(line_, route.goal).s);
-    // Speed limit along the line: the limit of the nearest route lanelet at each point.
-    limits_.assign(line_.size(), v_max_);
-    for (std::size_t i = 0; i < line_.size(); ++i) {
-      double best = INFINITY;
-      for (const auto& st : path.steps) {
-        const auto& l = map_->lanelets[st.vertex.lanelet];
-        const double d = std::abs(map::project(l.centerline, line_[i]).d);
-        if (d < best) best = d, limits_[i] = graph_->rules().speed_limit(*map_, l);
-      }
-    }
+    map::RouteLine r = map::route_line(*graph_, route);
+    line_ = std::move(r.line);
+    s_ = std::move(r.s);
+    goal_s_ = line_.empty() ? 0 : std::min(s_.back() - 1.0, r.goal_s);  // the mission's goal (or just before the route's end)
+    // Speed limit along the line: the limit of the nearest route lanelet at each point (the
+    // vehicle's top speed where no lanelet is found).
+    limits_ = std::move(r.limit);
+    for (auto& l : limits_) l = l > 0 ? l : v_max_;
   }
 
   std::size_t index_at(double s) const {
