@@ -122,6 +122,41 @@ TEST_CASE("the controller is a one-line swap: the trajectory controller in place
   }
 }
 
+TEST_CASE("the planner is a one-line swap: the PSO planner drives the curve") {
+  // The shipped pipeline with its planner line set to pso_planner (and the trajectory
+  // controller, which the PSO planner is measured with in docs/performance.md).
+  std::string text = read(test::source_dir() / "configs" / "closed_loop.yaml");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"component: centerline_planner", "component: pso_planner"},
+                                 {"component: pure_pursuit", "component: trajectory_controller"}}) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  }
+  const auto absolute = [&](const std::string& from, const std::string& to) {
+    for (std::size_t k = text.find(from); k != std::string::npos; k = text.find(from, k + to.size())) text.replace(k, from.size(), to);
+  };
+  const std::string configs = (test::source_dir() / "configs").string() + "/";
+  absolute(": ../", ": " + configs + "../");
+  absolute(": maps/", ": " + configs + "maps/");
+  absolute(": scenarios/", ": " + configs + "scenarios/");
+  std::filesystem::create_directories(kOut);
+  const auto swapped = kOut / "closed_loop_pso.yaml";
+  std::ofstream(swapped) << text;
+  for (const char* scenario : {"lane_follow_curve", "red_light_stop"}) {
+    const auto file = test::source_dir() / "configs" / "scenarios" / (std::string(scenario) + ".yaml");
+    auto r = test::run_onestack("scenario run \"" + file.string() + "\" --out \"" + (kOut / "pso").string() + "\" --pipeline \"" +
+                                swapped.string() + "\" --json");
+    INFO(scenario << ": " << r.err);
+    REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+    for (const auto& run : json::parse(r.out)["runs"]) {
+      INFO(run["vehicle"]);
+      CHECK(run["result"]["passed"] == true);  // both vehicles: the route, comfortably, no infraction
+      CHECK(run["result"]["measures"]["red_light_violations"] == 0);
+      CHECK(run["result"]["measures"]["at_fault_collisions"] == 0);
+    }
+  }
+}
+
 TEST_CASE("the judge fails a run that breaks the rules") {
   // The same red-light scenario with the light never turning green and a short duration:
   // the route cannot be completed, and the run must be reported as failed, not crash.

@@ -1,0 +1,1 @@
+pso_planner: {vehicle: "", rules: de, spacing: 0.5, horizon: 8.0, knots: 8, dt: 0.1, particles: 40, iterations: 20, stagnation: 6, seed: 1, threads: 2, deadline: 0, tree_stages: 4, tree_beam: 8, tree_seeds: 6, max_accel: 1.5, max_decel: 3.0, max_jerk: 2.0, collision_margin: 0.3, hard_horizon: 4.0, time_gap: 1.5, min_gap: 4.0, capture: ""}
