@@ -148,7 +148,9 @@ TEST_CASE("the planner is a one-line swap: the PSO planner drives the curve") {
                                 swapped.string() + "\" --json");
     INFO(scenario << ": " << r.err);
     REQUIRE((r.exit_code == 0 || r.exit_code == 1));
-    for (const auto& run : json::parse(r.out)["runs"]) {
+    const json out = json::parse(r.out);
+    REQUIRE(out["runs"].size() == 2);  // the car and the shuttle
+    for (const auto& run : out["runs"]) {
       INFO(run["vehicle"]);
       CHECK(run["result"]["passed"] == true);  // both vehicles: the route, comfortably, no infraction
       CHECK(run["result"]["measures"]["red_light_violations"] == 0);
