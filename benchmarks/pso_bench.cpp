@@ -3,7 +3,9 @@
 // tools/bench-pso makes them from the suite).
 //   onestack_bench_pso CAPTURE... [--threads N] [--json FILE]
 //   onestack_bench_pso CAPTURE... --explain     (each scene's plan with the shipped
-//                                                settings, cost per term)
+//                                                settings, cost per term and per seed;
+//                                                PSO_DEBUG_COSTMAP=1 also lists the lethal
+//                                                cells and the first occupied pose)
 // Every configuration plans every captured scene with a fresh planner (the shipped terms
 // and weights), one thread unless --threads; times are wall time of Planner::plan.
 #include <algorithm>
