@@ -278,22 +278,9 @@ TEST_CASE("a recorded scenario run: the same run, bag info on it, replayed equal
   // The same recording through another controller: its commands differ, nothing upstream.
   const auto swapped = dir / "swapped.yaml";
   {
-    std::ifstream in(pipeline);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    const auto at = text.find("component: pure_pursuit");
-    REQUIRE(at != std::string::npos);
-    text.replace(at, std::string("component: pure_pursuit").size(), "component: trajectory_controller");
-    // Relative paths of the template resolve from configs/.
-    std::string out;
-    std::istringstream lines(text);
-    for (std::string l; std::getline(lines, l);) {
-      for (const char* rel : {"maps/", "scenarios/", "../vehicles/", "../scenario-reports/"}) {
-        const auto p = l.find(std::string(": ") + rel);
-        if (p != std::string::npos) l.insert(p + 2, (test::source_dir() / "configs").string() + "/");
-      }
-      out += l + "\n";
-    }
-    std::ofstream(swapped) << out;
+    std::string text = test::read_text(pipeline);
+    REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));
+    std::ofstream(swapped) << test::with_absolute_config_paths(text);  // relative paths of the template resolve from configs/
   }
   const auto diff = test::run_onestack("replay \"" + trip.string() + "\" --pipeline \"" + swapped.string() + "\" --scenario \"" +
                                        scenario + "\" --vehicle cocar --json --out \"" + (dir / "r1").string() + "\"");  // the same folder again

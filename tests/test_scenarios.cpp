@@ -84,18 +84,8 @@ TEST_CASE("a scenario run is reproducible byte for byte") {
 TEST_CASE("the controller is a one-line swap: the trajectory controller in place of pure pursuit") {
   const auto pipeline = test::source_dir() / "configs" / "closed_loop.yaml";
   std::string text = read(pipeline);
-  const std::string line = "component: pure_pursuit";
-  const auto at = text.find(line);
-  REQUIRE(at != std::string::npos);  // the shipped pipeline's controller
-  text.replace(at, line.size(), "component: trajectory_controller");
-  // the copy sits elsewhere: its relative paths are made absolute
-  const auto absolute = [&](const std::string& from, const std::string& to) {
-    for (std::size_t k = text.find(from); k != std::string::npos; k = text.find(from, k + to.size())) text.replace(k, from.size(), to);
-  };
-  const std::string configs = (test::source_dir() / "configs").string() + "/";
-  absolute(": ../", ": " + configs + "../");
-  absolute(": maps/", ": " + configs + "maps/");
-  absolute(": scenarios/", ": " + configs + "scenarios/");
+  REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));  // the shipped controller
+  text = test::with_absolute_config_paths(text);  // the copy sits elsewhere
   std::filesystem::create_directories(kOut);
   const auto swapped = kOut / "closed_loop_trajectory_controller.yaml";
   std::ofstream(swapped) << text;
@@ -126,19 +116,9 @@ TEST_CASE("the planner is a one-line swap: the PSO planner drives the curve") {
   // The shipped pipeline with its planner line set to pso_planner (and the trajectory
   // controller, which the PSO planner is measured with in docs/performance.md).
   std::string text = read(test::source_dir() / "configs" / "closed_loop.yaml");
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"component: centerline_planner", "component: pso_planner"},
-                                 {"component: pure_pursuit", "component: trajectory_controller"}}) {
-    const auto at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-  }
-  const auto absolute = [&](const std::string& from, const std::string& to) {
-    for (std::size_t k = text.find(from); k != std::string::npos; k = text.find(from, k + to.size())) text.replace(k, from.size(), to);
-  };
-  const std::string configs = (test::source_dir() / "configs").string() + "/";
-  absolute(": ../", ": " + configs + "../");
-  absolute(": maps/", ": " + configs + "maps/");
-  absolute(": scenarios/", ": " + configs + "scenarios/");
+  REQUIRE(test::replace_first(text, "component: centerline_planner", "component: pso_planner"));
+  REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));
+  text = test::with_absolute_config_paths(text);
   std::filesystem::create_directories(kOut);
   const auto swapped = kOut / "closed_loop_pso.yaml";
   std::ofstream(swapped) << text;

@@ -61,6 +61,25 @@ inline std::string read_text(const std::filesystem::path& f) {
   return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
+// A shipped pipeline's text with its configs-relative paths (": ../", ": maps/",
+// ": scenarios/") made absolute, so that a copy written elsewhere still runs.
+inline std::string with_absolute_config_paths(std::string text) {
+  const std::string configs = (source_dir() / "configs").string() + "/";
+  for (const char* rel : {"../", "maps/", "scenarios/"}) {
+    const std::string from = std::string(": ") + rel, to = ": " + configs + rel;
+    for (std::size_t k = text.find(from); k != std::string::npos; k = text.find(from, k + to.size())) text.replace(k, from.size(), to);
+  }
+  return text;
+}
+
+// Replaces the first `from` in `text` by `to`; false if `from` is not there.
+inline bool replace_first(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) return false;
+  text.replace(at, from.size(), to);
+  return true;
+}
+
 // `onestack run PIPELINE --duration S` in a child process, its stderr into `log`; the pid.
 inline pid_t spawn_run(const std::filesystem::path& pipeline, const std::filesystem::path& log, int duration_s) {
   const pid_t pid = fork();
