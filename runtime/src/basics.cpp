@@ -101,7 +101,12 @@ std::string Trigger::str() const {
       std::snprintf(buf, sizeof buf, "%g", rate_hz);
       return std::string("periodic ") + buf + " Hz";
     }
-    case Kind::kOnMessage: return "on message '" + port + "'";
+    case Kind::kOnMessage: {
+      if (timeout.count() <= 0) return "on message '" + port + "'";
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "%g", to_seconds(timeout) * 1e3);
+      return "on message '" + port + "' or after " + buf + " ms without";
+    }
   }
   return "?";
 }

@@ -336,6 +336,7 @@ void Pipeline::start() {
   // The watchdog first: a start() that hangs must not keep Ctrl-C from ending the run.
   watchdog_quit_ = false;
   watchdog_ = std::thread([this] { watchdog_loop(); });
+  started_at_ = clock_->now();
   for (auto& s : slots_) {
     BusyScope busy(s->busy_, s.get());
     try {
@@ -443,7 +444,14 @@ void ComponentSlot::execute() {
   const std::uint64_t seq = step_seq_.load(std::memory_order_relaxed) + 1;
   step_seq_.store(seq, std::memory_order_release);  // odd: inside
   bool ok = false;
+  const bool injected = config_.inject.mode != FaultInjection::Mode::kNone &&
+                        pipeline_->clock().now() - pipeline_->started_at_ >= config_.inject.after;
+  if (injected && config_.inject.mode == FaultInjection::Mode::kSilence) {
+    step_seq_.store(seq + 1, std::memory_order_release);
+    return;  // running, but doing nothing: its outputs go silent
+  }
   try {
+    if (injected) throw std::runtime_error("injected fault (inject_fault, mode throw)");
     component_->step();
     steps_.fetch_add(1, std::memory_order_relaxed);
     ok = true;

@@ -168,8 +168,8 @@ const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "
 
 ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
   require_map(n, file, "a component entry");
-  check_keys(n, {"name", "component", "trigger", "priority", "on_error", "deadline_ms", "hung_ms", "log_level", "remap",
-                 "params"},
+  check_keys(n, {"name", "component", "trigger", "priority", "on_error", "inject_fault", "deadline_ms", "hung_ms", "log_level",
+                 "remap", "params"},
              file, "component entry");
   ComponentConfig c;
   c.where = location_of(n, file);
@@ -180,15 +180,28 @@ ComponentConfig parse_component(const YAML::Node& n, const std::string& file) {
   c.component_where = location_of(n["component"], file);
   if (const auto t = n["trigger"]) {
     require_map(t, file, "trigger");
-    check_keys(t, {"periodic_hz", "on_message"}, file, "trigger");
+    check_keys(t, {"periodic_hz", "on_message", "timeout_ms"}, file, "trigger");
     if (t["periodic_hz"] && t["on_message"])
       throw ConfigError(location_of(t, file), "trigger: give either periodic_hz or on_message, not both");
     c.has_trigger = true;
     if (t["periodic_hz"]) c.trigger = Trigger::periodic(positive(t["periodic_hz"], file, "periodic_hz"));
     else if (t["on_message"]) c.trigger = Trigger::on_message(scalar_as<std::string>(t["on_message"], file, "on_message"));
     else throw ConfigError(location_of(t, file), "trigger: give periodic_hz or on_message");
+    if (t["timeout_ms"]) {
+      if (!t["on_message"]) throw ConfigError(location_of(t["timeout_ms"], file), "trigger: timeout_ms goes with on_message");
+      c.trigger.timeout = millis(t["timeout_ms"], file, "timeout_ms");
+      if (c.trigger.timeout.count() <= 0) throw ConfigError(location_of(t["timeout_ms"], file), "trigger: timeout_ms must be > 0");
+    }
   }
   if (n["priority"]) c.priority = scalar_as<int>(n["priority"], file, "priority");
+  if (const auto f = n["inject_fault"]) {
+    require_map(f, file, "inject_fault");
+    check_keys(f, {"after_ms", "mode"}, file, "inject_fault");
+    if (!f["after_ms"] || !f["mode"]) throw ConfigError(location_of(f, file), "inject_fault: give after_ms and mode (throw or silence)");
+    c.inject.after = millis(f["after_ms"], file, "inject_fault.after_ms");
+    c.inject.mode = one_of(f["mode"], file, "inject_fault.mode", {"throw", "silence"}) == "throw" ? FaultInjection::Mode::kThrow
+                                                                                              : FaultInjection::Mode::kSilence;
+  }
   if (const auto e = n["on_error"]) {
     require_map(e, file, "on_error");
     check_keys(e, {"policy", "backoff_ms", "max_backoff_ms", "max_restarts", "reset_after_ms"}, file, "on_error");

@@ -9,12 +9,14 @@ namespace onestack::runtime {
 
 namespace {
 
+enum class EventKind : std::uint8_t { kPeriodic, kMessage, kTimeout };
+
 struct Event {
   Time time;
   std::uint64_t seq;
   std::size_t slot;
-  bool periodic;
-  std::int64_t tick;  // periodic: index of this tick
+  EventKind kind;
+  std::int64_t tick;  // periodic: index of this tick; timeout: the slot's step count when it was set
   bool operator>(const Event& o) const { return time != o.time ? time > o.time : seq > o.seq; }
 };
 
@@ -49,13 +51,22 @@ class DeterministicScheduler final : public Scheduler {
       sink->fn = [&, i]() {
         if (pending[i]) return;
         pending[i] = 1;
-        events.push(Event{clock->now(), seq++, i, false, 0});
+        events.push(Event{clock->now(), seq++, i, EventKind::kMessage, 0});
       };
       pipeline.topic(internal::trigger_topic(*slots[i]))->add_trigger(sink.get());
       sinks.push_back(std::move(sink));
     }
     for (std::size_t i : order)
-      if (slots[i]->trigger().kind == Trigger::Kind::kPeriodic) events.push(Event{t0, seq++, i, true, 0});
+      if (slots[i]->trigger().kind == Trigger::Kind::kPeriodic) events.push(Event{t0, seq++, i, EventKind::kPeriodic, 0});
+    // On-message triggers with a timeout: a timeout event after every step (and one from the
+    // start); it steps the component only if no step ran since and no message is pending.
+    std::vector<std::int64_t> stepped(slots.size(), 0);
+    const auto arm_timeout = [&](std::size_t i, Time from) {
+      const Trigger& t = slots[i]->trigger();
+      if (t.kind == Trigger::Kind::kOnMessage && t.timeout.count() > 0)
+        events.push(Event{from + t.timeout, seq++, i, EventKind::kTimeout, stepped[i]});
+    };
+    for (std::size_t i : order) arm_timeout(i, t0);
 
     pipeline.start();
     RunStats stats;
@@ -65,13 +76,16 @@ class DeterministicScheduler final : public Scheduler {
       events.pop();
       clock->set(e.time);
       ComponentSlot& s = *slots[e.slot];
-      if (e.periodic) {
+      if (e.kind == EventKind::kTimeout && (e.tick != stepped[e.slot] || pending[e.slot])) continue;  // stepped meanwhile
+      if (e.kind == EventKind::kPeriodic) {
         const Duration period = period_from_hz(s.trigger().rate_hz);
-        events.push(Event{t0 + period * (e.tick + 1), seq++, e.slot, true, e.tick + 1});
-      } else {
+        events.push(Event{t0 + period * (e.tick + 1), seq++, e.slot, EventKind::kPeriodic, e.tick + 1});
+      } else if (e.kind == EventKind::kMessage) {
         pending[e.slot] = 0;
       }
       s.execute();
+      ++stepped[e.slot];
+      arm_timeout(e.slot, e.time);
       ++stats.events;
     }
     if (duration.count() > 0 && !pipeline.stop_requested()) clock->set(end);

@@ -122,6 +122,7 @@ class Core : public std::enable_shared_from_this<Core> {
     queued_.assign(n, 0);
     running_.assign(n, 0);
     again_.assign(n, 0);
+    last_step_.assign(n, SteadyClock::now());
     ready_.clear();
     ready_.reserve(n);
     rank_.assign(n, 0);
@@ -286,6 +287,7 @@ class Core : public std::enable_shared_from_this<Core> {
       executed_.fetch_add(1, std::memory_order_relaxed);
       lock.lock();
       running_[i] = 0;
+      last_step_[i] = SteadyClock::now();
       if (again_[i]) {
         again_[i] = 0;
         push_ready(i);
@@ -306,10 +308,27 @@ class Core : public std::enable_shared_from_this<Core> {
     for (std::size_t i = 0; i < n; ++i)
       if (slots[i]->trigger().kind == Trigger::Kind::kPeriodic)
         timers.push_back({t0, std::chrono::duration_cast<SteadyClock::duration>(period_from_hz(slots[i]->trigger().rate_hz)), i});
+    // On-message triggers with a timeout: queued once `timeout` has passed since their last
+    // step ended while no message queued them.
+    std::vector<std::pair<std::size_t, SteadyClock::duration>> timeouts;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Trigger& t = slots[i]->trigger();
+      if (t.kind == Trigger::Kind::kOnMessage && t.timeout.count() > 0)
+        timeouts.emplace_back(i, std::chrono::duration_cast<SteadyClock::duration>(t.timeout));
+    }
     std::unique_lock lock(mutex_);
     while (!stop_) {
       auto now = SteadyClock::now();
       auto next = SteadyClock::time_point::max();
+      for (const auto& [i, timeout] : timeouts) {
+        if (queued_[i] || running_[i]) continue;  // a step is coming; its end re-arms the timeout
+        if (last_step_[i] + timeout <= now) {
+          last_step_[i] = now;
+          push_ready(i);
+          if (claim_sleeper()) ready_cv_.notify_one();
+        }
+        next = std::min(next, last_step_[i] + timeout);
+      }
       for (auto& t : timers) {
         if (t.next <= now) {
           if (running_[t.slot]) again_[t.slot] = 1;
@@ -335,6 +354,7 @@ class Core : public std::enable_shared_from_this<Core> {
   std::vector<std::size_t> ready_;
   std::vector<std::size_t> rank_;
   std::vector<char> queued_, running_, again_;
+  std::vector<SteadyClock::time_point> last_step_;  // when each slot's last step ended (timeouts)
   std::atomic<std::size_t> ready_count_{0};
   std::vector<char> worker_done_;
   int alive_ = 0;

@@ -48,6 +48,18 @@ components:
     auto e = build_error("components:\n  - {name: a, component: t_source, trigger: {on_message: out}}\n");
     CHECK(e.find("trigger on_message 'out' is not one of its inputs (none)") != std::string::npos);
   }
+  SECTION("a trigger timeout goes with on_message, and is > 0") {
+    auto e = build_error("components:\n  - {name: a, component: t_source, trigger: {periodic_hz: 5, timeout_ms: 100}}\n");
+    CHECK(e.find("timeout_ms goes with on_message") != std::string::npos);
+    e = build_error("components:\n  - {name: a, component: t_sink, trigger: {on_message: in, timeout_ms: 0}}\n");
+    CHECK(e.find("timeout_ms must be > 0") != std::string::npos);
+  }
+  SECTION("inject_fault needs both keys and a known mode") {
+    auto e = build_error("components:\n  - {name: a, component: t_source, inject_fault: {after_ms: 100}}\n");
+    CHECK(e.find("inject_fault: give after_ms and mode") != std::string::npos);
+    e = build_error("components:\n  - {name: a, component: t_source, inject_fault: {after_ms: 100, mode: hang}}\n");
+    CHECK(e.find("inject_fault.mode") != std::string::npos);
+  }
   SECTION("unknown component lists what was found and where the loader looked") {
     auto e = build_error("components:\n  - {name: a, component: t_sorce}\n");
     CHECK(e.rfind("test.yaml:2:26: component 'a': unknown component 't_sorce'. Found: t_faulty, t_hang, t_probe, t_sink, t_source.", 0) == 0);

@@ -138,3 +138,49 @@ components:
                     Catch::Contains("test.yaml:3:39: scheduler.realtime.cpus: CPU 1000 is not available to this process"));
   CHECK(p.slot("probe")->steps() == 0);
 }
+
+TEST_CASE("an on-message trigger with a timeout steps once its input falls silent, and only then") {
+  // src publishes at 10 Hz until its injected silence at 0.5 s (steps at 0 .. 0.4).
+  const std::string base = R"(
+components:
+  - {name: src, component: t_source, params: {rate_hz: 10}, inject_fault: {after_ms: 450, mode: silence}}
+)";
+  SECTION("deterministic") {
+    auto b = build(base + "  - {name: dst, component: t_sink, remap: {in: out}, trigger: {on_message: in, timeout_ms: 150}}\n");
+    auto& p = *b->pipeline;
+    CHECK(p.slot("dst")->trigger().str() == "on message 'in' or after 150 ms without");
+    make_scheduler(p.config().scheduler)->run(p, from_seconds(1.0));
+    CHECK(p.slot("src")->steps() == 5);
+    // 5 on messages (a timeout never fires while they come every 0.1 s), then at 0.55,
+    // 0.70, 0.85 and 1.0 s.
+    CHECK(p.slot("dst")->steps() == 9);
+  }
+  SECTION("deterministic, without a timeout") {
+    auto b = build(base + "  - {name: dst, component: t_sink, remap: {in: out}}\n");
+    make_scheduler(b->pipeline->config().scheduler)->run(*b->pipeline, from_seconds(1.0));
+    CHECK(b->pipeline->slot("dst")->steps() == 5);
+  }
+  SECTION("realtime") {
+    auto b = build("clock: system\nscheduler: {mode: realtime, threads: 2}\n" + base +
+                   "  - {name: dst, component: t_sink, remap: {in: out}, trigger: {on_message: in, timeout_ms: 150}}\n");
+    auto& p = *b->pipeline;
+    make_scheduler(p.config().scheduler)->run(p, std::chrono::milliseconds(1000));
+    CHECK(p.slot("src")->steps() == 5);
+    // 5 on messages, then one step per 150 ms of the remaining ~0.6 s (none in between
+    // the messages); the last one may fall just past the end.
+    CHECK(p.slot("dst")->steps() >= 5 + 3);
+    CHECK(p.slot("dst")->steps() <= 5 + 4);
+  }
+}
+
+TEST_CASE("inject_fault: throw makes every step from then on a fault under the component's policy") {
+  auto b = build(R"(
+components:
+  - {name: src, component: t_source, params: {rate_hz: 10}, inject_fault: {after_ms: 300, mode: throw}, on_error: {policy: disable}}
+)");
+  auto& p = *b->pipeline;
+  make_scheduler(p.config().scheduler)->run(p, from_seconds(1.0));
+  CHECK(p.slot("src")->steps() == 3);
+  CHECK(p.slot("src")->state() == ComponentState::kDisabled);
+  CHECK(p.slot("src")->last_error().find("injected fault") != std::string::npos);
+}

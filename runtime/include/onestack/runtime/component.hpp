@@ -19,8 +19,13 @@ struct Trigger {
   Kind kind = Kind::kNone;
   double rate_hz = 0.0;  // kPeriodic
   std::string port;      // kOnMessage: an input port of the component
-  static Trigger periodic(double hz) { return {Kind::kPeriodic, hz, {}}; }
-  static Trigger on_message(std::string port) { return {Kind::kOnMessage, 0.0, std::move(port)}; }
+  // kOnMessage: also step once no step has run for this long (0: never), and again every
+  // `timeout` while the port stays silent, so a component notices an input that stopped.
+  Duration timeout{0};
+  static Trigger periodic(double hz) { return {Kind::kPeriodic, hz, {}, Duration{0}}; }
+  static Trigger on_message(std::string port, Duration timeout = Duration{0}) {
+    return {Kind::kOnMessage, 0.0, std::move(port), timeout};
+  }
   std::string str() const;
 };
 

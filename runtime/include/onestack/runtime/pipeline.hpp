@@ -187,6 +187,7 @@ class Pipeline {
   bool watchdog_quit_ = false;
   std::function<void(const std::string&)> hang_handler_;
   bool started_ = false;
+  Time started_at_{0};  // clock time of start() (fault injection counts from it)
   std::atomic<bool> stop_requested_{false};
   std::atomic<int> exit_code_{0};
 };

@@ -35,6 +35,15 @@ struct WatchdogConfig {
   Duration exit_grace{std::chrono::milliseconds(1000)};  // after a stop request: how long a step may hold up the end
 };
 
+// For fault tests: from `after` past the pipeline's start, every step of the component
+// either throws (`kThrow`: a fault under its on_error policy) or does nothing (`kSilence`:
+// the component keeps running but stops publishing). YAML: inject_fault: {after_ms, mode}.
+struct FaultInjection {
+  enum class Mode { kNone, kThrow, kSilence };
+  Mode mode = Mode::kNone;
+  Duration after{0};
+};
+
 struct ComponentConfig {
   std::string name;       // instance name, unique in the pipeline
   std::string component;  // factory name
@@ -42,6 +51,7 @@ struct ComponentConfig {
   Trigger trigger;
   int priority = 0;       // realtime scheduler: higher runs first
   FaultConfig fault;
+  FaultInjection inject;
   // A step longer than the deadline is an overrun (WARN; measured on the pipeline's clock,
   // so never in simulated time); one not returned after `hung` is hung (ERROR).
   // Unset: the deadline is a periodic trigger's period (none for on-message), hung the
