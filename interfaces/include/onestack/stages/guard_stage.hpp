@@ -5,8 +5,10 @@
 // two, remap the first one's output and the second one's input to a topic between them.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "onestack/msgs/curvepoints.hpp"
 #include "onestack/msgs/environment.hpp"
@@ -25,9 +27,124 @@ struct GuardInputs {
   std::shared_ptr<const msgs::VehicleState> vehicle;
   std::shared_ptr<const msgs::ObjectList> objects;
   std::shared_ptr<const msgs::OccupancyGrid> costmap;
+  std::shared_ptr<const msgs::DrivingArea> area;
   // Whether the pipeline has a writer of perception/costmap at all (a perception stand-in
   // may publish none): a guard can tell "not yet" from "never".
   bool costmap_written = true;
+};
+
+// The guard adapter's default trigger: on planning/trajectory, and every 0.15 s while it is
+// silent (1.5 periods of a 10 Hz planner), so a guard notices a planner that stopped.
+inline constexpr runtime::Duration kGuardSilenceTimeout = std::chrono::milliseconds(150);
+
+// Where the vehicle's reference point (x, y) is on the trajectory: the index of the point
+// starting the nearest segment and the distance along it (0 when there is no segment).
+struct TrajectoryPosition {
+  std::uint32_t index = 0;
+  double along = 0;  // m past points[index]
+};
+inline TrajectoryPosition locate(const msgs::Curvepoints& t, double x, double y) {
+  TrajectoryPosition best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::uint32_t i = 0; i + 1 < t.num_valid; ++i) {
+    const auto &a = t.points[i], &b = t.points[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+    const double f = l2 > 0 ? std::clamp(((x - a.x) * dx + (y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+    const double ex = a.x + f * dx - x, ey = a.y + f * dy - y, d2 = ex * ex + ey * ey;
+    if (d2 < best_d2) best_d2 = d2, best = {i, f * std::sqrt(l2)};
+  }
+  return best;
+}
+
+// The guards' common structure (paper Sec. II-G1): triggered at start and while a violation
+// is detected, the trajectory's velocities are capped by a braking profile from the
+// vehicle's current speed; once the violation is gone, by an acceleration profile from the
+// current speed until the planner's speeds are below it everywhere, then passed through.
+// Both profiles run from the vehicle's position on the trajectory and limit jerk:
+// - braking lifts off a positive acceleration at once, then builds the deceleration at
+//   `brake_jerk` up to `brake_decel`, and holds it to a standstill;
+// - recovery starts from the vehicle's acceleration (clamped to [-brake_decel, accel]) and
+//   ramps at `recover_jerk` up to `recover_accel`.
+class GuardProfile {
+ public:
+  struct Limits {
+    double brake_decel = 4.0, brake_jerk = 4.0, recover_accel = 1.0, recover_jerk = 2.0;
+    // Each at most the vehicle's (a limit <= 0 there means none given).
+    Limits within(double max_deceleration, double max_acceleration, double max_jerk) const {
+      Limits l = *this;
+      const auto cap = [](double& v, double m) {
+        if (m > 0) v = std::min(v, m);
+      };
+      cap(l.brake_decel, max_deceleration);
+      cap(l.recover_accel, max_acceleration);
+      cap(l.brake_jerk, max_jerk);
+      cap(l.recover_jerk, max_jerk);
+      return l;
+    }
+  };
+  enum class State { kTriggered, kRecovering, kNominal };
+
+  void set_limits(const Limits& l) { l_ = l; }
+  const Limits& limits() const { return l_; }
+  State state() const { return state_; }
+  void reset() { state_ = State::kTriggered; }
+
+  // One guard cycle on `out` (a copy of the input trajectory): true while triggered.
+  bool apply(bool violation, const GuardInputs& in, msgs::Curvepoints& out) {
+    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0;
+    const double a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
+    const TrajectoryPosition at = in.pose ? locate(out, in.pose->pose.position.x, in.pose->pose.position.y)
+                                          : TrajectoryPosition{out.car_index, 0.0};
+    if (violation) state_ = State::kTriggered;
+    else if (state_ == State::kTriggered) state_ = State::kRecovering;
+    if (state_ == State::kTriggered) {
+      cap(out, at, v0, std::min(a0, 0.0), -l_.brake_jerk, -l_.brake_decel);
+      return true;
+    }
+    if (state_ == State::kRecovering &&
+        !cap(out, at, v0, std::clamp(a0, -l_.brake_decel, l_.recover_accel), l_.recover_jerk, l_.recover_accel))
+      state_ = State::kNominal;
+    return false;
+  }
+
+  // Caps the velocities from `at` on by the speed of a motion from (v0, a0) whose
+  // acceleration moves at `jerk` towards `a_end` and then holds it (stopping at zero
+  // speed); points behind `at` get v0 at most. Recomputes the accelerations. True if any
+  // point was lowered.
+  static bool cap(msgs::Curvepoints& t, TrajectoryPosition at, double v0, double a0, double jerk, double a_end) {
+    constexpr double kDt = 0.01;  // s, integration step of the profile
+    bool lowered = false;
+    const auto lower = [&](msgs::CurvePoint& p, double v) {
+      if (v < p.velocity - 1e-6) p.velocity = v, lowered = true;
+    };
+    for (std::uint32_t i = 0; i <= at.index && i < t.num_valid; ++i) lower(t.points[i], v0);
+    double s = at.along, v = v0, a = a0;  // s: where the motion is, relative to points[at.index]
+    for (std::uint32_t i = at.index + 1; i < t.num_valid; ++i) {
+      const double target = (i - at.index) * t.spacing;
+      // Braking ends at a standstill; an acceleration profile always gets going again.
+      double s_prev = s, v_prev = v;
+      while (s < target && (v > 0 || a_end > 0)) {
+        s_prev = s, v_prev = v;
+        const double a1 = jerk < 0 ? std::max(a_end, a + jerk * kDt) : std::min(a_end, a + jerk * kDt);
+        const double v1 = std::max(0.0, v + 0.5 * (a + a1) * kDt);
+        a = a1;
+        s += 0.5 * (v + v1) * kDt;
+        v = v1;
+      }
+      // The speed at the point itself, between the two integration steps around it.
+      const double f = s > s_prev && s > target ? (target - s_prev) / (s - s_prev) : 1.0;
+      lower(t.points[i], s >= target ? v_prev + f * (v - v_prev) : v);
+    }
+    for (std::uint32_t i = 0; i + 1 < t.num_valid; ++i) {
+      const double va = t.points[i].velocity, vb = t.points[i + 1].velocity;
+      t.points[i].acceleration = (vb * vb - va * va) / (2 * t.spacing);
+    }
+    return lowered;
+  }
+
+ private:
+  Limits l_;
+  State state_ = State::kTriggered;
 };
 
 // Caps velocities from the car index on by sqrt(v0^2 + 2 a s) (a < 0 brakes to a stop)
@@ -84,6 +201,79 @@ class GuardStage : public Stage {
   virtual std::string_view violation() const { return {}; }
 };
 
+// A guard on the common structure: it only says whether the trajectory keeps its
+// constraint. The stale-trajectory check, the profiles and the reporting are shared.
+class ConstraintGuard : public GuardStage {
+ public:
+  struct Violation {
+    std::string_view why;      // "" = none; must outlive the next check (static text or kept storage)
+    bool input_fault = false;  // missing / stale / broken inputs: a fault of the stack (logged at warn)
+    explicit operator bool() const { return !why.empty(); }
+  };
+  static constexpr std::string_view kStaleTrajectory = "the planned trajectory is stale";
+
+  // "" when `trajectory` keeps the constraint (it is not stale: checked before).
+  virtual Violation check(const GuardInputs& in, const msgs::Curvepoints& trajectory) = 0;
+
+  // The parameters every guard on this structure takes (add them to its schema).
+  static void add_common_params(runtime::ParamSchema& s) {
+    s.add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
+        .add_double("brake_jerk", 4.0, "m/s^3", "how fast the braking profile builds up (at most the vehicle's max_jerk)", 0.5, 50)
+        .add_double("recover_accel", 1.0, "m/s^2",
+                    "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
+        .add_double("recover_jerk", 2.0, "m/s^3", "how fast the acceleration profile builds up (at most the vehicle's max_jerk)",
+                    0.1, 50)
+        .add_double("max_trajectory_age", 0.25, "s", "a trajectory older than this (by its stamp) is a violation", 0.05, 5);
+  }
+  // Reads them; the profiles stay within the vehicle's limits (<= 0: none given).
+  void configure_common(runtime::Context& ctx, double max_deceleration, double max_acceleration, double max_jerk) {
+    ctx_ = &ctx;
+    const auto& p = ctx.params();
+    const GuardProfile::Limits asked{p.get_double("brake_decel"), p.get_double("brake_jerk"), p.get_double("recover_accel"),
+                                     p.get_double("recover_jerk")};
+    profile_.set_limits(asked.within(max_deceleration, max_acceleration, max_jerk));
+    max_age_ = runtime::from_seconds(p.get_double("max_trajectory_age"));
+    logged_.reserve(runtime::StatusReporter::kMessageReserve);  // a change of reason allocates nothing
+    const auto& l = profile_.limits();
+    if (l.brake_decel < asked.brake_decel || l.brake_jerk < asked.brake_jerk || l.recover_accel < asked.recover_accel ||
+        l.recover_jerk < asked.recover_jerk)
+      ctx.log().info("profiles limited by the vehicle: brake {} m/s^2 at {} m/s^3, recover {} m/s^2 at {} m/s^3", l.brake_decel,
+                     l.brake_jerk, l.recover_accel, l.recover_jerk);
+  }
+  void set_profile_limits(const GuardProfile::Limits& l, runtime::Duration max_trajectory_age) {
+    profile_.set_limits(l);
+    max_age_ = max_trajectory_age;
+  }
+
+  void start() override {
+    profile_.reset();
+    why_ = {};
+    logged_.clear();
+  }
+  std::string_view violation() const override { return why_; }
+  GuardProfile::State state() const { return profile_.state(); }
+
+  bool guard(const GuardInputs& in, msgs::Curvepoints& out) final {
+    Violation v;
+    if (max_age_.count() > 0 && in.now - runtime::Time(in.trajectory->stamp) > max_age_) v = {kStaleTrajectory, true};
+    else v = check(in, *in.trajectory);
+    why_ = v.why;
+    if (ctx_ && why_ != logged_) {  // each change of reason once
+      ctx_->log().log(v.input_fault ? spdlog::level::warn : spdlog::level::info, "{}{}", v ? "triggered: " : "released",
+                      why_);
+      logged_.assign(why_);
+    }
+    return profile_.apply(static_cast<bool>(v), in, out);
+  }
+
+ private:
+  GuardProfile profile_;
+  runtime::Duration max_age_{std::chrono::milliseconds(250)};
+  std::string_view why_;
+  std::string logged_;
+  runtime::Context* ctx_ = nullptr;
+};
+
 template <class Impl>
 class GuardComponent final : public StageAdapterBase<Impl> {
  public:
@@ -93,14 +283,15 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     vehicle_ = this->template input<msgs::VehicleState>(ctx, topics::kVehicleState, true);
     objects_ = this->template input<msgs::ObjectList>(ctx, topics::kPredictedObjects, true);
     costmap_ = this->template input<msgs::OccupancyGrid>(ctx, topics::kCostmap, true);
+    area_ = this->template input<msgs::DrivingArea>(ctx, topics::kDrivingArea, true);
     operator_ = this->template input<msgs::OperatorCommand>(ctx, topics::kOperatorCommand, true);
     out_ = ctx.writer<msgs::Curvepoints>(topics::kGuardedTrajectory, {.pool_slots = 4});
     status_text_.reserve(runtime::StatusReporter::kMessageReserve);  // no allocation when a reason first shows
-    this->configure_impl(ctx, runtime::Trigger::on_message(topics::kPlannedTrajectory));
+    this->configure_impl(ctx, runtime::Trigger::on_message(topics::kPlannedTrajectory, kGuardSilenceTimeout));
   }
   void step() override {
-    GuardInputs in{this->ctx_->now(), in_->latest(), pose_->latest(), vehicle_->latest(), objects_->latest(),
-                   costmap_->latest(), costmap_->topic().has_writer()};
+    GuardInputs in{this->ctx_->now(),   in_->latest(),      pose_->latest(), vehicle_->latest(),
+                   objects_->latest(),  costmap_->latest(), area_->latest(), costmap_->topic().has_writer()};
     while (auto c = operator_->take()) {
       using K = msgs::OperatorCommand::Kind;
       if (c->command == K::kRecordStart || c->command == K::kRecordStop) continue;  // the recorder's
@@ -110,6 +301,14 @@ class GuardComponent final : public StageAdapterBase<Impl> {
                              changed ? "" : " (ignored: the stop stays latched until a resume)");
     }
     if (!this->require(in.trajectory, topics::kPlannedTrajectory)) return;
+    // A step without a new trajectory (the trigger's timeout): only a guard on the common
+    // structure knows to brake along a stale plan; any other guard publishes nothing, so
+    // the plan's staleness reaches the controller (its stale-trajectory brake).
+    const bool fresh_input = in.trajectory->generation != last_input_generation_ || !seen_input_;
+    seen_input_ = true;
+    last_input_generation_ = in.trajectory->generation;
+    if constexpr (!std::is_base_of_v<ConstraintGuard, Impl>)
+      if (!fresh_input && !hold_.held) return;
     auto out = out_.loan();
     if (!out) return;
     *out = *in.trajectory;
@@ -135,8 +334,11 @@ class GuardComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::VehicleState>* vehicle_ = nullptr;
   runtime::Reader<msgs::ObjectList>* objects_ = nullptr;
   runtime::Reader<msgs::OccupancyGrid>* costmap_ = nullptr;
+  runtime::Reader<msgs::DrivingArea>* area_ = nullptr;
   runtime::Reader<msgs::OperatorCommand>* operator_ = nullptr;
   OperatorHold hold_;
+  bool seen_input_ = false;
+  std::uint64_t last_input_generation_ = 0;
   std::string status_text_;
   runtime::Writer<msgs::Curvepoints> out_;
   std::uint64_t generation_ = 0;

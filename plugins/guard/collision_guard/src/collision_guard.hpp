@@ -5,8 +5,8 @@
 // object list (or costmap, when it is used) is a violation, not a pass. Triggered
 // (initially, and on a violation) it replaces the velocities by a braking profile; when the
 // violation is gone it applies an acceleration profile from the vehicle's current speed up
-// to the planned speeds, then passes the plan through. Both profiles stay within the
-// vehicle's limits.
+// to the planned speeds, then passes the plan through (stages::ConstraintGuard, the
+// guards' common structure). Both profiles stay within the vehicle's limits.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -18,12 +18,11 @@
 namespace onestack::plugins {
 namespace rt = onestack::runtime;
 
-class CollisionGuard final : public stages::GuardStage {
+class CollisionGuard final : public stages::ConstraintGuard {
  public:
   struct Options {
     vehicles::VehicleDescription vehicle;
-    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0,
-           max_input_age = 0.5;
+    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, max_input_age = 0.5;
     bool use_costmap = true;
   };
 
@@ -34,21 +33,23 @@ class CollisionGuard final : public stages::GuardStage {
         .add_double("ego_radius", 1.1, "m", "radius of each of the ego's three covering circles", 0.2, 5)
         .add_double("ego_length", 4.6, "m", "length covered by the circles", 0.5, 30)
         .add_double("margin", 0.3, "m", "extra clearance", 0, 5)
-        .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
-        .add_double("recover_accel", 1.0, "m/s^2",
-                    "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
         .add_double("max_input_age", 0.5, "s", "an object list or costmap older than this (by its stamp) is a violation", 0.05, 10)
         .add_bool("use_costmap", true,
                   "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the "
                   "body's centre line; a missing or stale costmap is then a violation (unless no component writes one)");
+    stages::ConstraintGuard::add_common_params(s);
     return s;
   }
 
   CollisionGuard() = default;
-  explicit CollisionGuard(Options o) { set(std::move(o)); }
+  // Without a pipeline (tests): the given profile limits, within the vehicle's.
+  explicit CollisionGuard(Options o, stages::GuardProfile::Limits l = {},
+                          rt::Duration max_trajectory_age = std::chrono::milliseconds(250)) {
+    set_profile_limits(l.within(o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk), max_trajectory_age);
+    o_ = std::move(o);
+  }
 
   void configure(rt::Context& ctx) override {
-    ctx_ = &ctx;
     const auto& p = ctx.params();
     const std::string v = p.get_string("vehicle");
     if (v.empty()) throw std::invalid_argument("vehicle: the vehicle file is needed (its limits bound the profiles)");
@@ -58,55 +59,22 @@ class CollisionGuard final : public stages::GuardStage {
     o.ego_radius = p.get_double("ego_radius");
     o.ego_length = p.get_double("ego_length");
     o.margin = p.get_double("margin");
-    o.brake_decel = p.get_double("brake_decel");
-    o.recover_accel = p.get_double("recover_accel");
     o.max_input_age = p.get_double("max_input_age");
     o.use_costmap = p.get_bool("use_costmap");
-    set(std::move(o));
-    if (brake_ < o_.brake_decel) ctx.log().info("brake_decel {} m/s^2 above the vehicle's max_deceleration: {} m/s^2 used", o_.brake_decel, brake_);
+    configure_common(ctx, o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk);
+    o_ = std::move(o);
   }
-  void start() override { state_ = State::kTriggered; }
 
-  // The last violation's reason ("" when none).
-  std::string_view violation() const override { return why_; }
-
-  bool guard(const stages::GuardInputs& in, msgs::Curvepoints& out) override {
-    why_ = inputs_missing(in);
-    if (!*why_ && collides(*in.trajectory, *in.objects)) why_ = kObjectAhead;
-    if (!*why_ && o_.use_costmap && in.costmap && blocked(*in.trajectory, *in.costmap)) why_ = kObstacleAhead;
-    const bool violation = *why_ != '\0';
-    if (ctx_ && why_ != logged_) {  // each change of reason once (static texts: compared by address)
-      // Inputs gone missing or stale are a fault of the stack (warn); an object ahead is not.
-      const bool input_fault = violation && why_ != kObjectAhead && why_ != kObstacleAhead;
-      ctx_->log().log(input_fault ? spdlog::level::warn : spdlog::level::info, "{}{}", violation ? "triggered: " : "released",
-                      why_);
-      logged_ = why_;
-    }
-    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0;
-    if (violation) state_ = State::kTriggered;
-    else if (state_ == State::kTriggered) state_ = State::kRecovering;
-    if (state_ == State::kTriggered && violation) {
-      stages::cap_velocity_profile(out, v0, -brake_);
-      return true;
-    }
-    if (state_ == State::kTriggered || state_ == State::kRecovering) {
-      const bool capped = stages::cap_velocity_profile(out, v0, recover_);
-      if (!capped) state_ = State::kNominal;
-    }
-    return false;
+  Violation check(const stages::GuardInputs& in, const msgs::Curvepoints& t) override {
+    if (const char* why = inputs_missing(in); *why) return {why, true};
+    if (collides(t, *in.objects)) return {kObjectAhead};
+    if (o_.use_costmap && in.costmap && blocked(t, *in.costmap)) return {kObstacleAhead};
+    return {};
   }
 
  private:
-  enum class State { kTriggered, kRecovering, kNominal };
   static constexpr const char* kObjectAhead = "an object within the margin along the trajectory";
   static constexpr const char* kObstacleAhead = "an obstacle in the costmap on the path";
-
-  void set(Options o) {
-    o_ = std::move(o);
-    // The profiles stay within what the vehicle can do.
-    brake_ = o_.vehicle.max_deceleration > 0 ? std::min(o_.brake_decel, o_.vehicle.max_deceleration) : o_.brake_decel;
-    recover_ = o_.vehicle.max_acceleration > 0 ? std::min(o_.recover_accel, o_.vehicle.max_acceleration) : o_.recover_accel;
-  }
 
   // Missing, stale or unusable inputs: what is wrong, or "".
   const char* inputs_missing(const stages::GuardInputs& in) const {
@@ -178,11 +146,6 @@ class CollisionGuard final : public stages::GuardStage {
 
 
   Options o_;
-  double brake_ = 4, recover_ = 1;
-  State state_ = State::kTriggered;
-  const char* why_ = "";  // static texts: reporting allocates nothing
-  const char* logged_ = "";
-  rt::Context* ctx_ = nullptr;
 };
 
 }  // namespace onestack::plugins

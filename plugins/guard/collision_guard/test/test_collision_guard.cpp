@@ -62,7 +62,9 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
   out = *in.trajectory;
   CHECK(g.guard(in, out));
   CHECK(out.points[0].velocity == Approx(8.0));
-  CHECK(out.points[5].velocity == Approx(std::sqrt(64 - 2 * 4.0 * 2.5)).margin(1e-6));  // 4 m/s^2 over 2.5 m
+  // the braking profile (jerk-limited, stages::GuardProfile): slower, but no faster than 4 m/s^2
+  CHECK(out.points[5].velocity < 8.0);
+  CHECK(out.points[5].velocity >= std::sqrt(64 - 2 * 4.0 * 2.5) - 1e-9);
   CHECK(out.points[40].velocity == 0);
 
   // The car beside the path (4 m lateral) is no threat.
@@ -78,7 +80,8 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
   objects->objects.clear();
   out = *in.trajectory;
   CHECK_FALSE(g.guard(in, out));
-  CHECK(out.points[10].velocity == Approx(std::sqrt(4 + 2 * 1.0 * 5)).margin(1e-6));
+  CHECK(out.points[10].velocity > 2.0);
+  CHECK(out.points[10].velocity <= std::sqrt(4 + 2 * 1.0 * 5) + 1e-9);  // at most 1 m/s^2 over 5 m
   CHECK(out.points[100].velocity == Approx(8.0));
 }
 
@@ -123,6 +126,7 @@ TEST_CASE("a missing or stale object list or costmap is a violation, not a pass"
   };
   auto in = inputs();
   in.now = runtime::from_seconds(10.0);
+  std::const_pointer_cast<msgs::Curvepoints>(in.trajectory)->stamp = in.now;
   std::const_pointer_cast<msgs::ObjectList>(in.objects)->stamp = runtime::from_seconds(9.8);
   std::const_pointer_cast<msgs::OccupancyGrid>(in.costmap)->stamp = runtime::from_seconds(9.8);
   msgs::Curvepoints out = *in.trajectory;
@@ -173,5 +177,7 @@ TEST_CASE("the braking profile stays within the vehicle's deceleration limit") {
   std::const_pointer_cast<msgs::ObjectList>(in.objects)->objects = {standing(10, 0)};
   msgs::Curvepoints out = *in.trajectory;
   REQUIRE(g.guard(in, out));
-  CHECK(out.points[4].velocity == Approx(std::sqrt(25 - 2 * 3.0 * 2.0)).margin(1e-6));  // 3 m/s^2 over 2 m
+  for (int i = 1; i < 40; ++i)  // never more than 3 m/s^2
+    CHECK(out.points[i].velocity >= std::sqrt(std::max(0.0, 25 - 2 * 3.0 * i * 0.5)) - 1e-9);
+  CHECK(out.points[30].velocity == 0);  // 15 m: stopped
 }
