@@ -82,6 +82,7 @@ void Judge::configure(rt::Context& ctx) {
   tracking_speed_cap_ = ctx.params().get_double("tracking_speed_cap");
   perceived_in_ = ctx.reader<msgs::ObjectList>(topics::kObjects, rt::ReaderOptions::latest().as_optional());
   costmap_in_ = ctx.reader<msgs::OccupancyGrid>(topics::kCostmap, rt::ReaderOptions::latest().as_optional());
+  diagnostics_in_ = ctx.reader<rt::DiagnosticSummary>(topics::kDiagnostics, rt::ReaderOptions::latest().as_optional());
   perception_params_.range = ctx.params().get_double("perception_range");
   perception_params_.gate = ctx.params().get_double("perception_gate");
   perception_params_.lost_frames = static_cast<int>(ctx.params().get_int("perception_lost_frames"));
@@ -99,9 +100,38 @@ void Judge::start() {
   last_costmap_.reset();
   next_sample_ = rt::Time{0};
   goal_ = {};
+  last_diagnostics_ = rt::Time{-1};
+  last_status_.clear();
+  stack_events_.clear();
+  stack_events_dropped_ = 0;
+}
+
+void Judge::sample_diagnostics() {
+  const auto d = diagnostics_in_->latest();
+  if (!d || d->stamp == last_diagnostics_) return;
+  last_diagnostics_ = d->stamp;
+  const double t = rt::to_seconds(d->stamp);
+  for (const auto& c : d->components) {
+    if (c.name == ctx_->name()) continue;
+    auto it = std::find_if(last_status_.begin(), last_status_.end(), [&](const auto& e) { return e.first == c.name; });
+    const bool known = it != last_status_.end();
+    if (!known) {
+      last_status_.push_back({c.name, {rt::Level::kOk, ""}});
+      it = last_status_.end() - 1;
+    }
+    auto& [level, message] = it->second;
+    const bool changed = c.level != level || (c.level != rt::Level::kOk && c.message != message);
+    if (changed && (known || c.level != rt::Level::kOk)) {
+      if (stack_events_.size() < kMaxStackEvents) stack_events_.push_back({t, c.name, rt::to_string(c.level), c.message});
+      else ++stack_events_dropped_;
+    }
+    level = c.level;
+    message = c.message;
+  }
 }
 
 void Judge::step() {
+  sample_diagnostics();
   if (!map_) {
     map_ = map_in_->latest();
     if (!map_) return;
@@ -267,7 +297,22 @@ void Judge::write_reports(const judge::Result& r) const {
     << "},\n  \"commonroad\": " << (r.goal_region_given ? std::string("{\"goal_reached\": ") + (r.goal_reached ? "true" : "false") +
                                                             ", \"reached_at_s\": " + num(r.goal_reached_t, 2) + "}"
                                                       : std::string("null"))
-    << ",\n  \"perception\": " << perception_json
+    << ",\n  \"perception\": " << perception_json << ",\n  \"stack_events\": [";
+  for (std::size_t i = 0; i < stack_events_.size(); ++i) {
+    const auto& e = stack_events_[i];
+    j << (i ? ", " : "") << "{\"t\": " << num(e.t, 2) << ", \"component\": " << json_string(e.component)
+      << ", \"level\": " << json_string(e.level) << ", \"message\": " << json_string(e.message) << "}";
+  }
+  j << "],\n  \"speed_samples\": [";  // [t, v] every 0.2 s: the run's speed over time, for tests and plots
+  double next_t = -1;
+  bool first = true;
+  for (const auto& f : frames_) {
+    if (f.t + 1e-9 < next_t) continue;
+    next_t = f.t + 0.2;
+    j << (first ? "" : ", ") << "[" << num(f.t, 2) << ", " << num(f.v, 3) << "]";
+    first = false;
+  }
+  j << "]"
     << ",\n  \"infractions\": [";
   for (std::size_t i = 0; i < r.infractions.size(); ++i) {
     const auto& f = r.infractions[i];
@@ -432,7 +477,15 @@ void Judge::write_reports(const judge::Result& r) const {
   h << "<h2>Infractions</h2><table><tr><th>t [s]</th><th>kind</th><th>detail</th></tr>";
   for (const auto& f : r.infractions)
     h << "<tr><td>" << num(f.t, 1) << "</td><td>" << html(f.kind) << "</td><td>" << html(f.detail) << "</td></tr>";
-  h << "</table></body></html>\n";
+  h << "</table>\n<h2>Stack events</h2><p>Each change of a component's status level (and of its message while not OK), "
+       "from diagnostics/summary: guards triggering and releasing, faults.</p><table><tr><th>t [s]</th><th>component</th>"
+       "<th>level</th><th>message</th></tr>";
+  for (const auto& e : stack_events_)
+    h << "<tr><td>" << num(e.t, 1) << "</td><td>" << html(e.component) << "</td><td>" << html(e.level) << "</td><td>"
+      << html(e.message) << "</td></tr>";
+  h << "</table>";
+  if (stack_events_dropped_) h << "<p>" << stack_events_dropped_ << " more not shown.</p>";
+  h << "</body></html>\n";
 }
 
 }  // namespace onestack::sim

@@ -54,6 +54,19 @@ class Judge final : public rt::Component {
   std::shared_ptr<const msgs::OccupancyGrid> last_costmap_;
   std::vector<Obstacle> static_obstacles_;
   bool static_built_ = false;
+  // The stack's own account: each change of a component's status level (and of its message
+  // while not OK) from diagnostics/summary, e.g. a guard triggered or a planner in ERROR.
+  struct StackEvent {
+    double t;
+    std::string component, level, message;
+  };
+  static constexpr std::size_t kMaxStackEvents = 400;
+  void sample_diagnostics();
+  rt::Reader<rt::DiagnosticSummary>* diagnostics_in_ = nullptr;
+  rt::Time last_diagnostics_{-1};
+  std::vector<std::pair<std::string, std::pair<rt::Level, std::string>>> last_status_;
+  std::vector<StackEvent> stack_events_;
+  std::size_t stack_events_dropped_ = 0;
 };
 
 }  // namespace onestack::sim
