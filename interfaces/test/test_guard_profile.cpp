@@ -150,3 +150,30 @@ TEST_CASE("a constraint guard starts triggered, brakes on a violation or a stale
   CHECK(g.violation() == stages::ConstraintGuard::kStaleTrajectory);
   CHECK(out.points[100].velocity == 0);
 }
+
+TEST_CASE("a plan that brakes harder than the vehicle can is timed at the speeds the vehicle can drive it") {
+  Flag g;
+  g.set_profile_limits({}, std::chrono::milliseconds(250), 6.0, 5.0);  // emergency: 6 m/s^2 at 5 m/s^3
+  msgs::Curvepoints plan = straight(10.0);
+  for (std::uint32_t i = 4; i < plan.num_valid; ++i) plan.points[i].velocity = 0;  // "stop within 2 m"
+  stages::GuardInputs in;
+  auto state = std::make_shared<msgs::VehicleState>();
+  state->speed = 10.0;
+  in.vehicle = state;
+  msgs::Curvepoints exec;
+  g.executable_speeds(in, plan, {0, 0.0}, exec);
+  CHECK(exec.points[4].velocity > 9.5);    // 2 m on, the vehicle is still near 10 m/s
+  // 6 m/s^2 built at 5 m/s^3 from 10 m/s: 1.2 s of ramp (10.6 m, to 6.4 m/s), then 3.4 m
+  CHECK(exec.points[26].velocity > 0.0);   // 13 m on: still moving
+  CHECK(exec.points[30].velocity == 0.0);  // 15 m on: stopped
+  CHECK(exec.points[0].velocity == 10.0);
+  // Where the plan is slower than the vehicle can be, the vehicle is slower too: not lowered
+  // beyond the plan, never raised above it where the plan is feasible.
+  msgs::Curvepoints gentle = straight(10.0);
+  g.executable_speeds(in, gentle, {0, 0.0}, exec);
+  for (std::uint32_t i = 0; i < gentle.num_valid; ++i) CHECK(exec.points[i].velocity == gentle.points[i].velocity);
+  // The stopping distance of the normal profile decides an emergency: from 10 m/s at
+  // 4 m/s^2 built at 4 m/s^3, 1 s of ramp (8.0 m to 8 m/s) and 8 m: about 16 m.
+  CHECK(g.needs_emergency(in, 12.0, 0.3));
+  CHECK_FALSE(g.needs_emergency(in, 20.0, 0.3));
+}

@@ -84,13 +84,34 @@ class GuardProfile {
   };
   enum class State { kTriggered, kRecovering, kNominal };
 
-  void set_limits(const Limits& l) { l_ = l; }
+  // Braking for an emergency (a conflict nearer than the normal profile stops): the
+  // vehicle's own deceleration and jerk.
+  void set_emergency(double decel, double jerk) { emergency_decel_ = decel, emergency_jerk_ = jerk; }
+  double emergency_decel() const { return emergency_decel_; }
+  double emergency_jerk() const { return emergency_jerk_; }
+  void set_limits(const Limits& l) {
+    l_ = l;
+    emergency_decel_ = std::max(emergency_decel_, l.brake_decel), emergency_jerk_ = std::max(emergency_jerk_, l.brake_jerk);
+  }
   const Limits& limits() const { return l_; }
   State state() const { return state_; }
   void reset() { state_ = State::kTriggered; }
 
-  // One guard cycle on `out` (a copy of the input trajectory): true while triggered.
-  bool apply(bool violation, const GuardInputs& in, msgs::Curvepoints& out) {
+  // Where the braking profile from (v0, a0) comes to a standstill (m).
+  double stopping_distance(double v0, double a0) const {
+    constexpr double kDt = 0.01;
+    double s = 0, v = std::max(0.0, v0), a = std::min(a0, 0.0);
+    while (v > 0) {
+      const double a1 = std::max(-l_.brake_decel, a - l_.brake_jerk * kDt);
+      const double v1 = std::max(0.0, v + 0.5 * (a + a1) * kDt);
+      s += 0.5 * (v + v1) * kDt, v = v1, a = a1;
+    }
+    return s;
+  }
+
+  // One guard cycle on `out` (a copy of the input trajectory): true while triggered. An
+  // emergency brakes at the emergency deceleration and jerk instead.
+  bool apply(bool violation, const GuardInputs& in, msgs::Curvepoints& out, bool emergency = false) {
     const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0;
     const double a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
     const TrajectoryPosition at = in.pose ? locate(out, in.pose->pose.position.x, in.pose->pose.position.y)
@@ -98,7 +119,8 @@ class GuardProfile {
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
     if (state_ == State::kTriggered) {
-      cap(out, at, v0, std::min(a0, 0.0), -l_.brake_jerk, -l_.brake_decel);
+      if (violation && emergency) cap(out, at, v0, std::min(a0, 0.0), -emergency_jerk_, -emergency_decel_);
+      else cap(out, at, v0, std::min(a0, 0.0), -l_.brake_jerk, -l_.brake_decel);
       return true;
     }
     if (state_ == State::kRecovering &&
@@ -144,6 +166,7 @@ class GuardProfile {
 
  private:
   Limits l_;
+  double emergency_decel_ = 0, emergency_jerk_ = 0;
   State state_ = State::kTriggered;
 };
 
@@ -208,6 +231,7 @@ class ConstraintGuard : public GuardStage {
   struct Violation {
     std::string_view why;      // "" = none; must outlive the next check (static text or kept storage)
     bool input_fault = false;  // missing / stale / broken inputs: a fault of the stack (logged at warn)
+    bool emergency = false;    // brake at the vehicle's deceleration and jerk (see needs_emergency)
     explicit operator bool() const { return !why.empty(); }
   };
   static constexpr std::string_view kStaleTrajectory = "the planned trajectory is stale";
@@ -232,6 +256,7 @@ class ConstraintGuard : public GuardStage {
     const GuardProfile::Limits asked{p.get_double("brake_decel"), p.get_double("brake_jerk"), p.get_double("recover_accel"),
                                      p.get_double("recover_jerk")};
     profile_.set_limits(asked.within(max_deceleration, max_acceleration, max_jerk));
+    profile_.set_emergency(max_deceleration, max_jerk);
     max_age_ = runtime::from_seconds(p.get_double("max_trajectory_age"));
     logged_.reserve(runtime::StatusReporter::kMessageReserve);  // a change of reason allocates nothing
     const auto& l = profile_.limits();
@@ -240,7 +265,9 @@ class ConstraintGuard : public GuardStage {
       ctx.log().info("profiles limited by the vehicle: brake {} m/s^2 at {} m/s^3, recover {} m/s^2 at {} m/s^3", l.brake_decel,
                      l.brake_jerk, l.recover_accel, l.recover_jerk);
   }
-  void set_profile_limits(const GuardProfile::Limits& l, runtime::Duration max_trajectory_age) {
+  void set_profile_limits(const GuardProfile::Limits& l, runtime::Duration max_trajectory_age, double emergency_decel = 0,
+                          double emergency_jerk = 0) {
+    profile_.set_emergency(emergency_decel, emergency_jerk);
     profile_.set_limits(l);
     max_age_ = max_trajectory_age;
   }
@@ -263,7 +290,32 @@ class ConstraintGuard : public GuardStage {
                       why_);
       logged_.assign(why_);
     }
-    return profile_.apply(static_cast<bool>(v), in, out);
+    return profile_.apply(static_cast<bool>(v), in, out, v.emergency);
+  }
+
+  // `t` as the vehicle can drive it at best: from its position on, no point slower than an
+  // emergency stop from the vehicle's speed and acceleration reaches it (a plan that brakes
+  // harder than the vehicle can is driven faster than planned). Into `out`.
+  void executable_speeds(const GuardInputs& in, const msgs::Curvepoints& t, TrajectoryPosition at, msgs::Curvepoints& out) const {
+    braking_speeds(in, t, at, true, out);
+    for (std::uint32_t i = 0; i < out.num_valid; ++i) out.points[i].velocity = std::max(out.points[i].velocity, t.points[i].velocity);
+  }
+  // `t`'s geometry with the speeds of a braking profile alone from the vehicle's state: the
+  // normal one, or the emergency one. Into `out`.
+  void braking_speeds(const GuardInputs& in, const msgs::Curvepoints& t, TrajectoryPosition at, bool emergency,
+                      msgs::Curvepoints& out) const {
+    out = t;
+    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0, a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
+    for (std::uint32_t i = 0; i < out.num_valid; ++i) out.points[i].velocity = std::numeric_limits<double>::max();
+    if (emergency) GuardProfile::cap(out, at, v0, std::min(a0, 0.0), -profile_.emergency_jerk(), -profile_.emergency_decel());
+    else GuardProfile::cap(out, at, v0, std::min(a0, 0.0), -profile_.limits().brake_jerk, -profile_.limits().brake_decel);
+  }
+
+  // Whether a conflict `distance` metres ahead of the vehicle is nearer than the normal
+  // braking profile stops (plus `margin`): then a violation should be an emergency.
+  bool needs_emergency(const GuardInputs& in, double distance, double margin) const {
+    const double v0 = in.vehicle ? in.vehicle->speed : 0.0, a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
+    return profile_.stopping_distance(v0, a0) + margin > distance;
   }
 
  private:

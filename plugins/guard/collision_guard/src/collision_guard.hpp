@@ -45,7 +45,8 @@ class CollisionGuard final : public stages::ConstraintGuard {
   // Without a pipeline (tests): the given profile limits, within the vehicle's.
   explicit CollisionGuard(Options o, stages::GuardProfile::Limits l = {},
                           rt::Duration max_trajectory_age = std::chrono::milliseconds(250)) {
-    set_profile_limits(l.within(o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk), max_trajectory_age);
+    set_profile_limits(l.within(o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk), max_trajectory_age,
+                       o.vehicle.max_deceleration, o.vehicle.max_jerk);
     o_ = std::move(o);
   }
 
@@ -67,8 +68,19 @@ class CollisionGuard final : public stages::ConstraintGuard {
 
   Violation check(const stages::GuardInputs& in, const msgs::Curvepoints& t) override {
     if (const char* why = inputs_missing(in); *why) return {why, true};
-    if (collides(t, *in.objects)) return {kObjectAhead};
-    if (o_.use_costmap && in.costmap && blocked(t, *in.costmap)) return {kObstacleAhead};
+    // From the vehicle's position on the trajectory; a conflict nearer than the normal
+    // profile stops is an emergency (the vehicle's own deceleration).
+    const stages::TrajectoryPosition at =
+        in.pose ? stages::locate(t, in.pose->pose.position.x, in.pose->pose.position.y) : stages::TrajectoryPosition{t.car_index, 0};
+    const auto ahead = [&](std::uint32_t i) { return std::max(0.0, (static_cast<double>(i) - at.index) * t.spacing - at.along); };
+    // Timed as the vehicle can drive it: a plan braking harder than the vehicle can does
+    // not arrive later than the vehicle's own emergency stop would.
+    executable_speeds(in, t, at, exec_);
+    if (const auto i = collides(exec_, at.index, *in.objects); i >= 0)
+      return {kObjectAhead, false, needs_emergency(in, ahead(static_cast<std::uint32_t>(i)), o_.margin)};
+    if (o_.use_costmap && in.costmap)
+      if (const auto i = blocked(exec_, at.index, *in.costmap); i >= 0)
+        return {kObstacleAhead, false, needs_emergency(in, ahead(static_cast<std::uint32_t>(i)), o_.margin)};
     return {};
   }
 
@@ -89,9 +101,10 @@ class CollisionGuard final : public stages::ConstraintGuard {
     return "";
   }
 
-  bool collides(const msgs::Curvepoints& t, const msgs::ObjectList& objects) const {
+  // The first trajectory point from `from` whose body meets an object then, or -1.
+  int collides(const msgs::Curvepoints& t, std::uint32_t from, const msgs::ObjectList& objects) const {
     double time = 0;
-    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
+    for (std::uint32_t i = from; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
@@ -101,34 +114,35 @@ class CollisionGuard final : public stages::ConstraintGuard {
         for (double off : {-o_.ego_length / 3, 0.0, o_.ego_length / 3}) {
           const double cx = p.x + (off + o_.ego_length / 2 - 1.0) * std::cos(p.heading);
           const double cy = p.y + (off + o_.ego_length / 2 - 1.0) * std::sin(p.heading);
-          if (std::hypot(cx - pos.x, cy - pos.y) < r) return true;
+          if (std::hypot(cx - pos.x, cy - pos.y) < r) return static_cast<int>(i);
         }
       }
       time += t.spacing / v;
     }
-    return false;
+    return -1;
   }
 
   // The costmap is inflated by the vehicle's inscribed radius: a cell of 253 or 254 on the
   // body's centre line means the body touches an obstacle there (255, unknown, does not).
-  bool blocked(const msgs::Curvepoints& t, const msgs::OccupancyGrid& g) const {
+  // The first trajectory point from `from` whose body's centre line meets an obstacle, or -1.
+  int blocked(const msgs::Curvepoints& t, std::uint32_t from, const msgs::OccupancyGrid& g) const {
     const auto cost = [&](double x, double y) -> int {
       const std::uint8_t* c = g.cell_at(x, y);
       return c ? *c : 0;
     };
     double time = 0;
-    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
+    for (std::uint32_t i = from; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
       const double c = std::cos(p.heading), s = std::sin(p.heading);
       for (double along = -1.0; along <= o_.ego_length - 1.0 + 1e-9; along += g.resolution) {
         const int k = cost(p.x + along * c, p.y + along * s);
-        if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return true;
+        if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return static_cast<int>(i);
       }
       time += t.spacing / v;
     }
-    return false;
+    return -1;
   }
 
   static msgs::Point2 predicted(const msgs::Object& o, double t) {
@@ -146,6 +160,7 @@ class CollisionGuard final : public stages::ConstraintGuard {
 
 
   Options o_;
+  msgs::Curvepoints exec_;  // the trajectory at the speeds the vehicle can drive it
 };
 
 }  // namespace onestack::plugins

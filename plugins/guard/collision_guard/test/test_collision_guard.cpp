@@ -57,15 +57,25 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
   CHECK_FALSE(g.guard(in, out));
   CHECK(out.points[50].velocity == Approx(8.0));
 
-  // A standing car 15 m ahead, reached in under 2 s: triggered, braking profile.
-  objects->objects.push_back(standing(15, 0));
+  // A standing car 22 m ahead, reached in under 3 s: triggered, the braking profile
+  // (jerk-limited, stages::GuardProfile), which stops in 11.8 m from 8 m/s: slower, but
+  // never beyond 4 m/s^2.
+  objects->objects.push_back(standing(22, 0));
   out = *in.trajectory;
   CHECK(g.guard(in, out));
   CHECK(out.points[0].velocity == Approx(8.0));
-  // the braking profile (jerk-limited, stages::GuardProfile): slower, but no faster than 4 m/s^2
   CHECK(out.points[5].velocity < 8.0);
-  CHECK(out.points[5].velocity >= std::sqrt(64 - 2 * 4.0 * 2.5) - 1e-9);
-  CHECK(out.points[40].velocity == 0);
+  for (int i = 1; i < 40; ++i) CHECK(out.points[i].velocity >= std::sqrt(std::max(0.0, 64 - 2 * 4.0 * i * 0.5)) - 1e-9);
+  CHECK(out.points[26].velocity == 0);  // 13 m
+
+  // 13 m ahead the conflict (about 7 m on) is nearer than that: an emergency at the car's
+  // own 6 m/s^2 (and 5 m/s^3).
+  objects->objects = {standing(13, 0)};
+  out = *in.trajectory;
+  CHECK(g.guard(in, out));
+  CHECK(out.points[16].velocity < 5.3);  // the normal profile is at 5.55 m/s 8 m on
+  CHECK(out.points[22].velocity == 0);  // stopped within 11 m (9.8)
+  for (int i = 1; i < 22; ++i) CHECK(out.points[i].velocity >= std::sqrt(std::max(0.0, 64 - 2 * 6.0 * i * 0.5)) - 1e-9);
 
   // The car beside the path (4 m lateral) is no threat.
   objects->objects = {standing(15, 4.0)};
@@ -74,7 +84,7 @@ TEST_CASE("the guard starts triggered, brakes on a predicted collision and recov
 
   // After a release the plan is capped by an acceleration profile from the current speed.
   state->speed = 2.0;
-  objects->objects = {standing(15, 0)};
+  objects->objects = {standing(22, 0)};
   out = *in.trajectory;
   g.guard(in, out);  // triggered again
   objects->objects.clear();

@@ -1,0 +1,8 @@
+onestack_add_plugin(constraint_guards SOURCES src/constraint_guards.cpp LIBRARIES onestack::vehicles)
+if(ONESTACK_BUILD_TESTS)
+  add_executable(test_constraint_guards test/test_constraint_guards.cpp ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
+  target_include_directories(test_constraint_guards PRIVATE src)
+  target_link_libraries(test_constraint_guards PRIVATE onestack::interfaces onestack::vehicles Catch2::Catch2)
+  target_compile_definitions(test_constraint_guards PRIVATE ONESTACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_constraint_guards)
+endif()
