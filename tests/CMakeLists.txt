@@ -24,7 +24,7 @@ add_executable(onestack_integration_tests
   test_scenarios.cpp
   test_recording.cpp
   test_live_view.cpp
-  test_guard_faults.cpp)
+  test_guards.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support onestack::dds onestack::mcap)
 find_program(NODE_EXECUTABLE NAMES node nodejs)
 if(NOT NODE_EXECUTABLE)

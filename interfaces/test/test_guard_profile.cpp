@@ -79,7 +79,9 @@ TEST_CASE("the acceleration profile recovers from a standstill and from braking,
     const Motion m = motion(t, 0, 8.0);
     CHECK(m.max_a <= 1.0 * 1.03);
     CHECK(m.max_jerk <= 2.0 * 1.2);
-    CHECK(t.points[399].velocity == Approx(8.0));  // back at the plan: 32 m at 1 m/s^2 is 8 m/s
+    // back at the plan after 32 m (0.5 s of ramp, then 1 m/s^2: v^2 = 2 s), not before
+    CHECK(t.points[60].velocity < 7.9);
+    CHECK(t.points[66].velocity == Approx(8.0));
   }
   SECTION("while still braking, the deceleration eases off first") {
     msgs::Curvepoints t = straight(8.0);
@@ -167,13 +169,18 @@ TEST_CASE("a plan that brakes harder than the vehicle can is timed at the speeds
   CHECK(exec.points[26].velocity > 0.0);   // 13 m on: still moving
   CHECK(exec.points[30].velocity == 0.0);  // 15 m on: stopped
   CHECK(exec.points[0].velocity == 10.0);
-  // Where the plan is slower than the vehicle can be, the vehicle is slower too: not lowered
-  // beyond the plan, never raised above it where the plan is feasible.
+  // A plan braking at 2 m/s^2 from here: at first even that is more than the vehicle can
+  // (its deceleration builds at 5 m/s^3), so the first metres run faster than planned; from
+  // 10 m on the plan is what the vehicle can do, and it is kept.
   msgs::Curvepoints gentle = straight(10.0);
+  for (std::uint32_t i = 0; i < gentle.num_valid; ++i) gentle.points[i].velocity = std::sqrt(std::max(0.0, 100 - 4.0 * i * 0.5));
   g.executable_speeds(in, gentle, {0, 0.0}, exec);
-  for (std::uint32_t i = 0; i < gentle.num_valid; ++i) CHECK(exec.points[i].velocity == gentle.points[i].velocity);
+  CHECK(exec.points[4].velocity > gentle.points[4].velocity);
+  for (std::uint32_t i = 0; i < gentle.num_valid; ++i) CHECK(exec.points[i].velocity >= gentle.points[i].velocity);
+  for (std::uint32_t i = 20; i < gentle.num_valid; ++i) CHECK(exec.points[i].velocity == gentle.points[i].velocity);
   // The stopping distance of the normal profile decides an emergency: from 10 m/s at
-  // 4 m/s^2 built at 4 m/s^3, 1 s of ramp (8.0 m to 8 m/s) and 8 m: about 16 m.
-  CHECK(g.needs_emergency(in, 12.0, 0.3));
-  CHECK_FALSE(g.needs_emergency(in, 20.0, 0.3));
+  // 4 m/s^2 built at 4 m/s^3, 1 s of ramp (9.33 m, to 8 m/s), then 8 m: 17.3 m.
+  in.trajectory = std::make_shared<msgs::Curvepoints>(plan);
+  CHECK(g.needs_emergency(in, 15.0, 0.3));
+  CHECK_FALSE(g.needs_emergency(in, 19.0, 0.3));
 }

@@ -181,6 +181,8 @@ void Pipeline::build(PluginRegistry& registry) {
     else if (s.trigger_.kind == Trigger::Kind::kPeriodic) s.deadline_ = period_from_hz(s.trigger_.rate_hz);
     s.hung_after_ = c.has_hung ? c.hung : config_.watchdog.hung;
     s.simulated_ = clock_->is_simulated();
+    if (c.inject.mode != FaultInjection::Mode::kNone && !s.simulated_)
+      throw ConfigError(c.where, "component '" + c.name + "': inject_fault is for simulated runs only (clock: simulated)");
     if (s.hung_after_.count() > 0 && s.deadline_ > s.hung_after_) {
       // A deadline given is never changed behind the user's back; one taken from a slow
       // trigger's period is capped there (a step that long is declared hung first anyway).

@@ -16,7 +16,7 @@ struct Event {
   std::uint64_t seq;
   std::size_t slot;
   EventKind kind;
-  std::int64_t tick;  // periodic: index of this tick; timeout: the slot's step count when it was set
+  std::int64_t tick;  // periodic: index of this tick
   bool operator>(const Event& o) const { return time != o.time ? time > o.time : seq > o.seq; }
 };
 
@@ -58,15 +58,19 @@ class DeterministicScheduler final : public Scheduler {
     }
     for (std::size_t i : order)
       if (slots[i]->trigger().kind == Trigger::Kind::kPeriodic) events.push(Event{t0, seq++, i, EventKind::kPeriodic, 0});
-    // On-message triggers with a timeout: a timeout event after every step (and one from the
-    // start); it steps the component only if no step ran since and no message is pending.
-    std::vector<std::int64_t> stepped(slots.size(), 0);
-    const auto arm_timeout = [&](std::size_t i, Time from) {
+    // On-message triggers with a timeout: at most one timeout event per component, due
+    // `timeout` after its last step (or the start). When it comes due and the component has
+    // stepped since, it is moved to the new due time; with a message pending it is dropped
+    // (that step re-arms it); otherwise it steps the component.
+    std::vector<Time> last_step(slots.size(), t0);
+    std::vector<char> timeout_armed(slots.size(), 0);
+    const auto arm_timeout = [&](std::size_t i) {
       const Trigger& t = slots[i]->trigger();
-      if (t.kind == Trigger::Kind::kOnMessage && t.timeout.count() > 0)
-        events.push(Event{from + t.timeout, seq++, i, EventKind::kTimeout, stepped[i]});
+      if (t.kind != Trigger::Kind::kOnMessage || t.timeout.count() <= 0 || timeout_armed[i]) return;
+      timeout_armed[i] = 1;
+      events.push(Event{last_step[i] + t.timeout, seq++, i, EventKind::kTimeout, 0});
     };
-    for (std::size_t i : order) arm_timeout(i, t0);
+    for (std::size_t i : order) arm_timeout(i);
 
     pipeline.start();
     RunStats stats;
@@ -76,7 +80,14 @@ class DeterministicScheduler final : public Scheduler {
       events.pop();
       clock->set(e.time);
       ComponentSlot& s = *slots[e.slot];
-      if (e.kind == EventKind::kTimeout && (e.tick != stepped[e.slot] || pending[e.slot])) continue;  // stepped meanwhile
+      if (e.kind == EventKind::kTimeout) {
+        timeout_armed[e.slot] = 0;
+        if (pending[e.slot]) continue;  // a message steps it now
+        if (last_step[e.slot] + s.trigger().timeout > e.time) {  // stepped meanwhile: due later
+          arm_timeout(e.slot);
+          continue;
+        }
+      }
       if (e.kind == EventKind::kPeriodic) {
         const Duration period = period_from_hz(s.trigger().rate_hz);
         events.push(Event{t0 + period * (e.tick + 1), seq++, e.slot, EventKind::kPeriodic, e.tick + 1});
@@ -84,8 +95,8 @@ class DeterministicScheduler final : public Scheduler {
         pending[e.slot] = 0;
       }
       s.execute();
-      ++stepped[e.slot];
-      arm_timeout(e.slot, e.time);
+      last_step[e.slot] = e.time;
+      arm_timeout(e.slot);
       ++stats.events;
     }
     if (duration.count() > 0 && !pipeline.stop_requested()) clock->set(end);

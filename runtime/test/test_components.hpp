@@ -33,14 +33,20 @@ class Source : public Component {
   static ParamSchema schema() {
     ParamSchema s;
     s.add_double("rate_hz", 10, "Hz", "publish rate", 0.001, 10000);
+    s.add_int("max_messages", 0, "", "publish only this many (0: no limit)", 0, 1000000000);
     return s;
   }
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     out_ = ctx.writer<Tick>("out");
+    max_ = ctx.params().get_int("max_messages");
     ctx.set_default_trigger(Trigger::periodic(ctx.params().get_double("rate_hz")));
   }
-  void step() override { out_.publish(Tick{ctx_->now(), n_++}); }
+  void step() override {
+    if (max_ > 0 && n_ >= max_) return;
+    out_.publish(Tick{ctx_->now(), n_++});
+  }
+  std::int64_t max_ = 0;
   Context* ctx_ = nullptr;
   Writer<Tick> out_;
   std::int64_t n_ = 0;

@@ -59,6 +59,9 @@ components:
     CHECK(e.find("inject_fault: give after_ms and mode") != std::string::npos);
     e = build_error("components:\n  - {name: a, component: t_source, inject_fault: {after_ms: 100, mode: hang}}\n");
     CHECK(e.find("inject_fault.mode") != std::string::npos);
+    e = build_error("clock: system\nscheduler: {mode: realtime}\ncomponents:\n  - {name: a, component: t_source, inject_fault: {after_ms: 100, mode: throw}}\n");
+    INFO(e);
+    CHECK(e.find("inject_fault is for simulated runs only") != std::string::npos);
   }
   SECTION("unknown component lists what was found and where the loader looked") {
     auto e = build_error("components:\n  - {name: a, component: t_sorce}\n");

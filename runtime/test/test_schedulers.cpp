@@ -161,13 +161,18 @@ components:
     CHECK(b->pipeline->slot("dst")->steps() == 5);
   }
   SECTION("realtime") {
-    auto b = build("clock: system\nscheduler: {mode: realtime, threads: 2}\n" + base +
-                   "  - {name: dst, component: t_sink, remap: {in: out}, trigger: {on_message: in, timeout_ms: 150}}\n");
+    // (inject_fault is for simulated runs: here the source stops after 5 messages itself)
+    auto b = build(R"(
+clock: system
+scheduler: {mode: realtime, threads: 2}
+components:
+  - {name: src, component: t_source, params: {rate_hz: 10, max_messages: 5}}
+  - {name: dst, component: t_sink, remap: {in: out}, trigger: {on_message: in, timeout_ms: 150}}
+)");
     auto& p = *b->pipeline;
     make_scheduler(p.config().scheduler)->run(p, std::chrono::milliseconds(1000));
-    CHECK(p.slot("src")->steps() == 5);
-    // 5 on messages, then one step per 150 ms of the remaining ~0.6 s (none in between
-    // the messages); the last one may fall just past the end.
+    // 5 on messages (0 .. 0.4 s), then one step per 150 ms of the remaining ~0.6 s (none in
+    // between the messages); the last one may fall just past the end.
     CHECK(p.slot("dst")->steps() >= 5 + 3);
     CHECK(p.slot("dst")->steps() <= 5 + 4);
   }

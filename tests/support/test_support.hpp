@@ -80,6 +80,19 @@ inline bool replace_first(std::string& text, const std::string& from, const std:
   return true;
 }
 
+// The guard chain of docs/guards.md in place of a shipped pipeline's one guard line:
+// input -> driving area -> dynamic limits -> collision. False if the line is not there.
+inline bool with_guard_chain(std::string& text) {
+  const std::string v = "params: {vehicle: ../vehicles/cocar.yaml}";
+  return replace_first(text, "  - {name: guard, component: collision_guard, " + v + "}\n",
+                       "  - {name: input_guard, component: input_guard, " + v + ", remap: {guards/trajectory: guards/inputs}}\n"
+                       "  - {name: area_guard, component: area_guard, " + v +
+                           ", remap: {planning/trajectory: guards/inputs, guards/trajectory: guards/area}}\n"
+                           "  - {name: limits_guard, component: limits_guard, " + v +
+                           ", remap: {planning/trajectory: guards/area, guards/trajectory: guards/limits}}\n"
+                           "  - {name: guard, component: collision_guard, " + v + ", remap: {planning/trajectory: guards/limits}}\n");
+}
+
 // `onestack run PIPELINE --duration S` in a child process, its stderr into `log`; the pid.
 inline pid_t spawn_run(const std::filesystem::path& pipeline, const std::filesystem::path& log, int duration_s) {
   const pid_t pid = fork();

@@ -100,8 +100,8 @@ class GuardProfile {
   // Where the braking profile from (v0, a0) comes to a standstill (m).
   double stopping_distance(double v0, double a0) const {
     constexpr double kDt = 0.01;
-    double s = 0, v = std::max(0.0, v0), a = std::min(a0, 0.0);
-    while (v > 0) {
+    double s = 0, v = std::clamp(v0, 0.0, kMaxSpeed), a = std::clamp(a0, -20.0, 0.0);
+    for (int k = 0; v > 0 && k < 100000; ++k) {  // at most 1000 s of profile
       const double a1 = std::max(-l_.brake_decel, a - l_.brake_jerk * kDt);
       const double v1 = std::max(0.0, v + 0.5 * (a + a1) * kDt);
       s += 0.5 * (v + v1) * kDt, v = v1, a = a1;
@@ -109,13 +109,23 @@ class GuardProfile {
     return s;
   }
 
+  // The vehicle's speed and acceleration as the profiles start from: a missing, non-finite
+  // or absurd speed (above kMaxSpeed) counts as 0, so a braking profile asks for a stop at
+  // once (the input guard names the broken state).
+  static constexpr double kMaxSpeed = 100.0;  // m/s
+  static std::pair<double, double> start_state(const GuardInputs& in) {
+    double v0 = in.vehicle ? in.vehicle->speed : 0.0, a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
+    if (!(std::abs(v0) <= kMaxSpeed)) v0 = 0.0;
+    if (!std::isfinite(a0)) a0 = 0.0;
+    return {std::max(0.0, v0), std::clamp(a0, -20.0, 20.0)};
+  }
+
   // One guard cycle on `out` (a copy of the input trajectory): true while triggered. An
   // emergency brakes at the emergency deceleration and jerk instead.
   bool apply(bool violation, const GuardInputs& in, msgs::Curvepoints& out, bool emergency = false) {
-    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0;
-    const double a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
     const TrajectoryPosition at = in.pose ? locate(out, in.pose->pose.position.x, in.pose->pose.position.y)
                                           : TrajectoryPosition{out.car_index, 0.0};
+    const auto [v0, a0] = start_state(in);
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
     if (state_ == State::kTriggered) {
@@ -140,12 +150,13 @@ class GuardProfile {
       if (v < p.velocity - 1e-6) p.velocity = v, lowered = true;
     };
     for (std::uint32_t i = 0; i <= at.index && i < t.num_valid; ++i) lower(t.points[i], v0);
-    double s = at.along, v = v0, a = a0;  // s: where the motion is, relative to points[at.index]
+    double s = at.along, v = std::clamp(v0, 0.0, kMaxSpeed), a = std::clamp(a0, -20.0, 20.0);  // s: relative to points[at.index]
+    long steps = 0;  // at most 1000 s of profile over the whole trajectory
     for (std::uint32_t i = at.index + 1; i < t.num_valid; ++i) {
       const double target = (i - at.index) * t.spacing;
       // Braking ends at a standstill; an acceleration profile always gets going again.
       double s_prev = s, v_prev = v;
-      while (s < target && (v > 0 || a_end > 0)) {
+      while (s < target && (v > 0 || a_end > 0) && ++steps < 100000) {
         s_prev = s, v_prev = v;
         const double a1 = jerk < 0 ? std::max(a_end, a + jerk * kDt) : std::min(a_end, a + jerk * kDt);
         const double v1 = std::max(0.0, v + 0.5 * (a + a1) * kDt);
@@ -161,6 +172,7 @@ class GuardProfile {
       const double va = t.points[i].velocity, vb = t.points[i + 1].velocity;
       t.points[i].acceleration = (vb * vb - va * va) / (2 * t.spacing);
     }
+    if (t.num_valid > 0 && lowered) t.points[t.num_valid - 1].acceleration = 0;
     return lowered;
   }
 
@@ -247,7 +259,10 @@ class ConstraintGuard : public GuardStage {
                     "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
         .add_double("recover_jerk", 2.0, "m/s^3", "how fast the acceleration profile builds up (at most the vehicle's max_jerk)",
                     0.1, 50)
-        .add_double("max_trajectory_age", 0.25, "s", "a trajectory older than this (by its stamp) is a violation", 0.05, 5);
+        .add_double("max_trajectory_age", 0.25, "s",
+                    "a trajectory older than this (by its stamp) is a violation; below the controller's 0.4 s stale brake, "
+                    "since a braking guard republishes",
+                    0.05, 0.35);
   }
   // Reads them; the profiles stay within the vehicle's limits (<= 0: none given).
   void configure_common(runtime::Context& ctx, double max_deceleration, double max_acceleration, double max_jerk) {
@@ -255,8 +270,8 @@ class ConstraintGuard : public GuardStage {
     const auto& p = ctx.params();
     const GuardProfile::Limits asked{p.get_double("brake_decel"), p.get_double("brake_jerk"), p.get_double("recover_accel"),
                                      p.get_double("recover_jerk")};
-    profile_.set_limits(asked.within(max_deceleration, max_acceleration, max_jerk));
     profile_.set_emergency(max_deceleration, max_jerk);
+    profile_.set_limits(asked.within(max_deceleration, max_acceleration, max_jerk));
     max_age_ = runtime::from_seconds(p.get_double("max_trajectory_age"));
     logged_.reserve(runtime::StatusReporter::kMessageReserve);  // a change of reason allocates nothing
     const auto& l = profile_.limits();
@@ -305,8 +320,8 @@ class ConstraintGuard : public GuardStage {
   void braking_speeds(const GuardInputs& in, const msgs::Curvepoints& t, TrajectoryPosition at, bool emergency,
                       msgs::Curvepoints& out) const {
     out = t;
-    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0, a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
-    for (std::uint32_t i = 0; i < out.num_valid; ++i) out.points[i].velocity = std::numeric_limits<double>::max();
+    const auto [v0, a0] = GuardProfile::start_state(in);
+    for (std::uint32_t i = 0; i < out.num_valid; ++i) out.points[i].velocity = GuardProfile::kMaxSpeed;
     if (emergency) GuardProfile::cap(out, at, v0, std::min(a0, 0.0), -profile_.emergency_jerk(), -profile_.emergency_decel());
     else GuardProfile::cap(out, at, v0, std::min(a0, 0.0), -profile_.limits().brake_jerk, -profile_.limits().brake_decel);
   }
@@ -314,7 +329,7 @@ class ConstraintGuard : public GuardStage {
   // Whether a conflict `distance` metres ahead of the vehicle is nearer than the normal
   // braking profile stops (plus `margin`): then a violation should be an emergency.
   bool needs_emergency(const GuardInputs& in, double distance, double margin) const {
-    const double v0 = in.vehicle ? in.vehicle->speed : 0.0, a0 = in.vehicle ? in.vehicle->acceleration : 0.0;
+    const auto [v0, a0] = GuardProfile::start_state(in);
     return profile_.stopping_distance(v0, a0) + margin > distance;
   }
 
@@ -365,7 +380,12 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     if (!out) return;
     *out = *in.trajectory;
     const bool triggered = this->impl_.guard(in, *out);
-    if (hold_.held) cap_velocity_profile(*out, in.vehicle ? std::max(0.0, in.vehicle->speed) : 0.0, -hold_.decel());
+    if (hold_.held) {  // a constant deceleration from where the vehicle is on the trajectory
+      const TrajectoryPosition at = in.pose ? locate(*out, in.pose->pose.position.x, in.pose->pose.position.y)
+                                            : TrajectoryPosition{out->car_index, 0.0};
+      const double v0 = GuardProfile::start_state(in).first;
+      GuardProfile::cap(*out, at, v0, -hold_.decel(), -1.0, -hold_.decel());
+    }
     if (!finish_curvepoints(*this->ctx_, *out, generation_, in.trajectory->reference)) return;
     out_.publish(std::move(out));
     if (hold_.held)

@@ -5,8 +5,8 @@
 // object list (or costmap, when it is used) is a violation, not a pass. Triggered
 // (initially, and on a violation) it replaces the velocities by a braking profile; when the
 // violation is gone it applies an acceleration profile from the vehicle's current speed up
-// to the planned speeds, then passes the plan through (stages::ConstraintGuard, the
-// guards' common structure). Both profiles stay within the vehicle's limits.
+// to the planned speeds, then passes the plan through. Both profiles stay within the
+// vehicle's limits.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -18,11 +18,12 @@
 namespace onestack::plugins {
 namespace rt = onestack::runtime;
 
-class CollisionGuard final : public stages::ConstraintGuard {
+class CollisionGuard final : public stages::GuardStage {
  public:
   struct Options {
     vehicles::VehicleDescription vehicle;
-    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, max_input_age = 0.5;
+    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0,
+           max_input_age = 0.5;
     bool use_costmap = true;
   };
 
@@ -33,24 +34,21 @@ class CollisionGuard final : public stages::ConstraintGuard {
         .add_double("ego_radius", 1.1, "m", "radius of each of the ego's three covering circles", 0.2, 5)
         .add_double("ego_length", 4.6, "m", "length covered by the circles", 0.5, 30)
         .add_double("margin", 0.3, "m", "extra clearance", 0, 5)
+        .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
+        .add_double("recover_accel", 1.0, "m/s^2",
+                    "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
         .add_double("max_input_age", 0.5, "s", "an object list or costmap older than this (by its stamp) is a violation", 0.05, 10)
         .add_bool("use_costmap", true,
                   "also brake for the costmap: a cell within the inscribed radius of an obstacle (253, 254) under the "
                   "body's centre line; a missing or stale costmap is then a violation (unless no component writes one)");
-    stages::ConstraintGuard::add_common_params(s);
     return s;
   }
 
   CollisionGuard() = default;
-  // Without a pipeline (tests): the given profile limits, within the vehicle's.
-  explicit CollisionGuard(Options o, stages::GuardProfile::Limits l = {},
-                          rt::Duration max_trajectory_age = std::chrono::milliseconds(250)) {
-    set_profile_limits(l.within(o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk), max_trajectory_age,
-                       o.vehicle.max_deceleration, o.vehicle.max_jerk);
-    o_ = std::move(o);
-  }
+  explicit CollisionGuard(Options o) { set(std::move(o)); }
 
   void configure(rt::Context& ctx) override {
+    ctx_ = &ctx;
     const auto& p = ctx.params();
     const std::string v = p.get_string("vehicle");
     if (v.empty()) throw std::invalid_argument("vehicle: the vehicle file is needed (its limits bound the profiles)");
@@ -60,33 +58,55 @@ class CollisionGuard final : public stages::ConstraintGuard {
     o.ego_radius = p.get_double("ego_radius");
     o.ego_length = p.get_double("ego_length");
     o.margin = p.get_double("margin");
+    o.brake_decel = p.get_double("brake_decel");
+    o.recover_accel = p.get_double("recover_accel");
     o.max_input_age = p.get_double("max_input_age");
     o.use_costmap = p.get_bool("use_costmap");
-    configure_common(ctx, o.vehicle.max_deceleration, o.vehicle.max_acceleration, o.vehicle.max_jerk);
-    o_ = std::move(o);
+    set(std::move(o));
+    if (brake_ < o_.brake_decel) ctx.log().info("brake_decel {} m/s^2 above the vehicle's max_deceleration: {} m/s^2 used", o_.brake_decel, brake_);
   }
+  void start() override { state_ = State::kTriggered; }
 
-  Violation check(const stages::GuardInputs& in, const msgs::Curvepoints& t) override {
-    if (const char* why = inputs_missing(in); *why) return {why, true};
-    // From the vehicle's position on the trajectory; a conflict nearer than the normal
-    // profile stops is an emergency (the vehicle's own deceleration).
-    const stages::TrajectoryPosition at =
-        in.pose ? stages::locate(t, in.pose->pose.position.x, in.pose->pose.position.y) : stages::TrajectoryPosition{t.car_index, 0};
-    const auto ahead = [&](std::uint32_t i) { return std::max(0.0, (static_cast<double>(i) - at.index) * t.spacing - at.along); };
-    // Timed as the vehicle can drive it: a plan braking harder than the vehicle can does
-    // not arrive later than the vehicle's own emergency stop would.
-    executable_speeds(in, t, at, exec_);
-    if (const auto i = collides(exec_, at.index, *in.objects); i >= 0)
-      return {kObjectAhead, false, needs_emergency(in, ahead(static_cast<std::uint32_t>(i)), o_.margin)};
-    if (o_.use_costmap && in.costmap)
-      if (const auto i = blocked(exec_, at.index, *in.costmap); i >= 0)
-        return {kObstacleAhead, false, needs_emergency(in, ahead(static_cast<std::uint32_t>(i)), o_.margin)};
-    return {};
+  // The last violation's reason ("" when none).
+  std::string_view violation() const override { return why_; }
+
+  bool guard(const stages::GuardInputs& in, msgs::Curvepoints& out) override {
+    why_ = inputs_missing(in);
+    if (!*why_ && collides(*in.trajectory, *in.objects)) why_ = kObjectAhead;
+    if (!*why_ && o_.use_costmap && in.costmap && blocked(*in.trajectory, *in.costmap)) why_ = kObstacleAhead;
+    const bool violation = *why_ != '\0';
+    if (ctx_ && why_ != logged_) {  // each change of reason once (static texts: compared by address)
+      // Inputs gone missing or stale are a fault of the stack (warn); an object ahead is not.
+      const bool input_fault = violation && why_ != kObjectAhead && why_ != kObstacleAhead;
+      ctx_->log().log(input_fault ? spdlog::level::warn : spdlog::level::info, "{}{}", violation ? "triggered: " : "released",
+                      why_);
+      logged_ = why_;
+    }
+    const double v0 = in.vehicle ? std::max(0.0, in.vehicle->speed) : 0;
+    if (violation) state_ = State::kTriggered;
+    else if (state_ == State::kTriggered) state_ = State::kRecovering;
+    if (state_ == State::kTriggered && violation) {
+      stages::cap_velocity_profile(out, v0, -brake_);
+      return true;
+    }
+    if (state_ == State::kTriggered || state_ == State::kRecovering) {
+      const bool capped = stages::cap_velocity_profile(out, v0, recover_);
+      if (!capped) state_ = State::kNominal;
+    }
+    return false;
   }
 
  private:
+  enum class State { kTriggered, kRecovering, kNominal };
   static constexpr const char* kObjectAhead = "an object within the margin along the trajectory";
   static constexpr const char* kObstacleAhead = "an obstacle in the costmap on the path";
+
+  void set(Options o) {
+    o_ = std::move(o);
+    // The profiles stay within what the vehicle can do.
+    brake_ = o_.vehicle.max_deceleration > 0 ? std::min(o_.brake_decel, o_.vehicle.max_deceleration) : o_.brake_decel;
+    recover_ = o_.vehicle.max_acceleration > 0 ? std::min(o_.recover_accel, o_.vehicle.max_acceleration) : o_.recover_accel;
+  }
 
   // Missing, stale or unusable inputs: what is wrong, or "".
   const char* inputs_missing(const stages::GuardInputs& in) const {
@@ -101,10 +121,9 @@ class CollisionGuard final : public stages::ConstraintGuard {
     return "";
   }
 
-  // The first trajectory point from `from` whose body meets an object then, or -1.
-  int collides(const msgs::Curvepoints& t, std::uint32_t from, const msgs::ObjectList& objects) const {
+  bool collides(const msgs::Curvepoints& t, const msgs::ObjectList& objects) const {
     double time = 0;
-    for (std::uint32_t i = from; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
+    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
@@ -114,35 +133,34 @@ class CollisionGuard final : public stages::ConstraintGuard {
         for (double off : {-o_.ego_length / 3, 0.0, o_.ego_length / 3}) {
           const double cx = p.x + (off + o_.ego_length / 2 - 1.0) * std::cos(p.heading);
           const double cy = p.y + (off + o_.ego_length / 2 - 1.0) * std::sin(p.heading);
-          if (std::hypot(cx - pos.x, cy - pos.y) < r) return static_cast<int>(i);
+          if (std::hypot(cx - pos.x, cy - pos.y) < r) return true;
         }
       }
       time += t.spacing / v;
     }
-    return -1;
+    return false;
   }
 
   // The costmap is inflated by the vehicle's inscribed radius: a cell of 253 or 254 on the
   // body's centre line means the body touches an obstacle there (255, unknown, does not).
-  // The first trajectory point from `from` whose body's centre line meets an obstacle, or -1.
-  int blocked(const msgs::Curvepoints& t, std::uint32_t from, const msgs::OccupancyGrid& g) const {
+  bool blocked(const msgs::Curvepoints& t, const msgs::OccupancyGrid& g) const {
     const auto cost = [&](double x, double y) -> int {
       const std::uint8_t* c = g.cell_at(x, y);
       return c ? *c : 0;
     };
     double time = 0;
-    for (std::uint32_t i = from; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
+    for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
       const double c = std::cos(p.heading), s = std::sin(p.heading);
       for (double along = -1.0; along <= o_.ego_length - 1.0 + 1e-9; along += g.resolution) {
         const int k = cost(p.x + along * c, p.y + along * s);
-        if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return static_cast<int>(i);
+        if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return true;
       }
       time += t.spacing / v;
     }
-    return -1;
+    return false;
   }
 
   static msgs::Point2 predicted(const msgs::Object& o, double t) {
@@ -160,7 +178,11 @@ class CollisionGuard final : public stages::ConstraintGuard {
 
 
   Options o_;
-  msgs::Curvepoints exec_;  // the trajectory at the speeds the vehicle can drive it
+  double brake_ = 4, recover_ = 1;
+  State state_ = State::kTriggered;
+  const char* why_ = "";  // static texts: reporting allocates nothing
+  const char* logged_ = "";
+  rt::Context* ctx_ = nullptr;
 };
 
 }  // namespace onestack::plugins

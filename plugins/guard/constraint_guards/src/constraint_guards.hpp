@@ -98,13 +98,13 @@ class AreaGuard final : public stages::ConstraintGuard {
  public:
   struct Options {
     vehicles::VehicleDescription vehicle;
-    double horizon = 3.0, tolerance = 0.3, max_input_age = 1.0;
+    double horizon = 3.0, tolerance = 0.2, max_input_age = 1.0;
   };
   static rt::ParamSchema schema() {
     rt::ParamSchema s;
     s.add_string("vehicle", "", "vehicle file: its footprint and limits (required)")
         .add_double("horizon", 3.0, "s", "look this far ahead along the trajectory", 0.5, 20)
-        .add_double("tolerance", 0.3, "m", "how far a corner of the footprint may lie outside the driving area (nuPlan's drivable-area threshold)", 0, 2)
+        .add_double("tolerance", 0.2, "m", "how far a corner of the footprint may lie outside the driving area (below the judge's 0.3 m)", 0, 2)
         .add_double("max_input_age", 1.0, "s", "a driving area older than this (by its stamp) is a violation", 0.05, 10);
     add_common_params(s);
     return s;
@@ -173,7 +173,7 @@ class AreaGuard final : public stages::ConstraintGuard {
   }
 
   Options o_;
-  std::vector<msgs::Point2> polygon_;
+  std::vector<msgs::Point2> polygon_;  // reserved for 2048 points; a larger area grows it once
 };
 
 // ---------------------------------------------------------------------------------------
@@ -220,9 +220,10 @@ class LimitsGuard final : public stages::ConstraintGuard {
   Violation check(const stages::GuardInputs& in, const msgs::Curvepoints& t) override {
     const double k_max = o_.vehicle.max_curvature() * (1 + o_.tolerance);
     const auto w = static_cast<std::uint32_t>(std::max(1.0, std::ceil(o_.rate_window / t.spacing)));
-    // A section that turns faster than the steering follows at the planned speed is fine as
-    // long as the vehicle can still slow down to a speed it can follow (the controllers
-    // lower the speed there); it is a violation once even the braking profile arrives too fast.
+    // A section that turns faster than the steering follows, or is too fast for the lateral
+    // acceleration, at the planned speed is a violation only once even the braking profile
+    // arrives there too fast: until then braking (or the controllers' own slowing for the
+    // steering rate) can still make it drivable.
     const stages::TrajectoryPosition at =
         in.pose ? stages::locate(t, in.pose->pose.position.x, in.pose->pose.position.y) : stages::TrajectoryPosition{t.car_index, 0};
     braking_speeds(in, t, at, false, braking_);
@@ -230,8 +231,10 @@ class LimitsGuard final : public stages::ConstraintGuard {
     along_horizon(in, t, o_.horizon, [&](std::uint32_t i, double) {
       const auto& p = t.points[i];
       if (std::abs(p.curvature) > k_max) return (why = "the trajectory is curvier than the steering allows"), true;
-      if (p.velocity * p.velocity * std::abs(p.curvature) > o_.max_lateral_acceleration)
-        return (why = "the trajectory's lateral acceleration exceeds the limit"), true;
+      // Too fast for the curve, and too near for the braking profile to slow down for it.
+      const double vb = std::min(p.velocity, braking_.points[i].velocity);
+      if (vb * vb * std::abs(p.curvature) > o_.max_lateral_acceleration)
+        return (why = "the trajectory's lateral acceleration exceeds the limit, too near to slow down"), true;
       if (i + w < t.num_valid) {
         const auto& q = t.points[i + w];
         // The speed the steering rate allows over the window, against the plan's and the

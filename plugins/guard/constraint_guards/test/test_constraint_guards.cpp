@@ -90,6 +90,15 @@ TEST_CASE("input guard: a missing, stale or broken pose or vehicle state, or an 
   x.vehicle.reset();
   expect(x, "no vehicle state yet");
   x = in;
+  x.now = runtime::from_seconds(0.6);
+  x.pose = pose_at(0, 0, 0.6);
+  x.trajectory = straight(8);
+  std::const_pointer_cast<msgs::Curvepoints>(x.trajectory)->stamp = x.now;
+  expect(x, "the vehicle state is stale");  // stamped at 0, 0.6 s > 0.5 s
+  x = in;
+  x.trajectory = std::make_shared<msgs::Curvepoints>();
+  expect(x, "the trajectory is empty");
+  x = in;
   auto st = std::make_shared<msgs::VehicleState>();
   st->speed = std::numeric_limits<double>::infinity();
   x.vehicle = st;
@@ -141,6 +150,20 @@ TEST_CASE("area guard: the footprint leaving the driving area along the trajecto
   CHECK_FALSE(triggered(guard, in));
   in.pose = pose_at(0, 1.0);
   CHECK(triggered(guard, in));
+  // An area of one point per side, or with a non-finite point, is unusable.
+  auto broken = std::make_shared<msgs::DrivingArea>();
+  broken->left = {{0, 1.75}};
+  broken->right = {{0, -1.75}};
+  in.area = broken;
+  in.trajectory = straight(8);
+  in.pose = pose_at(0, 0);
+  CHECK(triggered(guard, in));
+  CHECK(guard.violation() == "the driving area is unusable");
+  auto nan_area = lane(1.75);
+  nan_area->left[3].x = std::nan("");
+  in.area = nan_area;
+  CHECK(triggered(guard, in));
+  CHECK(guard.violation() == "the driving area is unusable");
   // A stale area is a violation.
   in.area = lane(1.75);
   in.trajectory = straight(8);
@@ -152,7 +175,7 @@ TEST_CASE("area guard: the footprint leaving the driving area along the trajecto
   CHECK(guard.violation() == "the driving area is stale");
 }
 
-TEST_CASE("area guard: the shuttle's footprint (its file, reference at the centre) in a narrow lane") {
+TEST_CASE("area guard: the shuttle's footprint (its file) in a narrow lane") {
   const auto shuttle = vehicle("ez10_shuttle");
   g::AreaGuard guard({shuttle, 3.0, 0.0, 1.0});
   guard.start();
@@ -172,10 +195,15 @@ TEST_CASE("limits guard: curvature, lateral acceleration and curvature rate beyo
   CHECK(triggered(guard, inputs(arc(1.2 * car.max_curvature(), 2.0))));
   CHECK(guard.violation() == "the trajectory is curvier than the steering allows");
   CHECK_FALSE(triggered(guard, inputs(arc(0.9 * car.max_curvature(), 2.0))));
-  // R 20 m: 10 m/s is 5 m/s^2, 8 m/s is 3.2.
-  CHECK(triggered(guard, inputs(arc(0.05, 10.0))));
-  CHECK(guard.violation() == "the trajectory's lateral acceleration exceeds the limit");
-  CHECK_FALSE(triggered(guard, inputs(arc(0.05, 8.0))));
+  // R 20 m from here on: 10 m/s is 5 m/s^2, 8 m/s is 3.2.
+  CHECK(triggered(guard, inputs(arc(0.05, 10.0), 10.0)));
+  CHECK(guard.violation() == "the trajectory's lateral acceleration exceeds the limit, too near to slow down");
+  CHECK_FALSE(triggered(guard, inputs(arc(0.05, 8.0), 8.0)));
+  // The same curve 30 m ahead at 10 m/s: braking (4 m/s^2) gets below 8.9 m/s in time: no
+  // violation yet.
+  auto later = straight(10.0);
+  for (std::uint32_t i = 60; i < later->num_valid; ++i) later->points[i].curvature = 0.05;
+  CHECK_FALSE(triggered(guard, inputs(later, 10.0)));
   // A step in curvature to 0.15 1/m, seen over the 2 m window, changes at 0.375 1/(m s) at
   // 5 m/s: above the car's 40 deg/s through its steering there (0.29, +10 %: 0.32), so the
   // steering follows it at up to 4.3 m/s. 1 m ahead the braking profile cannot get there

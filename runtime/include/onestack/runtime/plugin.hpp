@@ -17,8 +17,8 @@ namespace onestack::runtime {
 // Raised whenever the interface plugins are built against changes (2: StatusReporter reports
 // string_view / KeyValueView lists, MissionStage::update fills MissionOutputs; 3: a Reader
 // keeps each message's publication time and sequence number, OperatorCommand has the
-// recorder's kinds).
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+// recorder's kinds; 4: Trigger has a timeout, GuardInputs the driving area).
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 struct ComponentFactory {
   const char* name;         // unique component name used in pipeline YAML
