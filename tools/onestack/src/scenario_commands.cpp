@@ -136,7 +136,7 @@ void run_job(Job& job, const fs::path& pipeline_file, rt::PluginRegistry& reg, b
       c.params["topics"] = YAML::Node(YAML::NodeType::Sequence);
       for (const auto& t : trip_topics()) c.params["topics"].push_back(t);
       // What `onestack replay trip.mcap` needs to run it again.
-      for (const std::string kv : {"pipeline=" + fs::absolute(pipeline_file).string(),
+      for (const std::string& kv : {"pipeline=" + fs::absolute(pipeline_file).string(),
                                    "scenario=" + fs::absolute(job.scenario_file).string(), "vehicle=" + job.vehicle})
         c.params["metadata"].push_back(kv);
       cfg.components.push_back(std::move(c));
