@@ -1,4 +1,4 @@
-onestack_add_library(interfaces SOURCES src/topics.cpp src/maneuver/resolver.cpp PUBLIC onestack::runtime)
+onestack_add_library(interfaces SOURCES src/topics.cpp src/maneuver/resolver.cpp src/mission/behavior_tree.cpp PUBLIC onestack::runtime)
 
 # The HD map library (model, Lanelet2 OSM loader, traffic rules, routing, driving area).
 find_package(PkgConfig REQUIRED)
