@@ -31,7 +31,7 @@ class DeterministicScheduler final : public Scheduler {
     const auto& slots = pipeline.slots();
     const std::vector<std::size_t> order = internal::priority_order(pipeline);
     std::vector<Event> storage;
-    storage.reserve(2 * slots.size() + 16);
+    storage.reserve(3 * slots.size() + 16);  // per slot at most a periodic, a message and a timeout event
     std::priority_queue<Event, std::vector<Event>, std::greater<>> events(std::greater<>{}, std::move(storage));
     std::vector<char> pending(slots.size(), 0);
     std::uint64_t seq = 0;
