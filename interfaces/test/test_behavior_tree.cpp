@@ -28,7 +28,7 @@ std::string error(const std::string& yaml, const bt::Registry& r) {
 constexpr Status S = Status::kSuccess, F = Status::kFailure, R = Status::kRunning;
 }  // namespace
 
-TEST_CASE("sequence: children in order, the first failure fails it; a running child resumes without re-ticking the ones before") {
+TEST_CASE("sequence: children in order, the first failure fails it, a running child resumes without re-ticking the ones before") {
   Script a{{S}}, b{{R, R, S}}, c{{S}};
   bt::Registry reg;
   reg.action("a", a.action()).action("b", b.action()).action("c", c.action());
@@ -80,7 +80,7 @@ TEST_CASE("fallback: the first success wins, all failing fails it") {
   CHECK(all.tick(0) == F);
 }
 
-TEST_CASE("parallel: success once enough children succeeded, failure once that cannot happen; the rest is halted") {
+TEST_CASE("parallel: success once enough children succeeded, failure once that cannot happen, then the rest is halted") {
   Script a{{S}}, b{{R, S}}, c{{R}};
   bt::Registry reg;
   reg.action("a", a.action()).action("b", b.action()).action("c", c.action());
