@@ -25,9 +25,11 @@ foreach(pkg IN LISTS packages)
   endforeach()
   # One fastddsgen run per package (it is a JVM start); it also emits the IDLs a package
   # includes, so it writes into a scratch folder and only the package's own files are kept.
+  # Each run has its own temporary folder: runs in parallel otherwise share the
+  # preprocessor's files of a common include (a fresh build once failed on an empty one).
   add_custom_command(OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/_work/${pkg} ${gen_root}/${pkg}/msg
-    COMMAND ${FASTDDSGEN} -replace -I ${idl_root} -d ${gen_root}/_work/${pkg} ${pkg_idl}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/_work/${pkg} ${gen_root}/${pkg}/msg ${gen_root}/_tmp/${pkg}
+    COMMAND ${FASTDDSGEN} -replace -t ${gen_root}/_tmp/${pkg} -I ${idl_root} -d ${gen_root}/_work/${pkg} ${pkg_idl}
     ${copies}
     DEPENDS ${idl_all}
     COMMENT "fastddsgen: ${pkg}"
