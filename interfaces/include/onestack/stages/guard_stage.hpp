@@ -55,6 +55,10 @@ inline TrajectoryPosition locate(const msgs::Curvepoints& t, double x, double y)
   }
   return best;
 }
+// The vehicle's position on `t`: its pose located, or the plan's car_index without a pose.
+inline TrajectoryPosition vehicle_position(const GuardInputs& in, const msgs::Curvepoints& t) {
+  return in.pose ? locate(t, in.pose->pose.position.x, in.pose->pose.position.y) : TrajectoryPosition{t.car_index, 0.0};
+}
 
 // The guards' common structure (paper Sec. II-G1): triggered at start and while a violation
 // is detected, the trajectory's velocities are capped by a braking profile from the
@@ -123,8 +127,7 @@ class GuardProfile {
   // One guard cycle on `out` (a copy of the input trajectory): true while triggered. An
   // emergency brakes at the emergency deceleration and jerk instead.
   bool apply(bool violation, const GuardInputs& in, msgs::Curvepoints& out, bool emergency = false) {
-    const TrajectoryPosition at = in.pose ? locate(out, in.pose->pose.position.x, in.pose->pose.position.y)
-                                          : TrajectoryPosition{out.car_index, 0.0};
+    const TrajectoryPosition at = vehicle_position(in, out);
     const auto [v0, a0] = start_state(in);
     if (violation) state_ = State::kTriggered;
     else if (state_ == State::kTriggered) state_ = State::kRecovering;
@@ -381,8 +384,7 @@ class GuardComponent final : public StageAdapterBase<Impl> {
     *out = *in.trajectory;
     const bool triggered = this->impl_.guard(in, *out);
     if (hold_.held) {  // a constant deceleration from where the vehicle is on the trajectory
-      const TrajectoryPosition at = in.pose ? locate(*out, in.pose->pose.position.x, in.pose->pose.position.y)
-                                            : TrajectoryPosition{out->car_index, 0.0};
+      const TrajectoryPosition at = vehicle_position(in, *out);
       const double v0 = GuardProfile::start_state(in).first;
       GuardProfile::cap(*out, at, v0, -hold_.decel(), -1.0, -hold_.decel());
     }

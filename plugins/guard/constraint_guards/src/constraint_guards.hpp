@@ -18,13 +18,11 @@
 namespace onestack::plugins::guards {
 namespace rt = onestack::runtime;
 
-// Visits the trajectory's points from the vehicle's position while the plan moves and the
-// time since the vehicle (at the planned speeds) is within `horizon`: f(index, time) -> true
-// to stop early.
+// Visits the trajectory's points from index `from` (the vehicle's position) while the plan
+// moves and the time since the vehicle (at the planned speeds) is within `horizon`:
+// f(index, time) -> true to stop early.
 template <class F>
-void along_horizon(const stages::GuardInputs& in, const msgs::Curvepoints& t, double horizon, F&& f) {
-  const std::uint32_t from =
-      in.pose ? stages::locate(t, in.pose->pose.position.x, in.pose->pose.position.y).index : t.car_index;
+void along_horizon(const msgs::Curvepoints& t, std::uint32_t from, double horizon, F&& f) {
   double time = 0;
   for (std::uint32_t i = from; i < t.num_valid && time <= horizon; ++i) {
     if (f(i, time)) return;
@@ -140,7 +138,7 @@ class AreaGuard final : public stages::ConstraintGuard {
              (c.x - s0.x) * (s1.x - s0.x) + (c.y - s0.y) * (s1.y - s0.y) < 0;
     };
     bool out = false;
-    along_horizon(in, t, o_.horizon, [&](std::uint32_t i, double) {
+    along_horizon(t, stages::vehicle_position(in, t).index, o_.horizon, [&](std::uint32_t i, double) {
       const auto& p = t.points[i];
       for (const auto& c : o_.vehicle.footprint(p.x, p.y, p.heading)) {
         if (beyond_ends(c) || inside(c)) continue;
@@ -224,11 +222,10 @@ class LimitsGuard final : public stages::ConstraintGuard {
     // acceleration, at the planned speed is a violation only once even the braking profile
     // arrives there too fast: until then braking (or the controllers' own slowing for the
     // steering rate) can still make it drivable.
-    const stages::TrajectoryPosition at =
-        in.pose ? stages::locate(t, in.pose->pose.position.x, in.pose->pose.position.y) : stages::TrajectoryPosition{t.car_index, 0};
+    const stages::TrajectoryPosition at = stages::vehicle_position(in, t);
     braking_speeds(in, t, at, false, braking_);
     const char* why = nullptr;
-    along_horizon(in, t, o_.horizon, [&](std::uint32_t i, double) {
+    along_horizon(t, at.index, o_.horizon, [&](std::uint32_t i, double) {
       const auto& p = t.points[i];
       if (std::abs(p.curvature) > k_max) return (why = "the trajectory is curvier than the steering allows"), true;
       // Too fast for the curve, and too near for the braking profile to slow down for it.
