@@ -23,11 +23,7 @@ std::filesystem::path chain_pipeline(const std::string& name, const std::string&
   std::string text = test::read_text(test::source_dir() / "configs" / "closed_loop.yaml");
   REQUIRE(test::with_guard_chain(text));
   if (!from.empty()) REQUIRE(test::replace_first(text, from, to));
-  text = test::with_absolute_config_paths(text);
-  std::filesystem::create_directories(kOut);
-  const auto file = kOut / (name + ".yaml");
-  std::ofstream(file) << text;
-  return file;
+  return test::write_pipeline_copy(text, kOut / (name + ".yaml"));
 }
 }  // namespace
 

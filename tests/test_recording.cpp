@@ -280,7 +280,7 @@ TEST_CASE("a recorded scenario run: the same run, bag info on it, replayed equal
   {
     std::string text = test::read_text(pipeline);
     REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));
-    std::ofstream(swapped) << test::with_absolute_config_paths(text);  // relative paths of the template resolve from configs/
+    test::write_pipeline_copy(text, swapped);  // relative paths of the template resolve from configs/
   }
   const auto diff = test::run_onestack("replay \"" + trip.string() + "\" --pipeline \"" + swapped.string() + "\" --scenario \"" +
                                        scenario + "\" --vehicle cocar --json --out \"" + (dir / "r1").string() + "\"");  // the same folder again

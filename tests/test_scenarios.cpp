@@ -85,10 +85,7 @@ TEST_CASE("the controller is a one-line swap: the trajectory controller in place
   const auto pipeline = test::source_dir() / "configs" / "closed_loop.yaml";
   std::string text = read(pipeline);
   REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));  // the shipped controller
-  text = test::with_absolute_config_paths(text);  // the copy sits elsewhere
-  std::filesystem::create_directories(kOut);
-  const auto swapped = kOut / "closed_loop_trajectory_controller.yaml";
-  std::ofstream(swapped) << text;
+  const auto swapped = test::write_pipeline_copy(text, kOut / "closed_loop_trajectory_controller.yaml");  // the copy sits elsewhere
   const auto file = test::source_dir() / "configs" / "scenarios" / "lane_follow_curve.yaml";
   std::map<std::string, json> results;
   for (const auto& [name, p] : {std::pair{"default", pipeline}, std::pair{"swapped", swapped}}) {
@@ -118,10 +115,7 @@ TEST_CASE("the planner is a one-line swap: the PSO planner drives the curve") {
   std::string text = read(test::source_dir() / "configs" / "closed_loop.yaml");
   REQUIRE(test::replace_first(text, "component: centerline_planner", "component: pso_planner"));
   REQUIRE(test::replace_first(text, "component: pure_pursuit", "component: trajectory_controller"));
-  text = test::with_absolute_config_paths(text);
-  std::filesystem::create_directories(kOut);
-  const auto swapped = kOut / "closed_loop_pso.yaml";
-  std::ofstream(swapped) << text;
+  const auto swapped = test::write_pipeline_copy(text, kOut / "closed_loop_pso.yaml");
   for (const char* scenario : {"lane_follow_curve", "red_light_stop"}) {
     const auto file = test::source_dir() / "configs" / "scenarios" / (std::string(scenario) + ".yaml");
     auto r = test::run_onestack("scenario run \"" + file.string() + "\" --out \"" + (kOut / "pso").string() + "\" --pipeline \"" +

@@ -72,6 +72,14 @@ inline std::string with_absolute_config_paths(std::string text) {
   return text;
 }
 
+// Writes a shipped pipeline's (edited) text to `file` with its paths made absolute
+// (with_absolute_config_paths), creating the folder; returns `file`.
+inline std::filesystem::path write_pipeline_copy(const std::string& text, const std::filesystem::path& file) {
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream(file) << with_absolute_config_paths(text);
+  return file;
+}
+
 // Replaces the first `from` in `text` by `to`; false if `from` is not there.
 inline bool replace_first(std::string& text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
