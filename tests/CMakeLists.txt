@@ -74,6 +74,20 @@ add_dependencies(onestack_dds_edge_tests onestack onestack_ros2_node_probe dds_b
   constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit trajectory_controller)
 catch_discover_tests(onestack_dds_edge_tests PROPERTIES TIMEOUT 900)
 
+# Missions over MQTT: the stack, a mosquitto broker on loopback and this test as the client.
+find_program(MOSQUITTO_EXECUTABLE NAMES mosquitto PATHS /usr/sbin /usr/local/sbin)
+if(NOT MOSQUITTO_EXECUTABLE)
+  set(MOSQUITTO_EXECUTABLE "")  # the test then fails and says why
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MOSQUITTO_CLIENT REQUIRED IMPORTED_TARGET libmosquitto)
+add_executable(onestack_mqtt_tests support/catch_main.cpp test_mqtt_mission.cpp)
+target_link_libraries(onestack_mqtt_tests PRIVATE onestack_test_support PkgConfig::MOSQUITTO_CLIENT)
+target_compile_definitions(onestack_mqtt_tests PRIVATE ONESTACK_MOSQUITTO="${MOSQUITTO_EXECUTABLE}")
+add_dependencies(onestack_mqtt_tests onestack mqtt_mission sim_embedded lanelet2_loader ekf_gnss_odom lidar_perception
+  constant_velocity_prediction route_mission route_area centerline_planner collision_guard pure_pursuit)
+catch_discover_tests(onestack_mqtt_tests PROPERTIES TIMEOUT 600)
+
 # The partner SDK: install to a scratch prefix, build the template plugin out of tree, load it.
 add_test(NAME sdk_template_builds_out_of_tree
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
