@@ -118,6 +118,12 @@ TEST_CASE("decorators: inverter, force, retry, repeat, timeout") {
   CHECK(timeout.tick(11.9) == R);
   CHECK(timeout.tick(12.1) == F);
   CHECK(slow.halts == 1);
+  // retry forever: fails keep it running; a timeout above it ends it.
+  auto forever = tree("root: {timeout: {seconds: 5.0, child: {retry: {times: forever, child: {action: bad}}}}}", reg);
+  bad.ticks = 0;
+  for (int t = 0; t < 5; ++t) CHECK(forever.tick(t) == R);
+  CHECK(bad.ticks == 5);
+  CHECK(forever.tick(5.5) == F);
   auto forced = tree("root: {force_success: {action: bad}}", reg);
   CHECK(forced.tick(0) == S);
   auto failed = tree("root: {force_failure: {action: once}}", reg);
@@ -191,6 +197,7 @@ TEST_CASE("bad trees are refused with the place and the reason") {
         std::string::npos);
   CHECK(error("root: {retry: {times: 0, child: {action: go}}}", reg).find("retry: times must be in") != std::string::npos);
   CHECK(error("root: {retry: {times: 2.5, child: {action: go}}}", reg).find("whole number") != std::string::npos);
+  CHECK(error("root: {retry: {times: always, child: {action: go}}}", reg).find("a number is needed") != std::string::npos);
   CHECK(error("root: {retry: {times: 2}}", reg).find("retry: 'child' is missing") != std::string::npos);
   CHECK(error("root: {timeout: {seconds: .nan, child: {action: go}}}", reg).find("timeout: seconds must be in") != std::string::npos);
   CHECK(error("root: {action: go, condition: x}", reg).find("a tree node is a map with one key") != std::string::npos);

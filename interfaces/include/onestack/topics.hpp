@@ -21,6 +21,7 @@ inline constexpr const char* kPredictedObjects = "prediction/objects";
 inline constexpr const char* kMissionRequest = "mission/request";
 inline constexpr const char* kMissionStatus = "mission/status";
 inline constexpr const char* kRoute = "mission/route";
+inline constexpr const char* kTrip = "mission/trip";
 inline constexpr const char* kDrivingArea = "maneuver/driving_area";
 inline constexpr const char* kManeuverLimits = "maneuver/limits";
 inline constexpr const char* kPlannedTrajectory = "planning/trajectory";
@@ -44,7 +45,7 @@ struct TopicSpec {
 };
 
 using RK = runtime::ReaderKind;
-inline constexpr std::array<TopicSpec, 22> kTopicTable{{
+inline constexpr std::array<TopicSpec, 23> kTopicTable{{
     {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, true, true},
     {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
     {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, false, false},
@@ -57,6 +58,7 @@ inline constexpr std::array<TopicSpec, 22> kTopicTable{{
     {kMissionRequest, "onestack.msgs.MissionRequest", 0, RK::kQueue, 8, true, false},
     {kMissionStatus, "onestack.msgs.MissionStatus", 0, RK::kLatest, 1, true, true},
     {kRoute, "onestack.msgs.Route", 0, RK::kLatest, 1, true, true},
+    {kTrip, "onestack.msgs.TripEvent", 0, RK::kLatest, 1, false, true},
     {kDrivingArea, "onestack.msgs.DrivingArea", 10, RK::kLatest, 1, true, false},
     {kManeuverLimits, "onestack.msgs.ManeuverLimits", 10, RK::kLatest, 1, false, false},
     {kPlannedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},

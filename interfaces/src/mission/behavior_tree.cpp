@@ -169,6 +169,7 @@ class Force final : public Decorator {
 
 // retry: a failed child is tried again at the next tick, `times` tries in all.
 // repeat: a succeeded child is run again at the next tick, `times` runs in all.
+// `times` 0 (YAML `forever`): without end (a timeout above bounds it).
 class Counted final : public Decorator {
  public:
   Counted(std::string kind, std::unique_ptr<Node> child, int times, bool retry)
@@ -179,7 +180,7 @@ class Counted final : public Decorator {
     const Status s = child().tick(ctx);
     if (s == Status::kRunning) return s;
     const Status again = retry_ ? Status::kFailure : Status::kSuccess;
-    if (s == again && ++count_ < times_) return Status::kRunning;
+    if (s == again && (times_ == 0 || ++count_ < times_)) return Status::kRunning;
     count_ = 0;
     return s;
   }
@@ -372,7 +373,8 @@ struct Parser {
     if (kind == "retry" || kind == "repeat") {
       if (!v.IsMap()) fail(v, kind + ": give {times: N, child: NODE}");
       only(v, {"times", "child"}, kind);
-      const int times = count(need(v, "times", kind), kind + ": times");
+      const YAML::Node t = need(v, "times", kind);
+      const int times = t.IsScalar() && t.Scalar() == "forever" ? 0 : count(t, kind + ": times (a whole number or forever)");
       return std::make_unique<Counted>(kind, node(need(v, "child", kind)), times, kind == "retry");
     }
     if (kind == "timeout") {

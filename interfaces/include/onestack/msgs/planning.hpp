@@ -37,6 +37,17 @@ struct MissionStatus {
   double remaining_m = 0;
 };
 
+// A trip begins when mission control hands a route to the motion pipeline and ends when
+// the mission does (arrived, cancelled, replaced, failed): the hook for a trip recorder.
+struct TripEvent {
+  static constexpr std::string_view kTypeName = "onestack.msgs.TripEvent";
+  enum class Kind : std::uint8_t { kStart, kStop };
+  runtime::Time stamp{0};
+  std::string mission_id;
+  Kind kind = Kind::kStart;
+  std::string reason;  // stop: arrived, cancelled, replaced, failed
+};
+
 struct RouteSegment {
   enum class Change : std::uint8_t { kNone, kLeft, kRight };
   std::int64_t lanelet_id = 0;

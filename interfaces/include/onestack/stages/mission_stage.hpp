@@ -1,6 +1,7 @@
 #pragma once
 // Mission stage (paper Sec. II-D): accepts only compliant mission requests, keeps local
 // routing continuous, supports appending goals, and publishes route and status.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -16,22 +17,25 @@ struct MissionInputs {
   std::shared_ptr<const msgs::Pose> pose;
 };
 
-// What a step changed: set_route() / set_status() publish it. The adapter keeps this
-// between steps, so a new status is copied into storage that already has its size (no
-// allocation for the periodic progress status); it clears the flags before each step.
+// What a step changed: set_route() / set_status() / set_trip() publish it, statuses and
+// trip events in the order they were set (a refusal and the running mission's progress in
+// one step both go out). The adapter keeps this between steps, so a status is copied into
+// storage that already has its size (no allocation for the periodic progress status); it
+// clears the counts before each step. Past kMax entries in one step, the last is replaced.
 struct MissionOutputs {
+  static constexpr std::size_t kMax = 8;
   bool route_changed = false;
   msgs::Route route;
-  bool status_changed = false;
-  msgs::MissionStatus status;
+  std::array<msgs::MissionStatus, kMax> statuses;
+  std::size_t status_count = 0;
+  std::array<msgs::TripEvent, kMax> trips;
+  std::size_t trip_count = 0;
   void set_route(const msgs::Route& r) {
     route = r;
     route_changed = true;
   }
-  void set_status(const msgs::MissionStatus& s) {
-    status = s;
-    status_changed = true;
-  }
+  void set_status(const msgs::MissionStatus& s) { statuses[status_count < kMax ? status_count++ : kMax - 1] = s; }
+  void set_trip(const msgs::TripEvent& t) { trips[trip_count < kMax ? trip_count++ : kMax - 1] = t; }
 };
 
 template <class Impl>
@@ -54,13 +58,14 @@ class MissionComponent final : public StageAdapterBase<Impl> {
     pose_ = this->template input<msgs::Pose>(ctx, topics::kPose);
     route_ = ctx.writer<msgs::Route>(topics::kRoute, {.latched = true});
     status_ = ctx.writer<msgs::MissionStatus>(topics::kMissionStatus, {.latched = true});
+    trip_ = ctx.writer<msgs::TripEvent>(topics::kTrip, {.latched = true});
     // Room for ids and reasons up front: a status (sent about every 10 m) never allocates.
     const auto room = [](msgs::MissionStatus& s) {
       s.mission_id.reserve(kIdReserve);
       s.reason.reserve(kReasonReserve);
     };
     status_.prepare(room);
-    room(out_.status);
+    for (auto& st : out_.statuses) room(st);
     this->configure_impl(ctx, runtime::Trigger::periodic(5));
   }
   void step() override {
@@ -68,10 +73,12 @@ class MissionComponent final : public StageAdapterBase<Impl> {
     in_.requests.clear();
     while (auto r = requests_->take()) in_.requests.push_back(std::move(r));
     in_.pose = pose_->latest();
-    out_.route_changed = out_.status_changed = false;
+    out_.route_changed = false;
+    out_.status_count = out_.trip_count = 0;
     this->impl_.update(in_, out_);
     if (out_.route_changed) publish_copy(route_, out_.route);
-    if (out_.status_changed) publish_copy(status_, out_.status);
+    for (std::size_t i = 0; i < out_.trip_count; ++i) publish_copy(trip_, out_.trips[i]);
+    for (std::size_t i = 0; i < out_.status_count; ++i) publish_copy(status_, out_.statuses[i]);
   }
 
  private:
@@ -79,6 +86,7 @@ class MissionComponent final : public StageAdapterBase<Impl> {
   runtime::Reader<msgs::Pose>* pose_ = nullptr;
   runtime::Writer<msgs::Route> route_;
   runtime::Writer<msgs::MissionStatus> status_;
+  runtime::Writer<msgs::TripEvent> trip_;
   static constexpr std::size_t kIdReserve = 64, kReasonReserve = 160;
   MissionInputs in_;
   MissionOutputs out_;
