@@ -114,7 +114,7 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   const YAML::Node ego = root["ego"];
   if (!ego) r.fail(root, "the scenario file has no 'ego'");
   rt::require_map(ego, file, "ego");
-  rt::check_keys(ego, {"start", "start_at", "speed", "goals", "script", "goal_region"}, file, "ego");
+  rt::check_keys(ego, {"start", "start_at", "speed", "goals", "missions", "script", "goal_region"}, file, "ego");
   if (ego["start_at"]) {
     const std::string v = r.str(ego["start_at"], "ego.start_at");
     if (v != "reference" && v != "center") r.fail(ego["start_at"], "ego.start_at: '" + v + "' is not one of reference, center");
@@ -168,6 +168,33 @@ Scenario Scenario::parse(const std::string& text, const std::string& file) {
   if (ego["speed"]) s.ego_speed = r.num(ego["speed"], "ego.speed", 0, 50);
   if (!ego["goals"]) r.fail(ego, "ego has no 'goals'");
   s.goals = r.points(ego["goals"], "ego.goals");
+  if (const auto ms = ego["missions"]) {
+    if (!ms.IsSequence() || ms.size() == 0) r.fail(ms, "ego.missions must be a non-empty list of requests");
+    for (const auto& m : ms) {
+      rt::require_map(m, file, "a mission request");
+      rt::check_keys(m, {"at_s", "id", "kind", "goals", "expect"}, file, "a mission request");
+      if (!m["at_s"]) r.fail(m, "a mission request needs at_s");
+      MissionEvent e;
+      e.at_s = r.num(m["at_s"], "at_s", 0, 3600);
+      e.id = m["id"] ? r.str(m["id"], "id") : s.name;
+      if (m["kind"]) e.kind = r.str(m["kind"], "kind");
+      if (e.kind != "new" && e.kind != "append" && e.kind != "cancel")
+        r.fail(m["kind"], "kind: '" + e.kind + "' is not one of new, append, cancel");
+      if (e.kind == "cancel") {
+        if (m["goals"]) r.fail(m["goals"], "a cancel has no goals");
+      } else {
+        if (!m["goals"]) r.fail(m, "a " + e.kind + " request needs goals");
+        e.goals = r.points(m["goals"], "goals");
+      }
+      if (m["expect"]) {
+        e.expect = r.str(m["expect"], "expect");
+        if (e.expect != "accepted" && e.expect != "rejected")
+          r.fail(m["expect"], "expect: '" + e.expect + "' is not one of accepted, rejected");
+      }
+      if (!s.missions.empty() && e.at_s < s.missions.back().at_s) r.fail(m["at_s"], "ego.missions must be in time order");
+      s.missions.push_back(std::move(e));
+    }
+  }
   if (const auto script = ego["script"]) {
     if (!script.IsSequence() || script.size() == 0) r.fail(script, "ego.script must be a non-empty list of segments");
     for (const auto& g : script) {

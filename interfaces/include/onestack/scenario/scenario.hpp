@@ -87,6 +87,16 @@ struct GoalRegion {
   double orientation_lo = 0, orientation_hi = 0;  // rad
 };
 
+// A request the simulated fleet sends while the scenario runs (sim_mission_request, after
+// the goals at the start); `expect` is what the judge checks the stack answered.
+struct MissionEvent {
+  double at_s = 0;
+  std::string id;                 // default: the scenario's name (an append joins the first mission)
+  std::string kind = "new";       // new, append, cancel
+  std::vector<msgs::Point2> goals;  // none for cancel
+  std::string expect;             // "", accepted, rejected
+};
+
 struct Scenario {
   std::string name, description, file;
   std::filesystem::path map;       // resolved
@@ -97,6 +107,7 @@ struct Scenario {
   Pose2 ego_start;
   double ego_speed = 0;
   std::vector<msgs::Point2> goals;
+  std::vector<MissionEvent> missions;  // ego.missions: later requests, by time
   std::vector<ScriptSegment> ego_script;
   bool ego_start_at_center = false;       // ego.start is the body centre (CommonRoad), not the reference point
   std::vector<GoalRegion> goal_regions;   // any one reached (CommonRoad's planning problem)  // for the scripted ego (sim_scripted_ego); empty: the stack drives

@@ -199,13 +199,17 @@ class SimMissionRequest final : public rt::Component {
  public:
   static rt::ParamSchema schema();
   void configure(rt::Context& ctx) override;
-  void start() override { sent_ = false; }
+  void start() override {
+    sent_ = false;
+    next_event_ = 0;
+  }
   void step() override;
 
  private:
   rt::Context* ctx_ = nullptr;
   scenario::Scenario scenario_;
   bool sent_ = false;
+  std::size_t next_event_ = 0;
   rt::Writer<msgs::MissionRequest> out_;
 };
 

@@ -270,18 +270,32 @@ void SimMissionRequest::configure(rt::Context& ctx) {
   ctx_ = &ctx;
   scenario_ = load_scenario(ctx);
   out_ = ctx.writer<msgs::MissionRequest>(topics::kMissionRequest);
-  ctx.set_default_trigger(rt::Trigger::periodic(1));
+  ctx.set_default_trigger(rt::Trigger::periodic(10));  // ego.missions to 0.1 s
 }
 
 void SimMissionRequest::step() {
-  if (sent_) return;
-  msgs::MissionRequest r;
-  r.stamp = ctx_->now();
-  r.mission_id = scenario_.name;
-  r.kind = msgs::MissionRequest::Kind::kNew;
-  for (const auto& g : scenario_.goals) r.goals.push_back({g.x, g.y, 0, false, 0});
-  out_.publish(std::move(r));
-  sent_ = true;
+  if (!sent_) {
+    msgs::MissionRequest r;
+    r.stamp = ctx_->now();
+    r.mission_id = scenario_.name;
+    r.kind = msgs::MissionRequest::Kind::kNew;
+    for (const auto& g : scenario_.goals) r.goals.push_back({g.x, g.y, 0, false, 0});
+    out_.publish(std::move(r));
+    sent_ = true;
+  }
+  // ego.missions: each request once its time has come.
+  const double t = rt::to_seconds(ctx_->now());
+  while (next_event_ < scenario_.missions.size() && scenario_.missions[next_event_].at_s <= t) {
+    const auto& e = scenario_.missions[next_event_++];
+    msgs::MissionRequest r;
+    r.stamp = ctx_->now();
+    r.mission_id = e.id;
+    r.kind = e.kind == "append"   ? msgs::MissionRequest::Kind::kAppend
+             : e.kind == "cancel" ? msgs::MissionRequest::Kind::kCancel
+                                  : msgs::MissionRequest::Kind::kNew;
+    for (const auto& g : e.goals) r.goals.push_back({g.x, g.y, 0, false, 0});
+    out_.publish(std::move(r));
+  }
 }
 
 }  // namespace onestack::sim
