@@ -83,6 +83,8 @@ void Judge::configure(rt::Context& ctx) {
   perceived_in_ = ctx.reader<msgs::ObjectList>(topics::kObjects, rt::ReaderOptions::latest().as_optional());
   costmap_in_ = ctx.reader<msgs::OccupancyGrid>(topics::kCostmap, rt::ReaderOptions::latest().as_optional());
   diagnostics_in_ = ctx.reader<rt::DiagnosticSummary>(topics::kDiagnostics, rt::ReaderOptions::latest().as_optional());
+  mission_in_ = ctx.reader<msgs::MissionStatus>(topics::kMissionStatus, rt::ReaderOptions::queue(64).as_optional());
+  trip_in_ = ctx.reader<msgs::TripEvent>(topics::kTrip, rt::ReaderOptions::queue(16).as_optional());
   perception_params_.range = ctx.params().get_double("perception_range");
   perception_params_.gate = ctx.params().get_double("perception_gate");
   perception_params_.lost_frames = static_cast<int>(ctx.params().get_int("perception_lost_frames"));
@@ -104,6 +106,8 @@ void Judge::start() {
   last_status_.clear();
   stack_events_.clear();
   stack_events_dropped_ = 0;
+  mission_answers_.clear();
+  trips_.clear();
 }
 
 void Judge::sample_diagnostics() {
@@ -130,8 +134,39 @@ void Judge::sample_diagnostics() {
   }
 }
 
+std::vector<std::string> Judge::mission_failures() const {
+  std::vector<std::string> out;
+  for (const auto& e : scenario_.missions) {
+    if (e.expect.empty()) continue;
+    const MissionAnswer* a = nullptr;
+    for (const auto& m : mission_answers_)
+      if (m.id == e.id && m.t + 1e-9 >= e.at_s) {
+        a = &m;
+        break;
+      }
+    const std::string what = e.kind + " '" + e.id + "' at " + num(e.at_s, 1) + " s";
+    if (!a) {
+      out.push_back("mission " + what + ": no answer, expected " + e.expect);
+      continue;
+    }
+    const bool rejected = a->state == "rejected";
+    if (rejected != (e.expect == "rejected"))
+      out.push_back("mission " + what + ": " + a->state + (a->reason.empty() ? "" : " (" + a->reason + ")") + ", expected " + e.expect);
+  }
+  return out;
+}
+
 void Judge::step() {
   sample_diagnostics();
+  while (auto m = mission_in_->take()) {
+    static const char* const kStates[] = {"idle", "planning", "driving", "arrived", "rejected", "failed"};
+    const auto k = static_cast<std::size_t>(m->state);
+    if (mission_answers_.size() < kMaxMissionAnswers)
+      mission_answers_.push_back({rt::to_seconds(m->stamp), m->mission_id, k < 6 ? kStates[k] : "unknown", m->reason});
+  }
+  while (auto t = trip_in_->take())
+    if (trips_.size() < kMaxMissionAnswers)
+      trips_.push_back({rt::to_seconds(t->stamp), t->mission_id, t->kind == msgs::TripEvent::Kind::kStart ? "start" : "stop", t->reason});
   if (!map_) {
     map_ = map_in_->latest();
     if (!map_) return;
@@ -239,6 +274,10 @@ void Judge::stop() {
   judge::Result r;
   if (judge_map_) r = judge::evaluate(frames_, *judge_map_, scenario_, vehicle_, bounds_, goal_);
   else r.failed.push_back("the map never arrived");
+  for (auto& f : mission_failures()) {  // the stack answered a request of ego.missions otherwise than expected
+    r.failed.push_back(std::move(f));
+    r.passed = false;
+  }
   write_reports(r);
 }
 
@@ -302,6 +341,18 @@ void Judge::write_reports(const judge::Result& r) const {
     const auto& e = stack_events_[i];
     j << (i ? ", " : "") << "{\"t\": " << num(e.t, 2) << ", \"component\": " << json_string(e.component)
       << ", \"level\": " << json_string(e.level) << ", \"message\": " << json_string(e.message) << "}";
+  }
+  j << "],\n  \"missions\": [";  // every mission status, in order
+  for (std::size_t i = 0; i < mission_answers_.size(); ++i) {
+    const auto& m = mission_answers_[i];
+    j << (i ? ", " : "") << "{\"t\": " << num(m.t, 2) << ", \"mission_id\": " << json_string(m.id)
+      << ", \"state\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason) << "}";
+  }
+  j << "],\n  \"trips\": [";  // mission/trip: the trip recorder's hook
+  for (std::size_t i = 0; i < trips_.size(); ++i) {
+    const auto& m = trips_[i];
+    j << (i ? ", " : "") << "{\"t\": " << num(m.t, 2) << ", \"mission_id\": " << json_string(m.id)
+      << ", \"kind\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason) << "}";
   }
   j << "],\n  \"speed_samples\": [";  // [t, v] every 0.2 s: the run's speed over time, for tests and plots
   double next_t = -1;
@@ -485,6 +536,12 @@ void Judge::write_reports(const judge::Result& r) const {
       << html(e.message) << "</td></tr>";
   h << "</table>";
   if (stack_events_dropped_) h << "<p>" << stack_events_dropped_ << " more not shown.</p>";
+  h << "<h2>Missions</h2><p>Every mission status the stack published (mission/status).</p><table><tr><th>t [s]</th>"
+       "<th>mission</th><th>state</th><th>reason</th></tr>";
+  for (const auto& m : mission_answers_)
+    h << "<tr><td>" << num(m.t, 1) << "</td><td>" << html(m.id) << "</td><td>" << html(m.state) << "</td><td>" << html(m.reason)
+      << "</td></tr>";
+  h << "</table>";
   h << "</body></html>\n";
 }
 

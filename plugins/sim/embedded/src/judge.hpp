@@ -67,6 +67,19 @@ class Judge final : public rt::Component {
   std::vector<std::pair<std::string, std::pair<rt::Level, std::string>>> last_status_;
   std::vector<StackEvent> stack_events_;
   std::size_t stack_events_dropped_ = 0;
+  // Every mission status the stack published, and the scenario's ego.missions checked
+  // against them: each expected answer (accepted / rejected) must be the stack's first
+  // status for that mission id at or after the request's time.
+  struct MissionAnswer {
+    double t;
+    std::string id, state, reason;
+  };
+  static constexpr std::size_t kMaxMissionAnswers = 400;
+  rt::Reader<msgs::MissionStatus>* mission_in_ = nullptr;
+  std::vector<MissionAnswer> mission_answers_;
+  rt::Reader<msgs::TripEvent>* trip_in_ = nullptr;
+  std::vector<MissionAnswer> trips_;  // mission/trip: state "start" or "stop", reason
+  std::vector<std::string> mission_failures() const;
 };
 
 }  // namespace onestack::sim

@@ -314,14 +314,19 @@ void progress(Ctx& c) {
   const auto& g = c.jm.graph();
   auto start = map::nearest_lanelets(g, {c.sc.ego_start.x, c.sc.ego_start.y}, c.sc.ego_start.yaw,
                                      {.max_distance = 5, .heading_weight = 2, .max_results = 1});
+  // The judged route: ego.goals, then the goals of each append the scenario expects the stack
+  // to accept (a new mission or a cancel in ego.missions does not move it).
+  std::vector<msgs::Point2> goals = c.sc.goals;
+  for (const auto& e : c.sc.missions)
+    if (e.kind == "append" && e.expect == "accepted") goals.insert(goals.end(), e.goals.begin(), e.goals.end());
   std::vector<std::size_t> stops;
-  for (const auto& goal : c.sc.goals) {
+  for (const auto& goal : goals) {
     auto m = map::nearest_lanelets(g, goal, 0, {.max_distance = 5, .heading_weight = 0, .max_results = 1});
     if (m.empty()) break;
     stops.push_back(m.front().vertex);
   }
   std::optional<map::RoutePath> path;
-  if (!start.empty() && !stops.empty() && stops.size() == c.sc.goals.size())
+  if (!start.empty() && !stops.empty() && stops.size() == goals.size())
     path = g.shortest_path(start.front().vertex, stops.back(), std::vector<std::size_t>(stops.begin(), stops.end() - 1));
   if (!path) {
     c.r.infractions.push_back({c.f.front().t, c.sc.ego_start.x, c.sc.ego_start.y, "no_route", "no route from the ego's start to its goals"});
@@ -332,7 +337,7 @@ void progress(Ctx& c) {
   c.r.route_found = true;
   c.r.route_line = map::route_centerline(g, *path);
   const auto cum = cumulative(c.r.route_line);
-  const double s_goal = map::project(c.r.route_line, c.sc.goals.back()).s;
+  const double s_goal = map::project(c.r.route_line, goals.back()).s;
   // Ego progress: arc length along the route from where the ego started.
   double s = project_near(c.r.route_line, cum, {c.f.front().x, c.f.front().y}, 0, 0, 1e9);
   const double s0 = s;
