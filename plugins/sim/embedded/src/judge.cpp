@@ -134,24 +134,29 @@ void Judge::sample_diagnostics() {
   }
 }
 
+// The stack's answer to a request of ego.missions: a `rejected` status for its mission id
+// within kAnswerWindow of the request is a refusal; none is an acceptance, if the stack
+// published any status for that id in the window (progress of the running mission counts:
+// it goes on). A run that published nothing for the id in the window has not answered.
 std::vector<std::string> Judge::mission_failures() const {
+  constexpr double kAnswerWindow = 2.0;  // s: ten steps of the mission stage's 5 Hz
   std::vector<std::string> out;
   for (const auto& e : scenario_.missions) {
     if (e.expect.empty()) continue;
-    const MissionAnswer* a = nullptr;
+    const MissionAnswer* rejected = nullptr;
+    bool answered = false;
     for (const auto& m : mission_answers_)
-      if (m.id == e.id && m.t + 1e-9 >= e.at_s) {
-        a = &m;
-        break;
+      if (m.id == e.id && m.t + 1e-9 >= e.at_s && m.t <= e.at_s + kAnswerWindow) {
+        answered = true;
+        if (m.state == "rejected" && !rejected) rejected = &m;
       }
     const std::string what = e.kind + " '" + e.id + "' at " + num(e.at_s, 1) + " s";
-    if (!a) {
-      out.push_back("mission " + what + ": no answer, expected " + e.expect);
-      continue;
-    }
-    const bool rejected = a->state == "rejected";
-    if (rejected != (e.expect == "rejected"))
-      out.push_back("mission " + what + ": " + a->state + (a->reason.empty() ? "" : " (" + a->reason + ")") + ", expected " + e.expect);
+    if (!answered)
+      out.push_back("mission " + what + ": no answer within " + num(kAnswerWindow, 0) + " s, expected " + e.expect);
+    else if (e.expect == "accepted" && rejected)
+      out.push_back("mission " + what + ": rejected (" + rejected->reason + "), expected accepted");
+    else if (e.expect == "rejected" && !rejected)
+      out.push_back("mission " + what + ": not rejected, expected rejected");
   }
   return out;
 }
