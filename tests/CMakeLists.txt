@@ -24,7 +24,8 @@ add_executable(onestack_integration_tests
   test_scenarios.cpp
   test_recording.cpp
   test_live_view.cpp
-  test_guards.cpp)
+  test_guards.cpp
+  test_mission_control.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support onestack::dds onestack::mcap)
 find_program(NODE_EXECUTABLE NAMES node nodejs)
 if(NOT NODE_EXECUTABLE)

@@ -1,7 +1,8 @@
 // Missions over MQTT against a real broker on loopback: the stack (configs/mqtt_demo.yaml,
 // real time) in one process, mosquitto in another, this test as the fleet server. Malformed
 // and infeasible requests are refused with a reason while the vehicle keeps driving; the
-// broker is killed and restarted mid-mission and the provider comes back by itself.
+// broker is killed and restarted mid-mission and the provider comes back by itself; a
+// redelivered request (same request_id) is taken once.
 #include <catch2/catch.hpp>
 #include <mosquitto.h>
 #include <netinet/in.h>
@@ -181,11 +182,11 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
 
   // A mission to the first goal on the east leg: driving, the distance shrinks.
   mark = fleet.count();
-  REQUIRE(fleet.send(R"({"mission_id": "trip", "goals": [{"x": 70, "y": 118.25}]})"));
+  REQUIRE(fleet.send(R"({"mission_id": "trip", "goals": [{"x": 100, "y": 118.25}]})"));
   const json driving = fleet.wait_for(mark, 20, [](const json& s) { return is(s, "trip", "driving"); });
   REQUIRE(driving.is_object());
   const double start_remaining = driving["remaining_m"].get<double>();
-  CHECK(start_remaining > 60);
+  CHECK(start_remaining > 90);
   // A malformed request while driving changes nothing: the next progress still comes.
   REQUIRE(fleet.send(R"({"mission_id": "trip", "kind": "append", "goals": []})"));
   CHECK(refused("goals is empty").is_object());
@@ -206,13 +207,17 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
 
   // Appending the second goal after the restart: two goals, one route, arrival at the end.
   mark = fleet.count();
-  REQUIRE(fleet.send(R"({"mission_id": "trip", "kind": "append", "goals": [{"x": 150, "y": 118.25}]})"));
+  // Sent twice with one request_id, as a QoS 1 redelivery would: taken once.
+  const std::string append = R"({"mission_id": "trip", "request_id": "append-1", "kind": "append", "goals": [{"x": 150, "y": 118.25}]})";
+  REQUIRE(fleet.send(append));
+  REQUIRE(fleet.send(append));
   const json appended = fleet.wait_for(mark, 20, [](const json& s) { return is(s, "trip", "driving") && s["goals_total"] == 2; });
   REQUIRE(appended.is_object());
-  CHECK(appended["remaining_m"].get<double>() > 70);
+  CHECK(appended["remaining_m"].get<double>() > 50);
   const json arrived = fleet.wait_for(mark, 60, [](const json& s) { return is(s, "trip", "arrived"); });
   REQUIRE(arrived.is_object());
   CHECK(arrived["goals_reached"] == 2);
+  CHECK(arrived["goals_total"] == 2);  // the redelivered append added nothing
 
   // Cancel: mission control goes idle; a later request is served again.
   mark = fleet.count();

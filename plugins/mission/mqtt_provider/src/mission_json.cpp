@@ -57,6 +57,13 @@ ParsedRequest parse_request(std::string_view payload, const ParseLimits& limits)
     }
     p.mission_id = r.mission_id;
   }
+  if (auto it = j.find("request_id"); it != j.end()) {
+    if (!it->is_string() || it->get_ref<const std::string&>().size() > limits.max_id_length) {
+      p.error = "request_id is not text of at most " + std::to_string(limits.max_id_length) + " characters";
+      return p;
+    }
+    p.request_id = it->get<std::string>();
+  }
   std::string kind = "new";
   if (auto it = j.find("kind"); it != j.end()) {
     if (!it->is_string()) {

@@ -20,6 +20,7 @@ struct ParsedRequest {
   std::optional<msgs::MissionRequest> request;
   std::string error;
   std::string mission_id;  // as far as it could be read, for the refusal's status
+  std::string request_id;  // optional: the sender's id of this request, for dropping redeliveries
 };
 
 ParsedRequest parse_request(std::string_view payload, const ParseLimits& limits);

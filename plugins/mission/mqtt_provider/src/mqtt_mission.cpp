@@ -5,6 +5,8 @@
 // scheduler's threads.
 #include <mosquitto.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdlib>
 #include <deque>
@@ -139,6 +141,13 @@ class MqttMission final : public stages::MissionProviderStage {
       if (!parsed.request) {
         refuse(parsed.mission_id, parsed.error, in.now);
         continue;
+      }
+      if (!parsed.request_id.empty()) {  // QoS 1 is at least once: a redelivered request is dropped
+        if (std::find(seen_.begin(), seen_.end(), parsed.request_id) != seen_.end()) {
+          ctx_->log().info("request '{}' delivered again: dropped", parsed.request_id);
+          continue;
+        }
+        seen_[seen_next_++ % seen_.size()] = parsed.request_id;
       }
       ctx_->log().info("mission request '{}' from MQTT ({} goals)", parsed.request->mission_id, parsed.request->goals.size());
       out.requests.push_back(std::move(*parsed.request));
@@ -282,6 +291,8 @@ class MqttMission final : public stages::MissionProviderStage {
   bool connected_ = false, republish_ = false;
   std::string error_;
 
+  std::array<std::string, 64> seen_;  // the last request_ids taken
+  std::size_t seen_next_ = 0;
   msgs::MissionStatus last_status_;
   std::string last_source_ = "provider";
   std::string last_refusal_;

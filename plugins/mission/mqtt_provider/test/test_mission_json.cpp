@@ -31,6 +31,14 @@ TEST_CASE("mqtt mission json: a new mission with headings and lanelets is read w
   CHECK(p.request->goals[1].lanelet_id == 1012);
 }
 
+TEST_CASE("mqtt mission json: a request_id is read, and refused when it is not short text") {
+  auto p = parse_request(R"({"mission_id": "a", "request_id": "r-17", "goals": [{"x": 0, "y": 0}]})", {});
+  REQUIRE(p.request);
+  CHECK(p.request_id == "r-17");
+  CHECK(refusal(R"({"mission_id": "a", "request_id": 17, "goals": [{"x": 0, "y": 0}]})") ==
+        "request_id is not text of at most 128 characters");
+}
+
 TEST_CASE("mqtt mission json: kind defaults to new, append and cancel are read") {
   auto n = parse_request(R"({"mission_id": "a", "goals": [{"x": 0, "y": 0}]})", {});
   REQUIRE(n.request);

@@ -183,6 +183,12 @@ class RouteMission final : public stages::MissionStage {
     close_trip("failed");
     mission_.reset();
     failure_.clear();
+    if (route_) {  // a route still handed over (the mission this one replaced): no mission owns it now
+      route_.reset();
+      msgs::Route none;
+      none.revision = ++revision_;
+      out_->set_route(none);
+    }
   }
 
   // ---- requests -------------------------------------------------------------------------
