@@ -195,7 +195,7 @@ TEST_CASE("bad trees are refused with the place and the reason") {
   CHECK(error("root: {sequence: []}", reg).find("sequence: give a non-empty list of children") != std::string::npos);
   CHECK(error("root: {parallel: {success: 3, children: [{action: go}]}}", reg).find("success 3 exceeds its 1 children") !=
         std::string::npos);
-  CHECK(error("root: {retry: {times: 0, child: {action: go}}}", reg).find("retry: times must be in") != std::string::npos);
+  CHECK(error("root: {retry: {times: 0, child: {action: go}}}", reg).find("retry: times (a whole number or forever) must be in") != std::string::npos);
   CHECK(error("root: {retry: {times: 2.5, child: {action: go}}}", reg).find("whole number") != std::string::npos);
   CHECK(error("root: {retry: {times: always, child: {action: go}}}", reg).find("a number is needed") != std::string::npos);
   CHECK(error("root: {retry: {times: 2}}", reg).find("retry: 'child' is missing") != std::string::npos);
