@@ -134,29 +134,38 @@ void Judge::sample_diagnostics() {
   }
 }
 
-// The stack's answer to a request of ego.missions: a `rejected` status for its mission id
-// within kAnswerWindow of the request is a refusal; none is an acceptance, if the stack
-// published any status for that id in the window (progress of the running mission counts:
-// it goes on). A run that published nothing for the id in the window has not answered.
+// The stack's answer to a request of ego.missions, from its statuses for the request's
+// mission id within kAnswerWindow: a `rejected` one is a refusal. An acceptance shows as
+// what the request changes: a new mission's `planning`, an append's larger goals_total
+// (than the id's last status before the request), a cancel's `idle`. Neither: no answer.
 std::vector<std::string> Judge::mission_failures() const {
   constexpr double kAnswerWindow = 2.0;  // s: ten steps of the mission stage's 5 Hz
   std::vector<std::string> out;
   for (const auto& e : scenario_.missions) {
     if (e.expect.empty()) continue;
     const MissionAnswer* rejected = nullptr;
-    bool answered = false;
-    for (const auto& m : mission_answers_)
-      if (m.id == e.id && m.t + 1e-9 >= e.at_s && m.t <= e.at_s + kAnswerWindow) {
-        answered = true;
-        if (m.state == "rejected" && !rejected) rejected = &m;
+    bool accepted = false;
+    std::uint32_t goals_before = 0;
+    for (const auto& m : mission_answers_) {
+      if (m.id != e.id) continue;
+      if (m.t + 1e-9 < e.at_s) {
+        if (m.state != "rejected") goals_before = m.goals_total;
+        continue;
       }
+      if (m.t > e.at_s + kAnswerWindow) break;
+      if (m.state == "rejected") {
+        if (!rejected) rejected = &m;
+      } else if (e.kind == "new" ? m.state == "planning" : e.kind == "append" ? m.goals_total > goals_before : m.state == "idle") {
+        accepted = true;
+      }
+    }
     const std::string what = e.kind + " '" + e.id + "' at " + num(e.at_s, 1) + " s";
-    if (!answered)
-      out.push_back("mission " + what + ": no answer within " + num(kAnswerWindow, 0) + " s, expected " + e.expect);
-    else if (e.expect == "accepted" && rejected)
+    if (e.expect == "accepted" && rejected)
       out.push_back("mission " + what + ": rejected (" + rejected->reason + "), expected accepted");
+    else if (e.expect == "accepted" && !accepted)
+      out.push_back("mission " + what + ": no sign of acceptance within " + num(kAnswerWindow, 0) + " s");
     else if (e.expect == "rejected" && !rejected)
-      out.push_back("mission " + what + ": not rejected, expected rejected");
+      out.push_back("mission " + what + ": not rejected within " + num(kAnswerWindow, 0) + " s, expected rejected");
   }
   return out;
 }
@@ -167,7 +176,7 @@ void Judge::step() {
     static const char* const kStates[] = {"idle", "planning", "driving", "arrived", "rejected", "failed"};
     const auto k = static_cast<std::size_t>(m->state);
     if (mission_answers_.size() < kMaxMissionAnswers)
-      mission_answers_.push_back({rt::to_seconds(m->stamp), m->mission_id, k < 6 ? kStates[k] : "unknown", m->reason});
+      mission_answers_.push_back({rt::to_seconds(m->stamp), m->mission_id, k < 6 ? kStates[k] : "unknown", m->reason, m->goals_total});
   }
   while (auto t = trip_in_->take())
     if (trips_.size() < kMaxMissionAnswers)
@@ -351,7 +360,8 @@ void Judge::write_reports(const judge::Result& r) const {
   for (std::size_t i = 0; i < mission_answers_.size(); ++i) {
     const auto& m = mission_answers_[i];
     j << (i ? ", " : "") << "{\"t\": " << num(m.t, 2) << ", \"mission_id\": " << json_string(m.id)
-      << ", \"state\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason) << "}";
+      << ", \"state\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason)
+      << ", \"goals_total\": " << m.goals_total << "}";
   }
   j << "],\n  \"trips\": [";  // mission/trip: the trip recorder's hook
   for (std::size_t i = 0; i < trips_.size(); ++i) {

@@ -68,13 +68,13 @@ class Judge final : public rt::Component {
   std::vector<StackEvent> stack_events_;
   std::size_t stack_events_dropped_ = 0;
   // Every mission status the stack published, and the scenario's ego.missions checked
-  // against them: each expected answer (accepted / rejected) must be the stack's first
-  // status for that mission id at or after the request's time.
+  // against them (mission_failures: the statuses for the request's id within 2 s of it).
   struct MissionAnswer {
     double t;
     std::string id, state, reason;
+    std::uint32_t goals_total = 0;
   };
-  static constexpr std::size_t kMaxMissionAnswers = 400;
+  static constexpr std::size_t kMaxMissionAnswers = 4000;
   rt::Reader<msgs::MissionStatus>* mission_in_ = nullptr;
   std::vector<MissionAnswer> mission_answers_;
   rt::Reader<msgs::TripEvent>* trip_in_ = nullptr;
