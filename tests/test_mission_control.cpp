@@ -25,8 +25,20 @@ std::filesystem::path pipeline_with(const std::string& name, const std::string& 
   return test::write_pipeline_copy(text, kOut / (name + "_pipeline.yaml"));
 }
 
+// lane_follow_curve with `missions` (ego.missions entries) added, written under kOut.
+std::string curve_with_missions(const std::string& name, const std::string& missions) {
+  std::filesystem::create_directories(kOut);
+  std::string text = test::read_text(test::source_dir() / "configs" / "scenarios" / "lane_follow_curve.yaml");
+  REQUIRE(test::replace_first(text, "map: ../maps/town_right.osm", "map: " + (test::source_dir() / "configs/maps/town_right.osm").string()));
+  REQUIRE(test::replace_first(text, "scenario: lane_follow_curve", "scenario: " + name));
+  REQUIRE(test::replace_first(text, "  goals: [{x: 150, y: 118.25}]\n", "  goals: [{x: 150, y: 118.25}]\n  missions:\n" + missions));
+  std::ofstream(kOut / (name + ".yaml")) << text;
+  return (kOut / (name + ".yaml")).string();
+}
+
 json run_car(const std::string& scenario, const std::filesystem::path& pipeline = {}) {
-  const auto file = test::source_dir() / "configs" / "scenarios" / (scenario + ".yaml");
+  const auto file = scenario.find('/') != std::string::npos ? std::filesystem::path(scenario)
+                                                             : test::source_dir() / "configs" / "scenarios" / (scenario + ".yaml");
   auto r = test::run_onestack("scenario run \"" + file.string() + "\" --vehicle cocar --out \"" + (kOut / "runs").string() + "\"" +
                               (pipeline.empty() ? "" : " --pipeline \"" + pipeline.string() + "\"") + " --json");
   INFO(scenario << ": " << r.err);
@@ -108,6 +120,37 @@ TEST_CASE("mission control: the behaviour tree is the YAML file the pipeline nam
                               "\" --pipeline \"" + pb.string() + "\"");
   CHECK(e.exit_code == 1);  // the run fails; its line names the error
   CHECK_THAT(e.out, Catch::Contains("bad_tree.yaml:4:") && Catch::Contains("fly"));
+}
+
+TEST_CASE("mission control: a cancel while driving stops the vehicle and ends the trip") {
+  const json r = run_car(curve_with_missions("cancel_while_driving", "    - {at_s: 6, kind: cancel, expect: accepted}\n"));
+  CHECK(r["failed_checks"].dump().find("mission") == std::string::npos);
+  CHECK(r["route_completion"].get<double>() < 0.6);
+  const auto& v = r["speed_samples"];
+  REQUIRE(v.size() > 10);
+  CHECK(v[30][1].get<double>() > 3);          // driving at 6 s
+  CHECK(v.back()[1].get<double>() < 0.1);     // standing at the end
+  REQUIRE(r["trips"].size() == 2);
+  CHECK(r["trips"][1]["reason"] == "cancelled");
+  CHECK(r["trips"][1]["t"].get<double>() == Approx(6.0).margin(0.25));
+  bool idle = false;
+  for (const auto& m : r["missions"])
+    if (m["state"] == "idle" && m["reason"] == "cancelled") idle = true;
+  CHECK(idle);
+}
+
+TEST_CASE("mission control: an append while preparing joins the mission, one for another mission is refused") {
+  const auto p = pipeline_with("strict_append", "{name: mission, component: route_mission, params: {max_position_sigma: 0.01}}");
+  const json r = run_car(curve_with_missions("append_while_preparing",
+                                             "    - {at_s: 2, kind: append, goals: [{x: 150, y: 118.25}], expect: accepted}\n"
+                                             "    - {at_s: 4, id: someone_else, kind: append, goals: [{x: 150, y: 118.25}], expect: rejected}\n"),
+                         p);
+  CHECK(r["failed_checks"].dump().find("mission") == std::string::npos);
+  bool two = false;
+  for (const auto& m : r["missions"])
+    if (m["mission_id"] == "append_while_preparing" && m["state"] == "planning" && m["goals_total"] == 2) two = true;
+  CHECK(two);
+  CHECK(r["missions"].back()["state"] == "failed");  // still held by the strict localization
 }
 
 TEST_CASE("mission control: requests during the run are answered as the scenario expects") {

@@ -71,15 +71,16 @@ struct Broker {
 // The fleet server's side: requests out, every status in (re-subscribed on each connect).
 class FleetClient {
  public:
-  explicit FleetClient(int port) {
+  explicit FleetClient(int port, const char* id = "fleet_test") {
     mosquitto_lib_init();
-    m_ = mosquitto_new("fleet_test", true, this);
+    m_ = mosquitto_new(id, true, this);
     mosquitto_connect_callback_set(m_, [](mosquitto* m, void*, int rc) {
       if (rc == 0) mosquitto_subscribe(m, nullptr, "onestack/mission/status", 1);
     });
     mosquitto_message_callback_set(m_, [](mosquitto*, void* self, const mosquitto_message* msg) {
       auto* me = static_cast<FleetClient*>(self);
       json j = json::parse(std::string(static_cast<const char*>(msg->payload), msg->payloadlen), nullptr, false);
+      if (j.is_object()) j["_retained"] = msg->retain;
       std::lock_guard l(me->mu_);
       me->statuses_.push_back(j);
     });
@@ -137,7 +138,8 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
   std::filesystem::create_directories(dir);
   const int port = free_loopback_port();
   std::string text = test::read_text(test::source_dir() / "configs/mqtt_demo.yaml");
-  REQUIRE(test::replace_first(text, "port: 1883", "port: " + std::to_string(port)));
+  // Reconnects at least every second: the vehicle drives on in real time meanwhile.
+  REQUIRE(test::replace_first(text, "port: 1883", "port: " + std::to_string(port) + ", reconnect_max_s: 1"));
   const auto pipeline = test::write_pipeline_copy(text, dir / "mqtt_demo.yaml");
   const auto log = dir / "stack.log";
 
@@ -171,6 +173,13 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
   CHECK(refused("the request is not JSON").value("source", "") == "provider");
   CHECK(refused("goals[0].x is not a number").value("mission_id", "") == "bad-x");
   CHECK(refused("kind 'teleport' is not one of new, append, cancel").is_object());
+  // Too large a payload, and a flood beyond what one step takes: refused, counted.
+  REQUIRE(fleet.send(std::string(70000, ' ')));
+  CHECK(refused("the request has 70000 bytes, more than 65536").is_object());
+  for (int i = 0; i < 60; ++i) fleet.send("{}");
+  CHECK(fleet.wait_for(mark, 15, [](const json& s) {
+               return s.value("state", "") == "rejected" && s.value("reason", "").find("dropped") != std::string::npos;
+             }).is_object());
 
   // An infeasible goal (far off the map): rejected by mission control with its reason.
   mark = fleet.count();
@@ -187,18 +196,14 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
   REQUIRE(driving.is_object());
   const double start_remaining = driving["remaining_m"].get<double>();
   CHECK(start_remaining > 90);
-  // A malformed request while driving changes nothing: the next progress still comes.
+  // A malformed request while driving changes nothing.
   REQUIRE(fleet.send(R"({"mission_id": "trip", "kind": "append", "goals": []})"));
   CHECK(refused("goals is empty").is_object());
-  const json closer = fleet.wait_for(mark, 30, [&](const json& s) {
-    return is(s, "trip", "driving") && s["remaining_m"].get<double>() < start_remaining - 15;
-  });
-  CHECK(closer.is_object());
 
   // The broker dies mid-mission and comes back empty (no persistence): the provider
-  // reconnects by itself and publishes the current status again; the vehicle drove on.
+  // reconnects by itself (its statuses reach us again); the vehicle drove on meanwhile.
   broker.kill_hard();
-  std::this_thread::sleep_for(std::chrono::duration<double>(1.5 * slowdown()));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   mark = fleet.count();
   broker.start();
   const json again = fleet.wait_for(mark, 30, [](const json& s) { return s.value("mission_id", "") == "trip"; });
@@ -213,18 +218,36 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
   REQUIRE(fleet.send(append));
   const json appended = fleet.wait_for(mark, 20, [](const json& s) { return is(s, "trip", "driving") && s["goals_total"] == 2; });
   REQUIRE(appended.is_object());
-  CHECK(appended["remaining_m"].get<double>() > 50);
+  const double after_append = appended["remaining_m"].get<double>();
+  CHECK(after_append > 50);
+  CHECK(fleet.wait_for(mark, 30, [&](const json& s) {
+               return is(s, "trip", "driving") && s["remaining_m"].get<double>() < after_append - 15;
+             }).is_object());  // it keeps driving
   const json arrived = fleet.wait_for(mark, 60, [](const json& s) { return is(s, "trip", "arrived"); });
   REQUIRE(arrived.is_object());
   CHECK(arrived["goals_reached"] == 2);
   CHECK(arrived["goals_total"] == 2);  // the redelivered append added nothing
+
+  // After arrival nothing changes; the broker restarts empty once more. A tool connecting
+  // afterwards still finds the status retained: only the provider's republish put it there.
+  broker.kill_hard();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  mark = fleet.count();
+  broker.start();
+  // Once the fleet client has it again (live or retained), the broker holds it retained.
+  REQUIRE(fleet.wait_for(mark, 30, [](const json& s) { return is(s, "trip", "arrived"); }).is_object());
+  FleetClient late(port, "fleet_late");
+  const json kept = late.wait_for(0, 20, [](const json& s) { return is(s, "trip", "arrived"); });
+  REQUIRE(kept.is_object());
+  CHECK(kept["_retained"] == true);
+  CHECK(kept["goals_reached"] == 2);
 
   // Cancel: mission control goes idle; a later request is served again.
   mark = fleet.count();
   REQUIRE(fleet.send(R"({"mission_id": "trip", "kind": "cancel"})"));
   CHECK(fleet.wait_for(mark, 15, [](const json& s) { return s.value("state", "") == "idle" && s.value("source", "") == "stack"; })
             .is_object());
-  // The stack ran throughout: still alive.
-  CHECK(kill(stack, 0) == 0);
+  // The stack ran throughout: still running (not exited, not a zombie).
+  CHECK(waitpid(stack, nullptr, WNOHANG) == 0);
   std::filesystem::remove_all(dir);
 }

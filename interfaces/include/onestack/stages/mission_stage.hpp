@@ -23,7 +23,7 @@ struct MissionInputs {
 // storage that already has its size (no allocation for the periodic progress status); it
 // clears the counts before each step. Past kMax entries in one step, the last is replaced.
 struct MissionOutputs {
-  static constexpr std::size_t kMax = 8;
+  static constexpr std::size_t kMax = 48;  // above the request queue's 32: each request's answer, then progress
   bool route_changed = false;
   msgs::Route route;
   std::array<msgs::MissionStatus, kMax> statuses;
@@ -66,6 +66,12 @@ class MissionComponent final : public StageAdapterBase<Impl> {
     };
     status_.prepare(room);
     for (auto& st : out_.statuses) room(st);
+    const auto trip_room = [](msgs::TripEvent& t) {
+      t.mission_id.reserve(kIdReserve);
+      t.reason.reserve(kReasonReserve);
+    };
+    trip_.prepare(trip_room);
+    for (auto& t : out_.trips) trip_room(t);
     this->configure_impl(ctx, runtime::Trigger::periodic(5));
   }
   void step() override {

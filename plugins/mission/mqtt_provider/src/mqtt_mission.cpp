@@ -1,8 +1,7 @@
 // Mission provider over MQTT (docs/mission.md): JSON requests in on `request_topic`, every
 // mission status out on `status_topic` (QoS 1, retained), refusals named. The provider's
 // network thread connects and reconnects; libmosquitto's callbacks run on it and only fill a
-// bounded inbox that the component's step parses, so nothing from the broker runs on the
-// scheduler's threads.
+// bounded inbox (`inbox` requests per step) that the component's step parses.
 #include <mosquitto.h>
 
 #include <algorithm>
@@ -54,7 +53,7 @@ class MqttMission final : public stages::MissionProviderStage {
         .add_string("password_env", "", "environment variable holding the broker password")
         .add_int("max_goals", 64, "", "requests with more goals are refused", 1, 10000)
         .add_int("max_request_bytes", 65536, "B", "larger payloads are refused", 64, 16777216)
-        .add_int("inbox", 64, "", "requests buffered between steps; more are refused", 1, 10000)
+        .add_int("inbox", 16, "", "requests taken per step (10 Hz); more are refused. At most 16: mission/request holds 32 for the mission stage's 5 Hz", 1, 16)
         .add_double("warn_hold", 5, "s", "how long a refusal keeps the status at WARN", 0, 600);
     return s;
   }
@@ -82,6 +81,15 @@ class MqttMission final : public stages::MissionProviderStage {
     if (status_topic_.empty() || has_wildcard(status_topic_))
       throw std::invalid_argument("status_topic: '" + status_topic_ + "' is empty or holds a wildcard (+, #)");
     if (reconnect_max_ < reconnect_min_) throw std::invalid_argument("reconnect_max_s: below reconnect_min_s");
+    if (mosquitto_sub_topic_check(request_topic_.c_str()) != MOSQ_ERR_SUCCESS)
+      throw std::invalid_argument("request_topic: '" + request_topic_ + "' is not a valid MQTT topic filter");
+    if (mosquitto_pub_topic_check(status_topic_.c_str()) != MOSQ_ERR_SUCCESS)
+      throw std::invalid_argument("status_topic: '" + status_topic_ + "' is not a valid MQTT topic");
+    bool loops = false;
+    mosquitto_topic_matches_sub(request_topic_.c_str(), status_topic_.c_str(), &loops);
+    if (loops)
+      throw std::invalid_argument("request_topic: '" + request_topic_ + "' matches status_topic '" + status_topic_ +
+                                  "': the provider would read its own statuses as requests");
     username_ = p.get_string("username");
     if (const auto env = p.get_string("password_env"); !env.empty()) {
       const char* v = std::getenv(env.c_str());
@@ -105,6 +113,7 @@ class MqttMission final : public stages::MissionProviderStage {
     mosquitto_connect_callback_set(mosq_, &MqttMission::on_connect);
     mosquitto_disconnect_callback_set(mosq_, &MqttMission::on_disconnect);
     mosquitto_message_callback_set(mosq_, &MqttMission::on_message);
+    mosquitto_subscribe_callback_set(mosq_, &MqttMission::on_subscribe);
     stopping_ = false;
     network_ = std::thread([this] { network_loop(); });
   }
@@ -113,9 +122,13 @@ class MqttMission final : public stages::MissionProviderStage {
 
   void exchange(const stages::ProviderInputs& in, stages::ProviderOutputs& out) override {
     for (const auto& s : in.statuses) {
-      last_status_ = *s;
-      last_source_ = "stack";
-      publish(status_json(*s, "stack"), true);
+      // A rejection answers one request; the retained status is the mission's own state.
+      const bool rejection = s->state == msgs::MissionStatus::State::kRejected;
+      if (!rejection) {
+        last_status_ = *s;
+        last_source_ = "stack";
+      }
+      publish(status_json(*s, "stack"), !rejection);
     }
     std::deque<Incoming> inbox;
     std::size_t dropped = 0;
@@ -162,16 +175,29 @@ class MqttMission final : public stages::MissionProviderStage {
       me->note_error(std::string("the broker refused the connection: ") + mosquitto_connack_string(rc));
       return;
     }
-    mosquitto_subscribe(m, nullptr, me->request_topic_.c_str(), 1);
+    const int sub = mosquitto_subscribe(m, nullptr, me->request_topic_.c_str(), 1);
     std::lock_guard l(me->m_);
     me->connected_ = true;
     me->republish_ = true;
-    me->error_.clear();
+    me->error_ = sub == MOSQ_ERR_SUCCESS ? "" : std::string("subscribing: ") + mosquitto_strerror(sub);
+  }
+  // The broker may refuse the subscription (an ACL): granted QoS 0x80.
+  static void on_subscribe(mosquitto*, void* self, int, int count, const int* granted) {
+    auto* me = static_cast<MqttMission*>(self);
+    if (count >= 1 && granted[0] == 0x80) {
+      std::lock_guard l(me->m_);
+      me->error_ = "the broker refused the subscription to '" + me->request_topic_ + "'";
+      me->subscribed_ = false;
+    } else {
+      std::lock_guard l(me->m_);
+      me->subscribed_ = true;
+    }
   }
   static void on_disconnect(mosquitto*, void* self, int rc) {
     auto* me = static_cast<MqttMission*>(self);
     std::lock_guard l(me->m_);
     me->connected_ = false;
+    me->subscribed_ = false;
     if (rc != 0) me->error_ = "connection lost; reconnecting";
   }
   static void on_message(mosquitto*, void* self, const mosquitto_message* msg) {
@@ -195,8 +221,13 @@ class MqttMission final : public stages::MissionProviderStage {
 
   void publish(const std::string& json, bool retain) {
     if (!mosq_) return;
+    {
+      // Not connected: not queued (libmosquitto would hold every status of an outage and
+      // replay them stale); the current status is republished on the next connect.
+      std::lock_guard l(m_);
+      if (!connected_) return;
+    }
     const int rc = mosquitto_publish(mosq_, nullptr, status_topic_.c_str(), static_cast<int>(json.size()), json.data(), 1, retain);
-    // Not connected: the status is sent again on the next connect (republish).
     if (rc != MOSQ_ERR_SUCCESS && rc != MOSQ_ERR_NO_CONN)
       ctx_->log().warn("publishing the status on '{}': {}", status_topic_, mosquitto_strerror(rc));
   }
@@ -214,15 +245,18 @@ class MqttMission final : public stages::MissionProviderStage {
   }
 
   void report(rt::Time now) {
-    bool connected = false;
+    bool connected = false, subscribed = false;
     std::string error;
     {
       std::lock_guard l(m_);
       connected = connected_;
+      subscribed = subscribed_;
       error = error_;
     }
     const std::string where = host_ + ":" + std::to_string(port_);
-    if (!connected)
+    if (connected && !subscribed)
+      ctx_->status().warn("connected to " + where + ", not subscribed" + (error.empty() ? "" : ": " + error));
+    else if (!connected)
       ctx_->status().warn("not connected to the broker at " + where + (error.empty() ? "" : ": " + error));
     else if (now < refusal_until_)
       ctx_->status().warn("refused a request: " + last_refusal_);
@@ -235,7 +269,8 @@ class MqttMission final : public stages::MissionProviderStage {
   // loop_start does not retry when the very first connect fails (broker not up yet).
   void network_loop() {
     unsigned delay = reconnect_min_;
-    int rc = mosquitto_connect(mosq_, host_.c_str(), port_, keepalive_);
+    // Non-blocking connects: a host that never answers cannot hold stop() for a TCP timeout.
+    int rc = mosquitto_connect_async(mosq_, host_.c_str(), port_, keepalive_);
     while (!stopping_) {
       if (rc == MOSQ_ERR_SUCCESS) rc = mosquitto_loop(mosq_, 100, 1);
       if (rc == MOSQ_ERR_SUCCESS) {
@@ -250,7 +285,7 @@ class MqttMission final : public stages::MissionProviderStage {
       }
       for (unsigned i = 0; i < delay * 20 && !stopping_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
       delay = std::min(delay * 2, reconnect_max_);
-      if (!stopping_) rc = mosquitto_reconnect(mosq_);
+      if (!stopping_) rc = mosquitto_reconnect_async(mosq_);
     }
   }
 
@@ -288,7 +323,7 @@ class MqttMission final : public stages::MissionProviderStage {
   };
   std::deque<Incoming> inbox_;
   std::size_t dropped_ = 0;
-  bool connected_ = false, republish_ = false;
+  bool connected_ = false, subscribed_ = false, republish_ = false;
   std::string error_;
 
   std::array<std::string, 64> seen_;  // the last request_ids taken

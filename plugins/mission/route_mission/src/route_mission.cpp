@@ -5,6 +5,7 @@
 // the goals and the hand-over of the route to the motion pipeline. Goals can be appended
 // to a running mission (its route kept, the new part starting at its end); a trip begins
 // with the route and ends with the mission (mission/trip, the trip recorder's hook).
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -32,7 +33,8 @@ class RouteMission final : public stages::MissionStage {
         .add_string("tree", "", "behaviour tree file (docs/behavior_tree.md); empty: the shipped config/mission_tree.yaml")
         .add_double("max_pose_age", 0.5, "s", "localization_ok: the pose is at most this old", 0.01, 10)
         .add_double("max_position_sigma", 2.0, "m", "localization_ok: position standard deviation at most", 0.01, 100)
-        .add_bool("require_diagnostics", false, "diagnostics_ok: a diagnostics summary must have arrived (false: none yet passes)");
+        .add_bool("require_diagnostics", false, "diagnostics_ok: a diagnostics summary must have arrived (false: none yet passes)")
+        .add_string_list("diagnostics_ignore", {}, "diagnostics_ok: components whose ERROR does not hold a mission (e.g. a recorder)");
     return s;
   }
 
@@ -45,6 +47,9 @@ class RouteMission final : public stages::MissionStage {
     max_pose_age_ = rt::from_seconds(ctx.params().get_double("max_pose_age"));
     max_sigma_ = ctx.params().get_double("max_position_sigma");
     require_diagnostics_ = ctx.params().get_bool("require_diagnostics");
+    diagnostics_ignore_ = ctx.params().get<std::vector<std::string>>("diagnostics_ignore");
+    trip_.mission_id.reserve(64);
+    trip_.reason.reserve(32);
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
     diagnostics_in_ = ctx.reader<rt::DiagnosticSummary>(topics::kDiagnostics, rt::ReaderOptions::latest().as_optional());
     const auto registry = leaves();
@@ -74,6 +79,7 @@ class RouteMission final : public stages::MissionStage {
     std::vector<std::size_t> stops;  // routing-graph vertices, in order
     std::vector<msgs::Waypoint> goals;
     bool done = false;
+    bool handed_over = false;  // its route went to the motion pipeline
   };
 
   // ---- the tree's leaves ----------------------------------------------------------------
@@ -124,7 +130,8 @@ class RouteMission final : public stages::MissionStage {
     const auto d = diagnostics_in_->latest();
     if (!d) return require_diagnostics_ ? not_ready("no diagnostics summary yet") : true;
     for (const auto& c : d->components)
-      if (c.level == rt::Level::kError && c.name != ctx_->name())
+      if (c.level == rt::Level::kError && c.name != ctx_->name() &&
+          std::find(diagnostics_ignore_.begin(), diagnostics_ignore_.end(), c.name) == diagnostics_ignore_.end())
         return not_ready("component '" + c.name + "' reports ERROR: " + c.message);
     return true;
   }
@@ -144,6 +151,7 @@ class RouteMission final : public stages::MissionStage {
   bt::Status drive() {
     if (route_pending_) {  // the hand-over to the motion pipeline
       route_pending_ = false;
+      mission_->handed_over = true;
       publish_route();
       status_.state = MissionStatus::State::kDriving;
       status_.reason.clear();
@@ -157,11 +165,19 @@ class RouteMission final : public stages::MissionStage {
     const msgs::Point2 here{in_->pose->pose.position.x, in_->pose->pose.position.y};
     const auto c = map::project(centerline_, here);
     status_.remaining_m = std::max(0.0, goal_s_ - c.s);
+    std::uint32_t reached = 0;  // goals the vehicle has passed along the route
+    for (double gs : goals_s_)
+      if (c.s + arrival_ >= gs) ++reached;
+    if (reached > status_.goals_reached && status_.remaining_m >= arrival_) {
+      status_.goals_reached = std::min(reached, status_.goals_total);
+      reported_remaining_ = status_.remaining_m;
+      out_->set_status(status_);
+    }
     if (status_.remaining_m < arrival_) {
       status_.state = MissionStatus::State::kArrived;
       status_.goals_reached = status_.goals_total;
       out_->set_status(status_);
-      ctx_->status().ok("arrived: mission '" + status_.mission_id + "'");
+      ctx_->status().ok("arrived");  // no text built: arriving allocates nothing
       mission_->done = true;
       return bt::Status::kSuccess;
     }
@@ -192,33 +208,26 @@ class RouteMission final : public stages::MissionStage {
   }
 
   // ---- requests -------------------------------------------------------------------------
+  bool running() const { return mission_ && !mission_->done; }
+
+  // A rejected status names the request's mission id; when a mission is running, its own
+  // status follows at once, so the latched status is the running mission's again.
   void reject(const msgs::MissionRequest& r, const std::string& why) {
     MissionStatus st;
     st.mission_id = r.mission_id;
     st.state = MissionStatus::State::kRejected;
     st.reason = why;
     out_->set_status(st);
+    if (running()) out_->set_status(status_);
     ctx_->log().warn("mission '{}' rejected: {}", r.mission_id, why);
     ctx_->status().warn("last mission rejected: " + why);
   }
 
   void handle(const msgs::MissionRequest& r) {
     using Kind = msgs::MissionRequest::Kind;
-    if (r.kind == Kind::kCancel) {
-      tree_.halt();
-      close_trip("cancelled");
-      mission_.reset();
-      route_.reset();
-      route_pending_ = false;
-      status_ = MissionStatus{};
-      status_.mission_id = r.mission_id;
-      out_->set_status(status_);
-      msgs::Route none;
-      none.revision = ++revision_;
-      out_->set_route(none);
-      ctx_->status().ok("idle: mission cancelled");
-      return;
-    }
+    if (r.kind == Kind::kCancel) return cancel(r);
+    if (r.kind == Kind::kAppend && running() && r.mission_id != mission_->id)
+      return reject(r, "append to '" + r.mission_id + "': the running mission is '" + mission_->id + "'");
     if (r.goals.empty()) return reject(r, "no goals");
     if (r.goals.size() > 64) return reject(r, "more than 64 goals");
     std::vector<std::size_t> stops;
@@ -232,15 +241,19 @@ class RouteMission final : public stages::MissionStage {
                              ") is farther than " + std::to_string(tolerance_) + " m from any drivable lanelet");
       stops.push_back(m.front().vertex);
     }
-    const bool running = mission_ && !mission_->done;
-    if (r.kind == Kind::kAppend && running) return append(r, stops);
+    if (r.kind == Kind::kAppend && running()) return append(r, stops);
     // A new mission (or an append with nothing running). With a pose, its route is checked
     // now, so an infeasible request is refused before it replaces the running mission.
     std::string why;
     if (in_->pose && !route_from_vehicle(stops, why)) return reject(r, why);
-    tree_.halt();
-    close_trip("replaced");
-    mission_ = Mission{r.mission_id, stops, r.goals, false};
+    if (running()) {  // the replaced mission's last word
+      tree_.halt();
+      close_trip("replaced");
+      status_.state = MissionStatus::State::kIdle;
+      status_.reason = "replaced by mission '" + r.mission_id + "'";
+      out_->set_status(status_);
+    }
+    mission_ = Mission{r.mission_id, stops, r.goals, false, false};
     route_pending_ = false;
     failure_.clear();
     not_ready_.clear();
@@ -251,9 +264,33 @@ class RouteMission final : public stages::MissionStage {
     out_->set_status(status_);
   }
 
+  // An empty id cancels whatever runs; another mission's id is refused.
+  void cancel(const msgs::MissionRequest& r) {
+    if (running() && !r.mission_id.empty() && r.mission_id != mission_->id)
+      return reject(r, "cancel of '" + r.mission_id + "': the running mission is '" + mission_->id + "'");
+    const std::string id = running() ? mission_->id : r.mission_id;
+    tree_.halt();
+    close_trip("cancelled");
+    mission_.reset();
+    route_.reset();
+    route_pending_ = false;
+    status_ = MissionStatus{};
+    status_.mission_id = id;
+    status_.reason = "cancelled";
+    out_->set_status(status_);
+    msgs::Route none;
+    none.revision = ++revision_;
+    out_->set_route(none);
+    ctx_->status().ok("idle: mission cancelled");
+  }
+
   void append(const msgs::MissionRequest& r, const std::vector<std::size_t>& stops) {
-    if (!route_ || route_pending_) {  // still preparing: the goals join the mission's list
-      mission_->stops.insert(mission_->stops.end(), stops.begin(), stops.end());
+    if (!mission_->handed_over) {  // still preparing: the goals join the mission's list
+      std::vector<std::size_t> all = mission_->stops;
+      all.insert(all.end(), stops.begin(), stops.end());
+      std::string why;
+      if (in_->pose && !route_from_vehicle(all, why)) return reject(r, "append: " + why);
+      mission_->stops = std::move(all);
       mission_->goals.insert(mission_->goals.end(), r.goals.begin(), r.goals.end());
       status_.goals_total += static_cast<std::uint32_t>(r.goals.size());
       out_->set_status(status_);
@@ -264,7 +301,7 @@ class RouteMission final : public stages::MissionStage {
     const std::size_t from = *graph_->vertex(map_->lanelets[last.lanelet].id, last.inverted);
     std::vector<std::size_t> via(stops.begin(), stops.end() - 1);
     auto more = graph_->shortest_path(from, stops.back(), via);
-    if (!more) return reject(r, "no route from the end of the running route to the appended goals");
+    if (!more) return reject(r, "append: no route from the end of the running route to the appended goals");
     path_.steps.back().change_to_next = more->steps.front().change_to_next;
     path_.steps.insert(path_.steps.end(), more->steps.begin() + 1, more->steps.end());
     mission_->stops.insert(mission_->stops.end(), stops.begin(), stops.end());
@@ -316,27 +353,38 @@ class RouteMission final : public stages::MissionStage {
     route.has_goal = true;
     route.goal = {mission_->goals.back().x, mission_->goals.back().y};
     goal_s_ = map::project(centerline_, route.goal).s;
+    // Where each goal lies along the route, searched onwards from the previous one.
+    goals_s_.clear();
+    double from = 0;
+    for (const auto& g : mission_->goals) {
+      std::vector<msgs::Point2> rest;
+      std::size_t i = 0;
+      double acc = 0;
+      for (; i + 1 < centerline_.size() && acc < from; ++i) acc += std::hypot(centerline_[i + 1].x - centerline_[i].x, centerline_[i + 1].y - centerline_[i].y);
+      rest.assign(centerline_.begin() + static_cast<std::ptrdiff_t>(i > 0 ? i - 1 : 0), centerline_.end());
+      const double base = i > 0 ? acc - std::hypot(centerline_[i].x - centerline_[i - 1].x, centerline_[i].y - centerline_[i - 1].y) : 0;
+      from = base + map::project(rest, {g.x, g.y}).s;
+      goals_s_.push_back(from);
+    }
     route_ = route;
     out_->set_route(route);
   }
 
   // ---- trips ----------------------------------------------------------------------------
+  // Through a member with room reserved: a trip event allocates nothing.
   void open_trip() {
     if (trip_open_) close_trip("replaced");
-    msgs::TripEvent t;
-    t.mission_id = status_.mission_id;
-    t.kind = msgs::TripEvent::Kind::kStart;
-    out_->set_trip(t);
+    trip_.mission_id = status_.mission_id;
+    trip_.kind = msgs::TripEvent::Kind::kStart;
+    trip_.reason.clear();
+    out_->set_trip(trip_);
     trip_open_ = true;
-    trip_id_ = t.mission_id;
   }
   void close_trip(const char* reason) {
     if (!trip_open_) return;
-    msgs::TripEvent t;
-    t.mission_id = trip_id_;
-    t.kind = msgs::TripEvent::Kind::kStop;
-    t.reason = reason;
-    out_->set_trip(t);
+    trip_.kind = msgs::TripEvent::Kind::kStop;
+    trip_.reason = reason;
+    out_->set_trip(trip_);
     trip_open_ = false;
   }
 
@@ -344,8 +392,10 @@ class RouteMission final : public stages::MissionStage {
   std::string rules_;
   map::RoutingCost cost_;
   double tolerance_ = 4, arrival_ = 3, reported_remaining_ = 0, goal_s_ = 0, max_sigma_ = 2;
+  std::vector<double> goals_s_;  // each goal's arc length along the route
   rt::Duration max_pose_age_{0};
   bool require_diagnostics_ = false;
+  std::vector<std::string> diagnostics_ignore_;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<rt::DiagnosticSummary>* diagnostics_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;
@@ -366,7 +416,7 @@ class RouteMission final : public stages::MissionStage {
   MissionStatus status_;
   std::uint64_t revision_ = 0;
   bool trip_open_ = false;
-  std::string trip_id_;
+  msgs::TripEvent trip_;  // the open trip (mission_id) and the event being sent
 };
 
 }  // namespace onestack::plugins
