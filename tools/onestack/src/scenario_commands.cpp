@@ -300,6 +300,23 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
                        {"wall_s", j.wall_s}, {"simulated_s", j.scenario.duration_s},
                        {"report", (j.report_dir / "report.html").string()}, {"result", j.result}});
   }
+  // The judge's prediction check pooled over the runs (weighted by their samples).
+  json prediction = nullptr;
+  {
+    json pooled = json::object();
+    for (const char* key : {"h3", "h5", "turning_h3", "turning_h5"}) {
+      double n = 0, ade = 0, fde = 0, min_fde = 0, miss = 0;
+      for (const auto& j : work) {
+        if (!j.error.empty() || !j.result.contains("prediction") || !j.result["prediction"].is_object()) continue;
+        const auto& h = j.result["prediction"][key];
+        const double k = h["n"].get<double>();
+        n += k, ade += k * h["ade_m"].get<double>(), fde += k * h["fde_m"].get<double>();
+        min_fde += k * h["min_fde_m"].get<double>(), miss += k * h["miss_rate"].get<double>();
+      }
+      if (n > 0) pooled[key] = {{"n", n}, {"ade_m", ade / n}, {"fde_m", fde / n}, {"min_fde_m", min_fde / n}, {"miss_rate", miss / n}};
+    }
+    if (!pooled.empty()) prediction = pooled;
+  }
   // nuPlan's final score: the plain mean over the runs (a run that errored scores 0).
   const double mean_score = work.empty() ? 0 : score_sum / static_cast<double>(work.size());
   fs::create_directories(out_dir);
@@ -326,10 +343,19 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   if (as_json) {
     out << json{{"runs", summary}, {"failed", failed}, {"passed", static_cast<int>(work.size()) - failed}, {"mean_score", mean_score},
-                {"wall_s", wall}}.dump(2) << "\n";
+                {"wall_s", wall}, {"prediction", prediction}}.dump(2) << "\n";
   } else {
     out << table.str() << work.size() - failed << " passed, " << failed << " failed, mean score " << std::fixed << std::setprecision(4)
-        << mean_score << "  (" << std::setprecision(1) << wall << " s wall)\nreports: " << fs::absolute(out_dir / "index.html").string() << "\n";
+        << mean_score << "  (" << std::setprecision(1) << wall << " s wall)\n";
+    if (prediction.is_object()) {
+      out << "prediction (judge, pooled):";
+      for (const auto& [key, h] : prediction.items())
+        out << "  " << key << ": n " << h["n"].get<double>() << " ADE " << std::setprecision(2) << h["ade_m"].get<double>() << " FDE "
+            << h["fde_m"].get<double>() << " minFDE " << h["min_fde_m"].get<double>() << " miss " << std::setprecision(3)
+            << h["miss_rate"].get<double>() << std::setprecision(1);
+      out << "\n";
+    }
+    out << "reports: " << fs::absolute(out_dir / "index.html").string() << "\n";
   }
   return failed ? 1 : 0;
 }

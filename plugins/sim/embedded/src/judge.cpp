@@ -85,6 +85,7 @@ void Judge::configure(rt::Context& ctx) {
   diagnostics_in_ = ctx.reader<rt::DiagnosticSummary>(topics::kDiagnostics, rt::ReaderOptions::latest().as_optional());
   mission_in_ = ctx.reader<msgs::MissionStatus>(topics::kMissionStatus, rt::ReaderOptions::queue(64).as_optional());
   trip_in_ = ctx.reader<msgs::TripEvent>(topics::kTrip, rt::ReaderOptions::queue(16).as_optional());
+  predicted_in_ = ctx.reader<msgs::ObjectList>(topics::kPredictedObjects, rt::ReaderOptions::latest().as_optional());
   perception_params_.range = ctx.params().get_double("perception_range");
   perception_params_.gate = ctx.params().get_double("perception_gate");
   perception_params_.lost_frames = static_cast<int>(ctx.params().get_int("perception_lost_frames"));
@@ -108,6 +109,9 @@ void Judge::start() {
   stack_events_dropped_ = 0;
   mission_answers_.clear();
   trips_.clear();
+  truth_tracks_.clear();
+  prediction_samples_.clear();
+  next_prediction_sample_ = 0;
 }
 
 void Judge::sample_diagnostics() {
@@ -213,6 +217,7 @@ void Judge::step() {
   f.yaw_rate = pose->angular_velocity.z;
   const auto truth_objects = objects_in_->latest();
   sample_perception(*pose, truth_objects.get());
+  sample_prediction(f.t, truth_objects.get());
   if (const auto& objs = truth_objects)
     for (const auto& o : objs->objects) {
       judge::Track t;
@@ -283,6 +288,41 @@ void Judge::sample_perception(const msgs::Pose& ego, const msgs::ObjectList* tru
   perception_.push_back(std::move(s));
 }
 
+void Judge::sample_prediction(double t, const msgs::ObjectList* truth) {
+  if (!truth) return;
+  for (const auto& o : truth->objects) {
+    auto& tr = truth_tracks_[o.id];
+    if (tr.empty() || t > tr.back().t + 1e-9) tr.push_back({t, o.position.x, o.position.y, o.heading});
+  }
+  const auto pred = predicted_in_->latest();
+  if (!pred || t + 1e-9 < next_prediction_sample_) return;
+  next_prediction_sample_ = t + 0.5;
+  for (const auto& p : pred->objects) {
+    if (p.predictions.empty()) continue;
+    const msgs::Object* best = nullptr;  // the nearest moving actor
+    double best_d = prediction_params_.gate;
+    for (const auto& o : truth->objects) {
+      if (std::abs(o.velocity) < prediction_params_.moving_speed) continue;
+      const double d = std::hypot(o.position.x - p.position.x, o.position.y - p.position.y);
+      if (d < best_d) best = &o, best_d = d;
+    }
+    if (!best) continue;
+    judge::PredictionSample s;
+    s.t = rt::to_seconds(pred->stamp);
+    s.actor = best->id;
+    std::vector<const msgs::PredictedTrajectory*> order;
+    for (const auto& h : p.predictions) order.push_back(&h);
+    std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->probability > b->probability; });
+    for (const auto* h : order) {
+      judge::PredictedPath path;
+      path.probability = h->probability;
+      for (const auto& q : h->points) path.points.push_back({q.t, q.x, q.y, q.heading});
+      s.hypotheses.push_back(std::move(path));
+    }
+    prediction_samples_.push_back(std::move(s));
+  }
+}
+
 void Judge::stop() {
   if (report_dir_.empty()) return;
   judge::Result r;
@@ -322,6 +362,15 @@ void Judge::write_reports(const judge::Result& r) const {
     }
     perception_json += "]}";
   }
+  const judge::PredictionResult pe = judge::evaluate_prediction(prediction_samples_, truth_tracks_, prediction_params_);
+  const auto horizon = [](const judge::HorizonStats& h) {
+    return "{\"n\": " + std::to_string(h.n) + ", \"ade_m\": " + num(h.ade, 3) + ", \"fde_m\": " + num(h.fde, 3) +
+           ", \"min_fde_m\": " + num(h.min_fde, 3) + ", \"miss_rate\": " + num(h.miss, 3) + "}";
+  };
+  const std::string prediction_json =
+      pe.evaluated ? "{\"h3\": " + horizon(pe.all3) + ", \"h5\": " + horizon(pe.all5) + ", \"turning_h3\": " + horizon(pe.turning3) +
+                         ", \"turning_h5\": " + horizon(pe.turning5) + "}"
+                   : std::string("null");
   std::ofstream j(fs::path(report_dir_) / "result.json");
   j << "{\n  \"scenario\": " << json_string(scenario_.name) << ",\n  \"vehicle\": " << json_string(vehicle_.name)
     << ",\n  \"passed\": " << (r.passed ? "true" : "false") << ",\n  \"score\": " << num(r.score, 4)
@@ -350,7 +399,7 @@ void Judge::write_reports(const judge::Result& r) const {
     << "},\n  \"commonroad\": " << (r.goal_region_given ? std::string("{\"goal_reached\": ") + (r.goal_reached ? "true" : "false") +
                                                             ", \"reached_at_s\": " + num(r.goal_reached_t, 2) + "}"
                                                       : std::string("null"))
-    << ",\n  \"perception\": " << perception_json << ",\n  \"stack_events\": [";
+    << ",\n  \"perception\": " << perception_json << ",\n  \"prediction\": " << prediction_json << ",\n  \"stack_events\": [";
   for (std::size_t i = 0; i < stack_events_.size(); ++i) {
     const auto& e = stack_events_[i];
     j << (i ? ", " : "") << "{\"t\": " << num(e.t, 2) << ", \"component\": " << json_string(e.component)
@@ -540,6 +589,22 @@ void Judge::write_reports(const judge::Result& r) const {
   plot("longitudinal jerk (Savitzky-Golay 15, 2)", "m/s³", [&](std::size_t i) { return at(r.lon_jerk, i); });
   plot("lateral error to the guarded trajectory", "m", [&](std::size_t i) { return at(lat_error_, i); });
   plot("controller's error (its own pose estimate to the guarded trajectory)", "m", [&](std::size_t i) { return at(ctrl_error_, i); });
+  if (pe.evaluated) {
+    h << "<h2>Prediction</h2><p>Every 0.5 s, each predicted object matched to the nearest moving actor (within "
+      << num(prediction_params_.gate, 1) << " m) and its most probable hypothesis compared with where the actor went; "
+         "minFDE over all hypotheses; a miss: FDE above " << num(prediction_params_.miss_m, 1) << " m; turning: the actor's "
+         "heading changed by more than " << num(prediction_params_.turn_rad, 2) << " rad within the horizon.</p>"
+         "<table><tr><th></th><th>samples</th><th>ADE [m]</th><th>FDE [m]</th><th>minFDE [m]</th><th>miss rate</th></tr>";
+    const auto row = [&](const char* name, const judge::HorizonStats& s) {
+      h << "<tr><td>" << name << "</td><td>" << s.n << "</td><td>" << num(s.ade, 2) << "</td><td>" << num(s.fde, 2) << "</td><td>"
+        << num(s.min_fde, 2) << "</td><td>" << num(s.miss, 3) << "</td></tr>";
+    };
+    row("3 s", pe.all3);
+    row("5 s", pe.all5);
+    row("turning, 3 s", pe.turning3);
+    row("turning, 5 s", pe.turning5);
+    h << "</table>";
+  }
   h << "<h2>Infractions</h2><table><tr><th>t [s]</th><th>kind</th><th>detail</th></tr>";
   for (const auto& f : r.infractions)
     h << "<tr><td>" << num(f.t, 1) << "</td><td>" << html(f.kind) << "</td><td>" << html(f.detail) << "</td></tr>";

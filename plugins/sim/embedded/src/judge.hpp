@@ -7,6 +7,7 @@
 
 #include "judge_metrics.hpp"
 #include "perception_eval.hpp"
+#include "prediction_eval.hpp"
 #include "raycast.hpp"
 #include "sim_common.hpp"
 #include "onestack/msgs/curvepoints.hpp"
@@ -80,6 +81,14 @@ class Judge final : public rt::Component {
   rt::Reader<msgs::TripEvent>* trip_in_ = nullptr;
   std::vector<MissionAnswer> trips_;  // mission/trip: state "start" or "stop", reason
   std::vector<std::string> mission_failures() const;
+  // Prediction against the truth (prediction_eval.hpp): the actors' tracks at the judge's
+  // rate, and every 0.5 s the predicted objects matched to them.
+  void sample_prediction(double t, const msgs::ObjectList* truth);
+  rt::Reader<msgs::ObjectList>* predicted_in_ = nullptr;
+  std::map<std::uint64_t, std::vector<judge::TruthPoint>> truth_tracks_;
+  std::vector<judge::PredictionSample> prediction_samples_;
+  double next_prediction_sample_ = 0;
+  judge::PredictionParams prediction_params_;
 };
 
 }  // namespace onestack::sim

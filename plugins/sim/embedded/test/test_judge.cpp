@@ -16,6 +16,7 @@
 
 #include "../src/judge_metrics.hpp"
 #include "../src/perception_eval.hpp"
+#include "../src/prediction_eval.hpp"
 #include "../src/savgol.hpp"
 #include "onestack/runtime/plugin.hpp"
 #include "onestack/runtime/scheduler.hpp"
@@ -407,4 +408,49 @@ TEST_CASE("perception check: OSPA, id switches, lost tracks and latency against 
   CHECK(ok.latency_mean_s == 0);
   CHECK(ok.ospa_mean == Approx(0));
   CHECK(ok.events.empty());
+}
+
+TEST_CASE("judge: prediction ADE, FDE, minFDE, miss rate and turning samples against the truth") {
+  using namespace onestack::sim::judge;
+  // Actor 1 drives east at 10 m/s for 10 s; actor 2 turns left onto north after 4 s.
+  std::map<std::uint64_t, std::vector<TruthPoint>> truth;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = k * 0.1;
+    truth[1].push_back({t, 10 * t, 0, 0});
+    truth[2].push_back({t, t < 4 ? 10 * t : 40, t < 4 ? 0 : 10 * (t - 4), t < 4 ? 0 : M_PI / 2});
+  }
+  const auto path = [](double p, double vx, double vy, double x0, double y0) {
+    PredictedPath h;
+    h.probability = p;
+    for (int k = 0; k <= 20; ++k) h.points.push_back({k * 0.25, x0 + vx * k * 0.25, y0 + vy * k * 0.25, 0});
+    return h;
+  };
+  std::vector<PredictionSample> s;
+  // Exact for actor 1 at t = 1 s.
+  s.push_back({1.0, 1, {path(1, 10, 0, 10, 0)}});
+  // Actor 1 at t = 2 s, most probable hypothesis 1 m/s slow (3 m behind at 3 s, 5 m at 5 s),
+  // the second exact: minFDE 0.
+  s.push_back({2.0, 1, {path(0.7, 9, 0, 20, 0), path(0.3, 10, 0, 20, 0)}});
+  // Actor 2 at t = 2 s predicted straight on: it turns within 3 s and 5 s.
+  s.push_back({2.0, 2, {path(1, 10, 0, 20, 0)}});
+  // An actor without truth, and a sample past the truth's end, are left out.
+  s.push_back({2.0, 9, {path(1, 10, 0, 0, 0)}});
+  s.push_back({8.0, 1, {path(1, 10, 0, 80, 0)}});
+  const auto r = evaluate_prediction(s, truth, {});
+  REQUIRE(r.evaluated);
+  CHECK(r.all3.n == 3);  // t = 8 s + 3 s is past the truth's 10 s; actor 9 has none
+  CHECK(r.all5.n == 3);
+  // FDE at 3 s: 0, 3, and actor 2: predicted (50, 0), truth (40, 10).
+  CHECK(r.all3.fde == Approx((0 + 3 + std::hypot(10, 10)) / 3));
+  CHECK(r.all3.min_fde == Approx((0 + 0 + std::hypot(10, 10)) / 3));
+  CHECK(r.all3.miss == Approx(2.0 / 3));
+  CHECK(r.turning3.n == 1);
+  CHECK(r.turning3.fde == Approx(std::hypot(10, 10)));
+  CHECK(r.turning5.n == 1);
+  // ADE of the slow hypothesis over 0..3 s: mean of 0.25 k for k = 0..12 = 1.5.
+  const auto slow = evaluate_prediction({s[1]}, truth, {});
+  CHECK(slow.all3.ade == Approx(1.5));
+  CHECK(slow.all5.fde == Approx(5));
+  CHECK(slow.all5.miss == Approx(1));
+  CHECK_FALSE(evaluate_prediction({s[3]}, truth, {}).evaluated);
 }
