@@ -223,6 +223,9 @@ TEST_CASE("mqtt missions: refusals with reasons, appends, a broker restart mid-m
   CHECK(fleet.wait_for(mark, 30, [&](const json& s) {
                return is(s, "trip", "driving") && s["remaining_m"].get<double>() < after_append - 15;
              }).is_object());  // it keeps driving
+  // Passing the first goal: goals_reached counts it before the arrival.
+  const json first = fleet.wait_for(mark, 60, [](const json& s) { return is(s, "trip", "driving") && s["goals_reached"] == 1; });
+  CHECK(first.is_object());
   const json arrived = fleet.wait_for(mark, 60, [](const json& s) { return is(s, "trip", "arrived"); });
   REQUIRE(arrived.is_object());
   CHECK(arrived["goals_reached"] == 2);
