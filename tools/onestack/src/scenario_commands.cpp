@@ -309,6 +309,9 @@ int scenario_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       for (const auto& j : work) {
         if (!j.error.empty() || !j.result.contains("prediction") || !j.result["prediction"].is_object()) continue;
         const auto& h = j.result["prediction"][key];
+        const bool numbers = h.is_object() && h["n"].is_number() && h["ade_m"].is_number() && h["fde_m"].is_number() &&
+                             h["min_fde_m"].is_number() && h["miss_rate"].is_number();
+        if (!numbers) continue;  // no samples at this horizon (null), or not finite
         const double k = h["n"].get<double>();
         n += k, ade += k * h["ade_m"].get<double>(), fde += k * h["fde_m"].get<double>();
         min_fde += k * h["min_fde_m"].get<double>(), miss += k * h["miss_rate"].get<double>();

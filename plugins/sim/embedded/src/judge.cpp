@@ -288,28 +288,38 @@ void Judge::sample_perception(const msgs::Pose& ego, const msgs::ObjectList* tru
   perception_.push_back(std::move(s));
 }
 
-void Judge::sample_prediction(double t, const msgs::ObjectList* truth) {
+void Judge::sample_prediction(double, const msgs::ObjectList* truth) {
   if (!truth) return;
+  const double tt = rt::to_seconds(truth->stamp);  // the truth's own time, not the ego's
   for (const auto& o : truth->objects) {
     auto& tr = truth_tracks_[o.id];
-    if (tr.empty() || t > tr.back().t + 1e-9) tr.push_back({t, o.position.x, o.position.y, o.heading});
+    if (tr.empty() || tt > tr.back().t + 1e-9) tr.push_back({tt, o.position.x, o.position.y, o.heading, std::abs(o.velocity)});
   }
   const auto pred = predicted_in_->latest();
-  if (!pred || t + 1e-9 < next_prediction_sample_) return;
-  next_prediction_sample_ = t + 0.5;
+  if (!pred || prediction_samples_.size() >= kMaxPredictionSamples) return;
+  const double t0 = rt::to_seconds(pred->stamp);
+  if (t0 + 1e-9 < next_prediction_sample_) return;  // also: the same list is not sampled twice
+  next_prediction_sample_ = t0 + 0.5;
+  // Each predicted object to the nearest moving actor where the actors were at the list's
+  // stamp (not now: the list is older than this frame); each actor matched once.
+  std::vector<std::uint64_t> taken;
   for (const auto& p : pred->objects) {
     if (p.predictions.empty()) continue;
-    const msgs::Object* best = nullptr;  // the nearest moving actor
+    std::uint64_t best = 0;
+    bool found = false;
     double best_d = prediction_params_.gate;
-    for (const auto& o : truth->objects) {
-      if (std::abs(o.velocity) < prediction_params_.moving_speed) continue;
-      const double d = std::hypot(o.position.x - p.position.x, o.position.y - p.position.y);
-      if (d < best_d) best = &o, best_d = d;
+    for (const auto& [id, tr] : truth_tracks_) {
+      judge::TruthPoint at;
+      if (!judge::truth_at(tr, t0, at) || at.speed < prediction_params_.moving_speed) continue;
+      if (std::find(taken.begin(), taken.end(), id) != taken.end()) continue;
+      const double d = std::hypot(at.x - p.position.x, at.y - p.position.y);
+      if (d < best_d) best = id, best_d = d, found = true;
     }
-    if (!best) continue;
+    if (!found) continue;
+    taken.push_back(best);
     judge::PredictionSample s;
-    s.t = rt::to_seconds(pred->stamp);
-    s.actor = best->id;
+    s.t = t0;
+    s.actor = best;
     std::vector<const msgs::PredictedTrajectory*> order;
     for (const auto& h : p.predictions) order.push_back(&h);
     std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->probability > b->probability; });
@@ -363,7 +373,8 @@ void Judge::write_reports(const judge::Result& r) const {
     perception_json += "]}";
   }
   const judge::PredictionResult pe = judge::evaluate_prediction(prediction_samples_, truth_tracks_, prediction_params_);
-  const auto horizon = [](const judge::HorizonStats& h) {
+  const auto horizon = [](const judge::HorizonStats& h) -> std::string {
+    if (h.n == 0) return "null";
     return "{\"n\": " + std::to_string(h.n) + ", \"ade_m\": " + num(h.ade, 3) + ", \"fde_m\": " + num(h.fde, 3) +
            ", \"min_fde_m\": " + num(h.min_fde, 3) + ", \"miss_rate\": " + num(h.miss, 3) + "}";
   };
@@ -596,6 +607,10 @@ void Judge::write_reports(const judge::Result& r) const {
          "heading changed by more than " << num(prediction_params_.turn_rad, 2) << " rad within the horizon.</p>"
          "<table><tr><th></th><th>samples</th><th>ADE [m]</th><th>FDE [m]</th><th>minFDE [m]</th><th>miss rate</th></tr>";
     const auto row = [&](const char* name, const judge::HorizonStats& s) {
+      if (s.n == 0) {
+        h << "<tr><td>" << name << "</td><td>0</td><td>-</td><td>-</td><td>-</td><td>-</td></tr>";
+        return;
+      }
       h << "<tr><td>" << name << "</td><td>" << s.n << "</td><td>" << num(s.ade, 2) << "</td><td>" << num(s.fde, 2) << "</td><td>"
         << num(s.min_fde, 2) << "</td><td>" << num(s.miss, 3) << "</td></tr>";
     };

@@ -87,6 +87,7 @@ class Judge final : public rt::Component {
   rt::Reader<msgs::ObjectList>* predicted_in_ = nullptr;
   std::map<std::uint64_t, std::vector<judge::TruthPoint>> truth_tracks_;
   std::vector<judge::PredictionSample> prediction_samples_;
+  static constexpr std::size_t kMaxPredictionSamples = 20000;
   double next_prediction_sample_ = 0;
   judge::PredictionParams prediction_params_;
 };

@@ -416,8 +416,8 @@ TEST_CASE("judge: prediction ADE, FDE, minFDE, miss rate and turning samples aga
   std::map<std::uint64_t, std::vector<TruthPoint>> truth;
   for (int k = 0; k <= 100; ++k) {
     const double t = k * 0.1;
-    truth[1].push_back({t, 10 * t, 0, 0});
-    truth[2].push_back({t, t < 4 ? 10 * t : 40, t < 4 ? 0 : 10 * (t - 4), t < 4 ? 0 : M_PI / 2});
+    truth[1].push_back({t, 10 * t, 0, 0, 10});
+    truth[2].push_back({t, t < 4 ? 10 * t : 40, t < 4 ? 0 : 10 * (t - 4), t < 4 ? 0 : M_PI / 2, 10});
   }
   const auto path = [](double p, double vx, double vy, double x0, double y0) {
     PredictedPath h;
@@ -447,10 +447,17 @@ TEST_CASE("judge: prediction ADE, FDE, minFDE, miss rate and turning samples aga
   CHECK(r.turning3.n == 1);
   CHECK(r.turning3.fde == Approx(std::hypot(10, 10)));
   CHECK(r.turning5.n == 1);
-  // ADE of the slow hypothesis over 0..3 s: mean of 0.25 k for k = 0..12 = 1.5.
+  // ADE of the slow hypothesis over (0, 3] s: mean of 0.25 k for k = 1..12 = 1.625.
   const auto slow = evaluate_prediction({s[1]}, truth, {});
-  CHECK(slow.all3.ade == Approx(1.5));
+  CHECK(slow.all3.ade == Approx(1.625));
   CHECK(slow.all5.fde == Approx(5));
   CHECK(slow.all5.miss == Approx(1));
   CHECK_FALSE(evaluate_prediction({s[3]}, truth, {}).evaluated);
+  // Points every 0.4 s (none at 3 s): FDE interpolated between 2.8 s and 3.2 s.
+  PredictedPath coarse;
+  coarse.probability = 1;
+  for (int k = 0; k <= 13; ++k) coarse.points.push_back({k * 0.4, 20 + 9 * k * 0.4, 0, 0});
+  const auto c = evaluate_prediction({{2.0, 1, {coarse}}}, truth, {});
+  CHECK(c.all3.n == 1);
+  CHECK(c.all3.fde == Approx(3));
 }
