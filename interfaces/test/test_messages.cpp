@@ -81,7 +81,7 @@ TEST_CASE("topic table lookups, including per-sensor wildcards") {
   CHECK(topics::find_topic("sensors/lidar/") == nullptr);
   CHECK(topics::find_topic("nope") == nullptr);
   CHECK(topics::reader_options(topics::kMissionRequest).kind == runtime::ReaderKind::kQueue);
-  CHECK(topics::reader_options(topics::kMissionRequest).depth == 8);
+  CHECK(topics::reader_options(topics::kMissionRequest).depth == 32);  // room for a provider's 16 per step at twice the mission stage's rate
   CHECK(topics::reader_options(topics::kPose).kind == runtime::ReaderKind::kLatest);
   // names are unique
   for (std::size_t i = 0; i < topics::kTopicTable.size(); ++i)

@@ -121,12 +121,14 @@ class MqttMission final : public stages::MissionProviderStage {
   void stop() override { close(); }
 
   void exchange(const stages::ProviderInputs& in, stages::ProviderOutputs& out) override {
+    bool state_sent = false;
     for (const auto& s : in.statuses) {
       // A rejection answers one request; the retained status is the mission's own state.
       const bool rejection = s->state == msgs::MissionStatus::State::kRejected;
       if (!rejection) {
         last_status_ = *s;
         last_source_ = "stack";
+        state_sent = true;
       }
       publish(status_json(*s, "stack"), !rejection);
     }
@@ -142,7 +144,7 @@ class MqttMission final : public stages::MissionProviderStage {
       republish_ = false;
     }
     // After a (re)connect: the current status again, so a restarted broker holds it.
-    if (republish && in.statuses.empty()) publish(status_json(last_status_, last_source_), true);
+    if (republish && !state_sent) publish(status_json(last_status_, last_source_), true);
     if (dropped > 0) refuse("", std::to_string(dropped) + " request(s) dropped: more than " + std::to_string(inbox_limit_) +
                                     " arrived within one step", in.now);
     for (const auto& msg : inbox) {
