@@ -139,6 +139,27 @@ TEST_CASE("mission control: a cancel while driving stops the vehicle and ends th
   CHECK(idle);
 }
 
+TEST_CASE("mission control: a new mission replaces the running one, which ends idle; a cancel without an id ends it") {
+  const json r = run_car(curve_with_missions("replaced_mission",
+                                             "    - {at_s: 4, id: second, goals: [{x: 150, y: 118.25}], expect: accepted}\n"
+                                             "    - {at_s: 8, id: \"\", kind: cancel}\n"));
+  CHECK(r["failed_checks"].dump().find("mission") == std::string::npos);
+  bool replaced = false, second_driving = false, second_cancelled = false;
+  for (const auto& m : r["missions"]) {
+    if (m["mission_id"] == "replaced_mission" && m["state"] == "idle" && m["reason"] == "replaced by mission 'second'") replaced = true;
+    if (m["mission_id"] == "second" && m["state"] == "driving") second_driving = true;
+    if (m["mission_id"] == "second" && m["state"] == "idle" && m["reason"] == "cancelled") second_cancelled = true;
+  }
+  CHECK(replaced);
+  CHECK(second_driving);
+  CHECK(second_cancelled);  // the cancel without an id ended the running mission, under its id
+  // Trips: the first replaced, the second started and cancelled.
+  REQUIRE(r["trips"].size() == 4);
+  CHECK(r["trips"][1]["reason"] == "replaced");
+  CHECK(r["trips"][2]["mission_id"] == "second");
+  CHECK(r["trips"][3]["reason"] == "cancelled");
+}
+
 TEST_CASE("mission control: an append while preparing joins the mission, one for another mission is refused") {
   const auto p = pipeline_with("strict_append", "{name: mission, component: route_mission, params: {max_position_sigma: 0.01}}");
   const json r = run_car(curve_with_missions("append_while_preparing",
