@@ -139,7 +139,7 @@ TEST_CASE("mission control: a cancel while driving stops the vehicle and ends th
   CHECK(idle);
 }
 
-TEST_CASE("mission control: a new mission replaces the running one, which ends idle; a cancel without an id ends it") {
+TEST_CASE("mission control: a new mission replaces the running one, which ends idle, and a cancel without an id ends it") {
   const json r = run_car(curve_with_missions("replaced_mission",
                                              "    - {at_s: 4, id: second, goals: [{x: 150, y: 118.25}], expect: accepted}\n"
                                              "    - {at_s: 8, id: \"\", kind: cancel}\n"));
