@@ -124,13 +124,17 @@ std::vector<msgs::Point2> route_centerline(const RoutingGraph& g, const RoutePat
   return out;
 }
 
+std::vector<double> arc_lengths(const std::vector<msgs::Point2>& line) {
+  std::vector<double> s(line.size(), 0.0);
+  for (std::size_t i = 1; i < line.size(); ++i) s[i] = s[i - 1] + std::hypot(line[i].x - line[i - 1].x, line[i].y - line[i - 1].y);
+  return s;
+}
+
 RouteLine route_line(const RoutingGraph& graph, const msgs::Route& route) {
   RouteLine r;
   const RoutePath path = route_path(graph, route);
   r.line = route_centerline(graph, path);
-  r.s.assign(r.line.size(), 0);
-  for (std::size_t i = 1; i < r.line.size(); ++i)
-    r.s[i] = r.s[i - 1] + std::hypot(r.line[i].x - r.line[i - 1].x, r.line[i].y - r.line[i - 1].y);
+  r.s = arc_lengths(r.line);
   r.goal_s = r.line.empty() ? 0 : r.s.back();
   if (route.has_goal && !r.line.empty()) r.goal_s = std::min(r.goal_s, project(r.line, route.goal).s);
   r.limit.assign(r.line.size(), 0.0);

@@ -17,6 +17,9 @@ struct ArcCoordinates {
 
 ArcCoordinates project(const std::vector<msgs::Point2>& polyline, msgs::Point2 p);
 
+// Arc length at each point of a polyline (0 at the first).
+std::vector<double> arc_lengths(const std::vector<msgs::Point2>& polyline);
+
 struct LaneletMatch {
   std::size_t vertex = 0;  // routing-graph vertex (lanelet + direction)
   Id lanelet = 0;

@@ -72,8 +72,7 @@ class PlannerComponent final : public StageAdapterBase<Impl> {
     if (!finish_curvepoints(*this->ctx_, *out, generation_, in.pose->reference)) return;
     previous_ = std::move(out).freeze();
     out_.publish(previous_);
-    // A planner that reports its own status every plan (kReportsOwnStatus) keeps it.
-    if constexpr (!requires { Impl::kReportsOwnStatus; }) this->ctx_->status().ok();
+    this->report_ok();
   }
 
  private:

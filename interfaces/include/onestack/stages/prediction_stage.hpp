@@ -71,8 +71,7 @@ class PredictionComponent final : public StageAdapterBase<Impl> {
     this->impl_.predict(in, *out);
     out->stamp = in.objects->stamp;
     out_.publish(std::move(out));
-    // A stage that reports its own status every step (kReportsOwnStatus) keeps it.
-    if constexpr (!requires { Impl::kReportsOwnStatus; }) this->ctx_->status().ok();
+    this->report_ok();
   }
 
  private:

@@ -48,6 +48,11 @@ class StageAdapterBase : public runtime::Component {
     ctx.set_default_trigger(std::move(default_trigger));
     impl_.configure(ctx);
   }
+  // OK after a step, unless the implementation reports its own status every step
+  // (`static constexpr bool kReportsOwnStatus`): then its report stands.
+  void report_ok() {
+    if constexpr (!requires { Impl::kReportsOwnStatus; }) ctx_->status().ok();
+  }
   // Reports WARN naming the missing input; returns false if `p` is null.
   template <class P>
   bool require(const P& p, const char* what) {

@@ -355,15 +355,15 @@ class RouteMission final : public stages::MissionStage {
     goal_s_ = map::project(centerline_, route.goal).s;
     // Where each goal lies along the route, searched onwards from the previous one.
     goals_s_.clear();
+    const std::vector<double> s = map::arc_lengths(centerline_);
     double from = 0;
     for (const auto& g : mission_->goals) {
-      std::vector<msgs::Point2> rest;
-      std::size_t i = 0;
-      double acc = 0;
-      for (; i + 1 < centerline_.size() && acc < from; ++i) acc += std::hypot(centerline_[i + 1].x - centerline_[i].x, centerline_[i + 1].y - centerline_[i].y);
-      rest.assign(centerline_.begin() + static_cast<std::ptrdiff_t>(i > 0 ? i - 1 : 0), centerline_.end());
-      const double base = i > 0 ? acc - std::hypot(centerline_[i].x - centerline_[i - 1].x, centerline_[i].y - centerline_[i - 1].y) : 0;
-      from = base + map::project(rest, {g.x, g.y}).s;
+      // From the segment that holds the previous goal's arc length on.
+      std::size_t i = static_cast<std::size_t>(std::lower_bound(s.begin(), s.end(), from) - s.begin());
+      i = s.empty() ? 0 : std::min(i, s.size() - 1);
+      const std::size_t start = i > 0 ? i - 1 : 0;
+      const std::vector<msgs::Point2> rest(centerline_.begin() + static_cast<std::ptrdiff_t>(start), centerline_.end());
+      from = (s.empty() ? 0 : s[start]) + map::project(rest, {g.x, g.y}).s;
       goals_s_.push_back(from);
     }
     route_ = route;

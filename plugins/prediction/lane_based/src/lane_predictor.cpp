@@ -16,11 +16,6 @@ bool is_vehicle(msgs::ObjectClass c) {
   return c == C::kCar || c == C::kTruck || c == C::kBus || c == C::kMotorcycle || c == C::kBicycle;
 }
 
-void cumulate(const std::vector<msgs::Point2>& line, std::vector<double>& s) {
-  s.assign(line.size(), 0.0);
-  for (std::size_t i = 1; i < line.size(); ++i) s[i] = s[i - 1] + std::hypot(line[i].x - line[i - 1].x, line[i].y - line[i - 1].y);
-}
-
 // Heading of the polyline at arc length `at` (clamped to its ends).
 double heading_at(const std::vector<msgs::Point2>& line, const std::vector<double>& s, double at) {
   if (line.size() < 2) return 0;
@@ -272,7 +267,7 @@ void LanePredictor::vehicle(const msgs::Object& o, const ObjectFilter::Vec& x, c
         r.limit.push_back(r.limit.back());
       }
     }
-    cumulate(r.line, r.s);
+    r.s = map::arc_lengths(r.line);
     // The speed it may have at each point: the limit, the curve speed, and what braking at
     // idm_decel allows for the curves further on.
     r.allowed.assign(r.line.size(), 0.0);

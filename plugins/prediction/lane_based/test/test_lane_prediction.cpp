@@ -110,8 +110,7 @@ TEST_CASE("lane prediction: at a junction the routes become hypotheses, and a tu
   REQUIRE(left);
   auto c = town()->lanelets[g.at(*left).lanelet].centerline;
   if (g.at(*left).inverted) std::reverse(c.begin(), c.end());
-  std::vector<double> s{0};
-  for (std::size_t i = 1; i < c.size(); ++i) s.push_back(s.back() + std::hypot(c[i].x - c[i - 1].x, c[i].y - c[i - 1].y));
+  const std::vector<double> s = map::arc_lengths(c);
   LanePredictor q;
   q.set_map(town().get(), "de");
   std::vector<Hypothesis> hs;

@@ -52,11 +52,7 @@ double project_near(const std::vector<Point2>& line, const std::vector<double>& 
   return best_s;
 }
 
-std::vector<double> cumulative(const std::vector<Point2>& line) {
-  std::vector<double> c(line.size(), 0.0);
-  for (std::size_t i = 1; i < line.size(); ++i) c[i] = c[i - 1] + std::hypot(line[i].x - line[i - 1].x, line[i].y - line[i - 1].y);
-  return c;
-}
+std::vector<double> cumulative(const std::vector<Point2>& line) { return map::arc_lengths(line); }
 
 }  // namespace
 
