@@ -24,6 +24,7 @@ inline constexpr const char* kRoute = "mission/route";
 inline constexpr const char* kTrip = "mission/trip";
 inline constexpr const char* kDrivingArea = "maneuver/driving_area";
 inline constexpr const char* kManeuverLimits = "maneuver/limits";
+inline constexpr const char* kManeuverVotes = "maneuver/votes";
 inline constexpr const char* kPlannedTrajectory = "planning/trajectory";
 inline constexpr const char* kGuardedTrajectory = "guards/trajectory";
 inline constexpr const char* kControlCommand = "control/command";
@@ -45,7 +46,7 @@ struct TopicSpec {
 };
 
 using RK = runtime::ReaderKind;
-inline constexpr std::array<TopicSpec, 23> kTopicTable{{
+inline constexpr std::array<TopicSpec, 24> kTopicTable{{
     {kMap, "onestack.map.LaneletMap", 0, RK::kLatest, 1, true, true},
     {kPose, "onestack.msgs.Pose", 50, RK::kLatest, 1, true, false},
     {kGnss, "onestack.msgs.GnssFix", 10, RK::kQueue, 16, false, false},
@@ -61,6 +62,7 @@ inline constexpr std::array<TopicSpec, 23> kTopicTable{{
     {kTrip, "onestack.msgs.TripEvent", 0, RK::kQueue, 8, false, true},
     {kDrivingArea, "onestack.msgs.DrivingArea", 10, RK::kLatest, 1, true, false},
     {kManeuverLimits, "onestack.msgs.ManeuverLimits", 10, RK::kLatest, 1, false, false},
+    {kManeuverVotes, "onestack.msgs.ManeuverVotes", 10, RK::kLatest, 1, false, false},
     {kPlannedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
     {kGuardedTrajectory, "onestack.msgs.Curvepoints", 10, RK::kLatest, 1, true, false},
     {kControlCommand, "onestack.msgs.ControlCommand", 50, RK::kLatest, 1, true, false},

@@ -7,20 +7,27 @@
 namespace onestack::maneuver {
 
 Resolution resolve(const std::vector<Vote>& votes, double fallback) {
+  Resolution r;
   std::vector<double> ends;
-  ends.reserve(2 * votes.size());
+  resolve(votes, fallback, r, ends);
+  return r;
+}
+
+void resolve(const std::vector<Vote>& votes, double fallback, Resolution& r, std::vector<double>& ends) {
+  ends.clear();
   for (const auto& v : votes) {
     if (!std::isfinite(v.min) || !std::isfinite(v.max) || !std::isfinite(v.weight))
-      throw std::invalid_argument("trait '" + v.trait + "': its vote is not finite");
+      throw std::invalid_argument(std::string("trait '") + v.trait + "': its vote is not finite");
     if (!(v.min < v.max))
-      throw std::invalid_argument("trait '" + v.trait + "': its vote's min (" + std::to_string(v.min) +
+      throw std::invalid_argument(std::string("trait '") + v.trait + "': its vote's min (" + std::to_string(v.min) +
                                   ") is not below its max (" + std::to_string(v.max) + ")");
     ends.push_back(v.min);
     ends.push_back(v.max);
   }
   std::sort(ends.begin(), ends.end());
   ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
-  Resolution r;
+  r.segments.clear();
+  r.decided = false;
   r.value = fallback;
   // 1 and 2: the disjoint intervals between consecutive endpoints, each with the summed
   // weight of the votes covering it.
@@ -38,14 +45,13 @@ Resolution resolve(const std::vector<Vote>& votes, double fallback) {
     } else if (s.weight < 0) {
       r.decided = true;
       r.value = last_positive ? last_positive->hi : r.segments.front().lo;
-      return r;
+      return;
     }
   }
   if (last_positive) {
     r.decided = true;
     r.value = last_positive->hi;
   }
-  return r;
 }
 
 }  // namespace onestack::maneuver

@@ -12,7 +12,7 @@ namespace onestack::maneuver {
 struct Vote {
   double min = 0, max = 0;
   double weight = 0;
-  std::string trait;  // who voted (errors and the report name it)
+  const char* trait = "";  // who voted (errors and the report name it); a name that outlives the vote
 };
 
 struct Resolution {
@@ -28,5 +28,8 @@ struct Resolution {
 // Throws std::invalid_argument naming the trait of a vote that is not finite or has
 // min >= max.
 Resolution resolve(const std::vector<Vote>& votes, double fallback);
+// The same into `out`, with `ends` as scratch: both keep their capacity, so a caller that
+// reuses them resolves without allocating once they have grown.
+void resolve(const std::vector<Vote>& votes, double fallback, Resolution& out, std::vector<double>& ends);
 
 }  // namespace onestack::maneuver

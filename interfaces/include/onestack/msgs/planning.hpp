@@ -1,6 +1,7 @@
 #pragma once
 // Mission, route, driving area and maneuver limits (paper Sec. II-A, II-D, II-E), and
 // the control command the controller sends to the vehicle.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -86,6 +87,26 @@ struct ManeuverLimits {
   double stop_distance = -1;      // m along the route to a required stop, -1 = none
   double left_extension = 0;      // m the driving area may grow (+) or shrink (-)
   double right_extension = 0;
+};
+
+// The maneuver stage's trait votes of one decision and what the resolver made of them
+// (paper Sec. II-E, Fig. 3; the report shows them over time).
+struct ManeuverVotes {
+  static constexpr std::string_view kTypeName = "onestack.msgs.ManeuverVotes";
+  static constexpr std::size_t kMax = 48;
+  enum class Quantity : std::uint8_t { kExtendLeft, kExtendRight, kSpeed, kStop };
+  static constexpr std::size_t kQuantities = 4;
+  struct Entry {
+    std::array<char, 24> trait{};  // name, zero-terminated (cut to 23 characters)
+    Quantity quantity = Quantity::kExtendLeft;
+    double min = 0, max = 0, weight = 0;
+  };
+  runtime::Time stamp{0};
+  std::array<Entry, kMax> votes{};
+  std::uint32_t count = 0;                  // entries used; votes beyond kMax are counted in `dropped`
+  std::uint32_t dropped = 0;
+  std::array<double, kQuantities> result{};  // the resolved value per quantity
+  std::array<bool, kQuantities> decided{};
 };
 
 struct ControlCommand {

@@ -1,13 +1,14 @@
 #pragma once
 // Collision guard (paper Sec. II-G1): checks the trajectory against the predicted objects
-// over a time horizon (the ego covered by three circles along its length, each object by its
-// bounding circle, at the times the trajectory reaches each point). A missing or stale
-// object list (or costmap, when it is used) is a violation, not a pass. Triggered
-// (initially, and on a violation) it replaces the velocities by a braking profile; when the
-// violation is gone it applies an acceleration profile from the vehicle's current speed up
-// to the planned speeds, then passes the plan through. Both profiles stay within the
-// vehicle's limits.
+// over a time horizon, with the vehicle's own footprint (its body box from the vehicle
+// file) at each point and each object's box at the time the trajectory reaches it, both
+// apart by at least `margin` (separating axes). A missing or stale object list (or costmap,
+// when it is used) is a violation, not a pass. Triggered (initially, and on a violation) it
+// replaces the velocities by a braking profile; when the violation is gone it applies an
+// acceleration profile from the vehicle's current speed up to the planned speeds, then
+// passes the plan through. Both profiles stay within the vehicle's limits.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -18,12 +19,40 @@
 namespace onestack::plugins {
 namespace rt = onestack::runtime;
 
+// Two convex quadrilaterals (corners in order) overlap: no separating axis among their edges.
+inline bool quads_overlap(const std::array<msgs::Point2, 4>& a, const std::array<msgs::Point2, 4>& b) {
+  for (const auto* q : {&a, &b})
+    for (int i = 0; i < 4; ++i) {
+      const msgs::Point2 p = (*q)[i], n = (*q)[(i + 1) % 4];
+      const double ax = -(n.y - p.y), ay = n.x - p.x;  // the edge's normal
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& c : a) {
+        const double d = c.x * ax + c.y * ay;
+        amin = std::min(amin, d), amax = std::max(amax, d);
+      }
+      for (const auto& c : b) {
+        const double d = c.x * ax + c.y * ay;
+        bmin = std::min(bmin, d), bmax = std::max(bmax, d);
+      }
+      if (amax < bmin || bmax < amin) return false;
+    }
+  return true;
+}
+
+// An object's box at a pose, grown by `margin` on every side (front-left, front-right,
+// rear-right, rear-left).
+inline std::array<msgs::Point2, 4> object_box(double x, double y, double heading, double length, double width, double margin) {
+  const double hl = std::max(0.0, length) / 2 + margin, hw = std::max(0.0, width) / 2 + margin;
+  const double c = std::cos(heading), s = std::sin(heading);
+  auto at = [&](double a, double b) { return msgs::Point2{x + c * a - s * b, y + s * a + c * b}; };
+  return {at(hl, hw), at(hl, -hw), at(-hl, -hw), at(-hl, hw)};
+}
+
 class CollisionGuard final : public stages::GuardStage {
  public:
   struct Options {
     vehicles::VehicleDescription vehicle;
-    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0,
-           max_input_age = 0.5;
+    double horizon = 3.0, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0, max_input_age = 0.5;
     bool use_costmap = true;
   };
 
@@ -31,9 +60,7 @@ class CollisionGuard final : public stages::GuardStage {
     rt::ParamSchema s;
     s.add_string("vehicle", "", "vehicle file: its limits bound the braking and acceleration profiles (required)")
         .add_double("horizon", 3.0, "s", "look this far ahead along the trajectory", 0.5, 20)
-        .add_double("ego_radius", 1.1, "m", "radius of each of the ego's three covering circles", 0.2, 5)
-        .add_double("ego_length", 4.6, "m", "length covered by the circles", 0.5, 30)
-        .add_double("margin", 0.3, "m", "extra clearance", 0, 5)
+        .add_double("margin", 0.3, "m", "least clearance between the vehicle's footprint and an object's box", 0, 5)
         .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
         .add_double("recover_accel", 1.0, "m/s^2",
                     "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
@@ -55,8 +82,6 @@ class CollisionGuard final : public stages::GuardStage {
     Options o;
     o.vehicle = vehicles::VehicleDescription::load(ctx.resolve_path(v));
     o.horizon = p.get_double("horizon");
-    o.ego_radius = p.get_double("ego_radius");
-    o.ego_length = p.get_double("ego_length");
     o.margin = p.get_double("margin");
     o.brake_decel = p.get_double("brake_decel");
     o.recover_accel = p.get_double("recover_accel");
@@ -127,14 +152,10 @@ class CollisionGuard final : public stages::GuardStage {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
+      const auto body = o_.vehicle.footprint(p.x, p.y, p.heading);
       for (const auto& o : objects.objects) {
-        const auto pos = predicted(o, time);
-        const double r = o_.ego_radius + std::hypot(o.extent.x, o.extent.y) / 2 * 0.8 + o_.margin;
-        for (double off : {-o_.ego_length / 3, 0.0, o_.ego_length / 3}) {
-          const double cx = p.x + (off + o_.ego_length / 2 - 1.0) * std::cos(p.heading);
-          const double cy = p.y + (off + o_.ego_length / 2 - 1.0) * std::sin(p.heading);
-          if (std::hypot(cx - pos.x, cy - pos.y) < r) return true;
-        }
+        const auto at = predicted(o, time);
+        if (quads_overlap(body, object_box(at.x, at.y, at.heading, o.extent.x, o.extent.y, o_.margin))) return true;
       }
       time += t.spacing / v;
     }
@@ -148,13 +169,15 @@ class CollisionGuard final : public stages::GuardStage {
       const std::uint8_t* c = g.cell_at(x, y);
       return c ? *c : 0;
     };
+    // The body's centre line, rear to front (from the vehicle file).
+    const double to_centre = o_.vehicle.reference_to_center(), half = o_.vehicle.length / 2;
     double time = 0;
     for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
       const double c = std::cos(p.heading), s = std::sin(p.heading);
-      for (double along = -1.0; along <= o_.ego_length - 1.0 + 1e-9; along += g.resolution) {
+      for (double along = to_centre - half; along <= to_centre + half + 1e-9; along += g.resolution) {
         const int k = cost(p.x + along * c, p.y + along * s);
         if (k == msgs::OccupancyGrid::kInscribed || k == msgs::OccupancyGrid::kLethal) return true;
       }
@@ -163,19 +186,28 @@ class CollisionGuard final : public stages::GuardStage {
     return false;
   }
 
-  static msgs::Point2 predicted(const msgs::Object& o, double t) {
-    if (!o.predictions.empty() && o.predictions.front().points.size() >= 2) {
-      const auto& pts = o.predictions.front().points;
+  struct At {
+    double x, y, heading;
+  };
+  // Where an object is t s after its list's stamp: on its most probable prediction, else
+  // at constant velocity.
+  static At predicted(const msgs::Object& o, double t) {
+    const msgs::PredictedTrajectory* best = nullptr;
+    for (const auto& p : o.predictions)
+      if (p.points.size() >= 2 && (!best || p.probability > best->probability)) best = &p;
+    if (best) {
+      const auto& pts = best->points;
       for (std::size_t k = 1; k < pts.size(); ++k)
         if (pts[k].t >= t) {
-          const double f = (t - pts[k - 1].t) / std::max(1e-6, pts[k].t - pts[k - 1].t);
-          return {pts[k - 1].x + f * (pts[k].x - pts[k - 1].x), pts[k - 1].y + f * (pts[k].y - pts[k - 1].y)};
+          const double f = std::clamp((t - pts[k - 1].t) / std::max(1e-6, pts[k].t - pts[k - 1].t), 0.0, 1.0);
+          const double dh = std::remainder(pts[k].heading - pts[k - 1].heading, 2 * M_PI);
+          return {pts[k - 1].x + f * (pts[k].x - pts[k - 1].x), pts[k - 1].y + f * (pts[k].y - pts[k - 1].y),
+                  pts[k - 1].heading + f * dh};
         }
-      return {pts.back().x, pts.back().y};
+      return {pts.back().x, pts.back().y, pts.back().heading};
     }
-    return {o.position.x + o.velocity * std::cos(o.heading) * t, o.position.y + o.velocity * std::sin(o.heading) * t};
+    return {o.position.x + o.velocity * std::cos(o.heading) * t, o.position.y + o.velocity * std::sin(o.heading) * t, o.heading};
   }
-
 
   Options o_;
   double brake_ = 4, recover_ = 1;

@@ -34,6 +34,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
         .add_double("corridor", 1.6, "m", "lateral half width in which objects block the path", 0.5, 10)
         .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane")
         .add_double("pass_ramp", 25, "m", "length of each lateral transition when passing", 5, 100)
+        .add_double("pass_clearance", 0.5, "m", "least lateral clearance to an obstacle being passed", 0, 3)
+        .add_double("pass_moving_max", 6.0, "m/s", "road users slower than this are passed where the maneuver stage extended the area", 0, 30)
         .add_bool("use_costmap", true, "lethal costmap cells inside the driving area are standing obstacles")
         .add_double("costmap_inset", 0.4, "m", "lethal cells nearer than this to the driving area's edge (kerbs) are ignored", 0, 3);
     return s;
@@ -65,6 +67,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
     corridor_ = p.get_double("corridor");
     pass_ = p.get_bool("pass_obstacles");
     pass_ramp_ = p.get_double("pass_ramp");
+    pass_clearance_ = p.get_double("pass_clearance");
+    pass_moving_max_ = p.get_double("pass_moving_max");
     use_costmap_ = p.get_bool("use_costmap");
     costmap_inset_ = p.get_double("costmap_inset");
     map_in_ = ctx.reader<map::LaneletMap>(topics::kMap);
@@ -121,6 +125,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       for (const auto& o : in.objects->objects) obstacles_.push_back(&o);
     if (use_costmap_ && in.costmap && in.area) costmap_obstacles(*in.costmap, *in.area, c.s, s_end);
     for (const auto& o : costmap_objects_) obstacles_.push_back(&o);
+    pass_seen_ = false;
     {
       for (const msgs::Object* op : obstacles_) {
         const auto& o = *op;
@@ -137,8 +142,11 @@ class CenterlinePlanner final : public stages::PlannerStage {
         double best = INFINITY, best_d = 0;
         bool now_blocking = false;
         const bool standing = std::abs(o.velocity) < 0.3 && o.classification != msgs::ObjectClass::kPedestrian;
-        // Standing obstacles stay relevant while the vehicle passes them (the offset must hold).
-        const double behind = standing ? o.extent.x + pass_ramp_ + front_ : 2.0;
+        // A slow road user is passed only on a side the maneuver stage extended the area to.
+        const double ext_left = in.limits ? in.limits->left_extension : 0, ext_right = in.limits ? in.limits->right_extension : 0;
+        const bool slow = !standing && !walker && o.velocity > 0 && o.velocity < pass_moving_max_ && (ext_left > 0 || ext_right > 0);
+        // Obstacles being passed stay relevant while the vehicle passes them (the offset must hold).
+        const double behind = standing || slow ? o.extent.x + pass_ramp_ + front_ : 2.0;
         for (std::size_t w = 0; w < where.size(); ++w) {
           const auto oc = map::project(line_, where[w]);
           if (oc.s < c.s - behind || oc.s > s_end + 20) continue;
@@ -148,7 +156,9 @@ class CenterlinePlanner final : public stages::PlannerStage {
           now_blocking = now_blocking || w == 0;
         }
         if (!std::isfinite(best)) continue;
-        if (standing && now_blocking && pass_ && in.area && try_pass(pts, ss, offset, best, o.extent.x, best_d, in.area.get()))
+        if ((standing || slow) && now_blocking && pass_ && in.area &&
+            try_pass(pts, ss, offset, best, o.extent.x, o.extent.y / 2, best_d, in.area.get(), !slow || ext_left > 0, !slow || ext_right > 0,
+                     c.s, c.d))
           continue;
         if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
@@ -163,16 +173,18 @@ class CenterlinePlanner final : public stages::PlannerStage {
         }
       }
     }
+    if (!pass_seen_) pass_obj_s_ = NAN;  // no pass in this plan: the next one starts afresh
     if (in.now < hold_until_ && hold_s_ < stop_s) stop_s = hold_s_, lead_v = 0;
     if (in.now >= hold_until_) hold_s_ = INFINITY;
     // The vehicle answers late: actuator delay, and the jerk limit ramps the deceleration up.
     // Stop that much earlier, so that the executed stop lands where the plan put it.
     const double reaction = v0 * (delay_ + decel_ / (2 * jerk_));
-    if (goal_s_ - reaction < stop_s) stop_s = goal_s_ - reaction, lead_v = 0;  // the mission's goal (or the route's end)
-    if (in.limits && in.limits->stop_distance >= 0) {
-      const double s_line = c.s + in.limits->stop_distance - front_ - stop_margin_ - reaction;
-      if (s_line < stop_s) stop_s = s_line, lead_v = 0;
-    }
+    // Hard stops (the goal, the maneuver's stop) hold even behind a nearer vehicle followed
+    // at its speed.
+    double hard_s = goal_s_ - reaction;  // the mission's goal (or the route's end)
+    if (in.limits && in.limits->stop_distance >= 0)
+      hard_s = std::min(hard_s, c.s + in.limits->stop_distance - front_ - stop_margin_ - reaction);
+    if (hard_s < stop_s) stop_s = hard_s, lead_v = 0;
     // Shift by the passing offsets and resample to exact spacing (the Curvepoints contract).
     auto& path = scratch_.path;
     path.resize(pts.size());
@@ -215,6 +227,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       if (std::abs(curv[i]) > 1e-4) vi = std::min(vi, std::sqrt(a_lat_ / std::abs(curv[i])));
       const double to_stop = (c.s + si) - stop_s;
       if (to_stop >= 0) vi = std::min(vi, lead_v);
+      if ((c.s + si) >= hard_s) vi = 0;
       v[i] = std::max(0.0, vi);
     }
     // Stops: the speed must reach the stop speed at the stop point (backward pass), and the
@@ -223,6 +236,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
       for (std::size_t i = 0; i < n; ++i) {
         const double dist = stop_s - (c.s + s0 + i * ds_);
         if (dist >= 0) v[i] = std::min(v[i], std::sqrt(lead_v * lead_v + 2 * decel_ * dist));
+        const double to_hard = hard_s - (c.s + s0 + i * ds_);
+        if (to_hard >= 0) v[i] = std::min(v[i], std::sqrt(2 * decel_ * to_hard));
       }
     }
     for (std::size_t i = n - 1; i-- > 0;) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * decel_ * ds_));
@@ -305,40 +320,70 @@ class CenterlinePlanner final : public stages::PlannerStage {
     close_run();
   }
 
-  // Tries to move the path sideways past a standing obstacle at arc length s_obj.
+  // Tries to move the path sideways past an obstacle at arc length s_obj (half width obj_hw,
+  // centre obj_d off the line): first by a lane's width (3.5 m, into the next lane), then by
+  // the least shift that clears the obstacle by pass_clearance (an area the maneuver stage
+  // extended only so far).
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
-                double obj_len, double obj_d, const msgs::DrivingArea* area) {
+                double obj_len, double obj_hw, double obj_d, const msgs::DrivingArea* area, bool left_ok, bool right_ok,
+                double s_here, double d_here) {
     auto& ring = scratch_.pass_ring;
     ring.assign(area->left.begin(), area->left.end());
     ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
     if (ring.size() < 3) return false;
-    const double clearance = 0.5;
     for (double side : {1.0, -1.0}) {
-      const double shift = side * 3.5;
-      // needs to clear the obstacle: |obj_d - shift| large enough
-      if (std::abs(obj_d - shift) < half_width_ + clearance + 0.9) continue;
-      auto& trial = scratch_.trial;
-      trial.assign(offset.begin(), offset.end());
-      const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
-      const double ramp = pass_ramp_;
-      bool ok = true;
-      for (std::size_t i = 0; i < pts.size() && ok; ++i) {
-        double f = 0;
-        if (ss[i] >= hold0 - ramp && ss[i] < hold0) f = 0.5 - 0.5 * std::cos(M_PI * (ss[i] - (hold0 - ramp)) / ramp);
-        else if (ss[i] >= hold0 && ss[i] <= hold1) f = 1;
-        else if (ss[i] > hold1 && ss[i] <= hold1 + ramp) f = 0.5 + 0.5 * std::cos(M_PI * (ss[i] - hold1) / ramp);
-        if (f == 0) continue;
-        trial[i] = std::abs(trial[i]) > std::abs(shift * f) ? trial[i] : shift * f;
-        const double h = heading(ss[i]);
-        const double o = trial[i] + side * half_width_;
-        if (!map::point_in_polygon(ring, {pts[i].x - std::sin(h) * o, pts[i].y + std::cos(h) * o})) ok = false;
-      }
-      if (ok) {
-        offset = trial;
+      if (!(side > 0 ? left_ok : right_ok)) continue;
+      // The approach ramp of a pass under way stays where it began, and its shift does not
+      // shrink (perception sees less of the obstacle from beside it); a new pass nearer the
+      // obstacle than a ramp's length begins where the vehicle is.
+      // The obstacle's rear identifies the pass (its centre moves as more of it is seen).
+      const double rear = s_obj - obj_len / 2;
+      const bool same = std::isfinite(pass_obj_s_) && std::abs(rear - pass_obj_s_) < 3 && pass_side_ == side;
+      const double start = same ? pass_start_ : s_here;
+      // The smallest shift that clears the obstacle on this side.
+      const double least = std::max(side * obj_d + obj_hw + half_width_ + pass_clearance_, same ? pass_shift_ : 0.0);
+      const auto attempt = [&](double mag) {
+        if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start)) return false;
+        pass_obj_s_ = rear, pass_side_ = side, pass_start_ = std::max(start, s_obj - obj_len / 2 - front_ - 4 - pass_ramp_);
+        pass_shift_ = mag;
+        pass_seen_ = true;
         return true;
-      }
+      };
+      // Into the next lane if the area has it, else as close as the clearance allows: the
+      // area may be extended just for this pass, and its margin is the tracking's.
+      if (attempt(3.5)) return true;
+      if (least < 3.5 && attempt(least)) return true;
+      (void)d_here;
     }
     return false;
+  }
+
+  // One shift: cosine ramps of pass_ramp before and after the hold region around the
+  // obstacle. The approach ramp begins at `start` (later than hold0 - pass_ramp when the
+  // vehicle waited nearer than that); it fails when that ramp bends more than the vehicle
+  // can steer (a cosine ramp of lateral change h over length L bends by at most
+  // h pi^2 / (2 L^2)) or the shifted footprint leaves the area.
+  bool try_shift(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
+                 double obj_len, double side, double shift, const std::vector<Point2>& ring, double start) {
+    auto& trial = scratch_.trial;
+    trial.assign(offset.begin(), offset.end());
+    const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
+    start = std::max(start, hold0 - pass_ramp_);
+    const double ramp = hold0 - start;
+    if (ramp < pass_ramp_ && (ramp <= 0.5 || std::abs(shift) * M_PI * M_PI / (2 * ramp * ramp) > 0.7 * max_curvature_)) return false;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      double f = 0;
+      if (ss[i] >= start && ss[i] < hold0) f = 0.5 - 0.5 * std::cos(M_PI * (ss[i] - start) / ramp);
+      else if (ss[i] >= hold0 && ss[i] <= hold1) f = 1;
+      else if (ss[i] > hold1 && ss[i] <= hold1 + pass_ramp_) f = 0.5 + 0.5 * std::cos(M_PI * (ss[i] - hold1) / pass_ramp_);
+      if (f == 0) continue;
+      trial[i] = std::abs(trial[i]) > std::abs(shift * f) ? trial[i] : shift * f;
+      const double h = heading(ss[i]);
+      const double o = trial[i] + side * half_width_;
+      if (!map::point_in_polygon(ring, {pts[i].x - std::sin(h) * o, pts[i].y + std::cos(h) * o})) return false;
+    }
+    offset = trial;
+    return true;
   }
 
   void rebuild(const msgs::Route& route) {
@@ -391,7 +436,10 @@ class CenterlinePlanner final : public stages::PlannerStage {
   double ds_ = 0.5, horizon_time_ = 8, min_horizon_ = 40, a_lat_ = 2, accel_ = 1.5, decel_ = 2.5, time_gap_ = 1.8,
          min_gap_ = 4, stop_margin_ = 2.5, corridor_ = 1.6;
   bool pass_ = true;
-  double pass_ramp_ = 25;
+  double pass_ramp_ = 25, pass_clearance_ = 0.5, pass_moving_max_ = 6.0;
+  // The pass under way: its obstacle, side and where its approach ramp began.
+  double pass_obj_s_ = NAN, pass_side_ = 0, pass_start_ = 0, pass_shift_ = 0;
+  bool pass_seen_ = false;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<msgs::Route>* route_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;

@@ -3,6 +3,7 @@
 // writes result.json and a self-contained report.html.
 #include "judge.hpp"
 
+#include <cstring>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -86,6 +87,7 @@ void Judge::configure(rt::Context& ctx) {
   mission_in_ = ctx.reader<msgs::MissionStatus>(topics::kMissionStatus, rt::ReaderOptions::queue(64).as_optional());
   trip_in_ = ctx.reader<msgs::TripEvent>(topics::kTrip, rt::ReaderOptions::queue(16).as_optional());
   predicted_in_ = ctx.reader<msgs::ObjectList>(topics::kPredictedObjects, rt::ReaderOptions::latest().as_optional());
+  votes_in_ = ctx.reader<msgs::ManeuverVotes>(topics::kManeuverVotes, rt::ReaderOptions::latest().as_optional());
   perception_params_.range = ctx.params().get_double("perception_range");
   perception_params_.gate = ctx.params().get_double("perception_gate");
   perception_params_.lost_frames = static_cast<int>(ctx.params().get_int("perception_lost_frames"));
@@ -109,9 +111,45 @@ void Judge::start() {
   stack_events_dropped_ = 0;
   mission_answers_.clear();
   trips_.clear();
+  last_votes_ = rt::Time{-1};
+  trait_episodes_.clear();
+  trait_episodes_dropped_ = 0;
+  max_extension_[0] = max_extension_[1] = 0;
   truth_tracks_.clear();
   prediction_samples_.clear();
   next_prediction_sample_ = 0;
+}
+
+void Judge::sample_votes() {
+  const auto v = votes_in_->latest();
+  if (!v || v->stamp == last_votes_) return;
+  last_votes_ = v->stamp;
+  const double t = rt::to_seconds(v->stamp);
+  for (int k = 0; k < 2; ++k)
+    if (v->decided[k] && std::isfinite(v->result[k])) max_extension_[k] = std::max(max_extension_[k], v->result[k]);
+  const std::size_t n = std::min<std::size_t>(v->count, msgs::ManeuverVotes::kMax);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& e = v->votes[i];
+    const std::string name(e.trait.data(), strnlen(e.trait.data(), e.trait.size()));
+    const int q = static_cast<int>(e.quantity);
+    TraitEpisode* ep = nullptr;
+    for (auto it = trait_episodes_.rbegin(); it != trait_episodes_.rend(); ++it)
+      if (it->open && it->trait == name && it->quantity == q && (it->weight > 0) == (e.weight > 0)) {
+        ep = &*it;
+        break;
+      }
+    if (!ep) {
+      if (trait_episodes_.size() >= kMaxTraitEpisodes) {
+        ++trait_episodes_dropped_;
+        continue;
+      }
+      trait_episodes_.push_back({name, q, t, t, e.min, e.max, e.weight, true});
+      ep = &trait_episodes_.back();
+    }
+    ep->to = t, ep->min = e.min, ep->max = e.max, ep->weight = e.weight;
+  }
+  // Episodes that did not vote in this decision close.
+  for (auto& e : trait_episodes_) e.open = e.open && e.to == t;
 }
 
 void Judge::sample_diagnostics() {
@@ -176,6 +214,7 @@ std::vector<std::string> Judge::mission_failures() const {
 
 void Judge::step() {
   sample_diagnostics();
+  sample_votes();
   while (auto m = mission_in_->take()) {
     static const char* const kStates[] = {"idle", "planning", "driving", "arrived", "rejected", "failed"};
     const auto k = static_cast<std::size_t>(m->state);
@@ -429,7 +468,17 @@ void Judge::write_reports(const judge::Result& r) const {
     j << (i ? ", " : "") << "{\"t\": " << num(m.t, 2) << ", \"mission_id\": " << json_string(m.id)
       << ", \"kind\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason) << "}";
   }
-  j << "],\n  \"speed_samples\": [";  // [t, v] every 0.2 s: the run's speed over time, for tests and plots
+  j << "],\n  \"maneuver\": {\"max_extension_left\": " << num(max_extension_[0], 2) << ", \"max_extension_right\": "
+    << num(max_extension_[1], 2) << ", \"episodes_dropped\": " << trait_episodes_dropped_ << ", \"episodes\": [";
+  static const char* const kQuantity[] = {"extend_left", "extend_right", "speed", "stop"};
+  for (std::size_t i = 0; i < trait_episodes_.size(); ++i) {
+    const auto& e = trait_episodes_[i];
+    j << (i ? ", " : "") << "{\"trait\": " << json_string(e.trait) << ", \"quantity\": \"" << kQuantity[e.quantity & 3]
+      << "\", \"from\": " << num(e.from, 2) << ", \"to\": " << num(e.to, 2) << ", \"min\": " << num(e.min, 2)
+      << ", \"max\": " << num(e.max, 2) << ", \"weight\": " << num(e.weight, 2) << "}";
+  }
+  j << "]}";
+  j << ",\n  \"speed_samples\": [";  // [t, v] every 0.2 s: the run's speed over time, for tests and plots
   double next_t = -1;
   bool first = true;
   for (const auto& f : frames_) {
@@ -637,6 +686,16 @@ void Judge::write_reports(const judge::Result& r) const {
     h << "<tr><td>" << num(m.t, 1) << "</td><td>" << html(m.id) << "</td><td>" << html(m.state) << "</td><td>" << html(m.reason)
       << "</td></tr>";
   h << "</table>";
+  h << "<h2>Maneuver traits</h2><p>The traits' votes (maneuver/votes, docs/maneuver.md) over time: one row per trait, "
+       "quantity and sign while it votes without a break, with its last interval [min, max] and weight. Largest extension: "
+       "left " << num(max_extension_[0], 2) << " m, right " << num(max_extension_[1], 2) << " m.</p><table><tr><th>trait</th>"
+       "<th>quantity</th><th>from [s]</th><th>to [s]</th><th>interval</th><th>weight</th></tr>";
+  static const char* const kQuantityName[] = {"extend left [m]", "extend right [m]", "speed [m/s]", "stop [m ahead]"};
+  for (const auto& e : trait_episodes_)
+    h << "<tr><td>" << html(e.trait) << "</td><td>" << kQuantityName[e.quantity & 3] << "</td><td>" << num(e.from, 1) << "</td><td>"
+      << num(e.to, 1) << "</td><td>[" << num(e.min, 2) << ", " << num(e.max, 2) << "]</td><td>" << num(e.weight, 1) << "</td></tr>";
+  h << "</table>";
+  if (trait_episodes_dropped_) h << "<p>" << trait_episodes_dropped_ << " more not shown.</p>";
   h << "</body></html>\n";
 }
 

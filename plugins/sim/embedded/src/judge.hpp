@@ -81,6 +81,21 @@ class Judge final : public rt::Component {
   rt::Reader<msgs::TripEvent>* trip_in_ = nullptr;
   std::vector<MissionAnswer> trips_;  // mission/trip: state "start" or "stop", reason
   std::vector<std::string> mission_failures() const;
+  // The maneuver traits' votes (maneuver/votes) as episodes: one per trait and quantity
+  // while it votes in consecutive decisions, with its last interval and weight.
+  struct TraitEpisode {
+    std::string trait;
+    int quantity = 0;
+    double from = 0, to = 0, min = 0, max = 0, weight = 0;
+    bool open = false;
+  };
+  static constexpr std::size_t kMaxTraitEpisodes = 2000;
+  void sample_votes();
+  rt::Reader<msgs::ManeuverVotes>* votes_in_ = nullptr;
+  rt::Time last_votes_{-1};
+  std::vector<TraitEpisode> trait_episodes_;
+  std::size_t trait_episodes_dropped_ = 0;
+  double max_extension_[2] = {0, 0};  // the largest resolved extension per side (left, right)
   // Prediction against the truth (prediction_eval.hpp): the actors' tracks at the judge's
   // rate, and every 0.5 s the predicted objects matched to them.
   void sample_prediction(double t, const msgs::ObjectList* truth);
