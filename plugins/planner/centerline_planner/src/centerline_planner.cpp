@@ -339,12 +339,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
       // The obstacle's rear identifies the pass (its centre moves as more of it is seen).
       const double rear = s_obj - obj_len / 2;
       const bool same = std::isfinite(pass_obj_s_) && std::abs(rear - pass_obj_s_) < 3 && pass_side_ == side;
-      const double start = same ? pass_start_ : s_here;
+      // Out to this side already (a pass that lost its anchor): on from where the vehicle is.
+      const bool out = !same && side * d_here > 0.3;
+      const double start = same ? pass_start_ : s_here, from = same ? pass_from_ : out ? d_here : 0.0;
       // The smallest shift that clears the obstacle on this side.
       const double least = std::max(side * obj_d + obj_hw + half_width_ + pass_clearance_, same ? pass_shift_ : 0.0);
       const auto attempt = [&](double mag) {
-        if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start)) return false;
-        pass_obj_s_ = rear, pass_side_ = side, pass_start_ = std::max(start, s_obj - obj_len / 2 - front_ - 4 - pass_ramp_);
+        if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start, from)) return false;
+        pass_obj_s_ = rear, pass_side_ = side, pass_start_ = std::max(start, s_obj - obj_len / 2 - front_ - 4 - pass_ramp_), pass_from_ = from;
         pass_shift_ = mag;
         pass_seen_ = true;
         return true;
@@ -353,7 +355,6 @@ class CenterlinePlanner final : public stages::PlannerStage {
       // area may be extended just for this pass, and its margin is the tracking's.
       if (attempt(3.5)) return true;
       if (least < 3.5 && attempt(least)) return true;
-      (void)d_here;
     }
     return false;
   }
@@ -364,20 +365,25 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // can steer (a cosine ramp of lateral change h over length L bends by at most
   // h pi^2 / (2 L^2)) or the shifted footprint leaves the area.
   bool try_shift(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
-                 double obj_len, double side, double shift, const std::vector<Point2>& ring, double start) {
+                 double obj_len, double side, double shift, const std::vector<Point2>& ring, double start, double from) {
     auto& trial = scratch_.trial;
     trial.assign(offset.begin(), offset.end());
-    const double hold0 = s_obj - obj_len / 2 - front_ - 4, hold1 = s_obj + obj_len / 2 + 4;
+    // Full shift 4 m before the obstacle's rear reaches the front; a pass continued from an
+    // offset needs it only just before the rear.
+    const double hold0 = s_obj - obj_len / 2 - front_ - (from != 0 ? 0.5 : 4.0), hold1 = s_obj + obj_len / 2 + 4;
     start = std::max(start, hold0 - pass_ramp_);
-    const double ramp = hold0 - start;
-    if (ramp < pass_ramp_ && (ramp <= 0.5 || std::abs(shift) * M_PI * M_PI / (2 * ramp * ramp) > 0.7 * max_curvature_)) return false;
+    const double ramp = hold0 - start, change = std::abs(shift - from);
+    if (ramp < pass_ramp_) {
+      if (ramp <= 0.5 ? change > 0.5 : change * M_PI * M_PI / (2 * ramp * ramp) > 0.7 * max_curvature_) return false;
+    }
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      double f = 0;
-      if (ss[i] >= start && ss[i] < hold0) f = 0.5 - 0.5 * std::cos(M_PI * (ss[i] - start) / ramp);
-      else if (ss[i] >= hold0 && ss[i] <= hold1) f = 1;
-      else if (ss[i] > hold1 && ss[i] <= hold1 + pass_ramp_) f = 0.5 + 0.5 * std::cos(M_PI * (ss[i] - hold1) / pass_ramp_);
-      if (f == 0) continue;
-      trial[i] = std::abs(trial[i]) > std::abs(shift * f) ? trial[i] : shift * f;
+      double want = 0;
+      if (ss[i] >= start && ss[i] < hold0) want = from + (shift - from) * (0.5 - 0.5 * std::cos(M_PI * (ss[i] - start) / ramp));
+      else if (ss[i] >= hold0 && ss[i] <= hold1) want = shift;
+      else if (ss[i] > hold1 && ss[i] <= hold1 + pass_ramp_) want = shift * (0.5 + 0.5 * std::cos(M_PI * (ss[i] - hold1) / pass_ramp_));
+      else if (from != 0 && ss[i] < start && ss[i] >= start - 2 * ds_) want = from;  // the history point
+      if (want == 0) continue;
+      trial[i] = std::abs(trial[i]) > std::abs(want) ? trial[i] : want;
       const double h = heading(ss[i]);
       const double o = trial[i] + side * half_width_;
       if (!map::point_in_polygon(ring, {pts[i].x - std::sin(h) * o, pts[i].y + std::cos(h) * o})) return false;
@@ -438,7 +444,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
   bool pass_ = true;
   double pass_ramp_ = 25, pass_clearance_ = 0.5, pass_moving_max_ = 6.0;
   // The pass under way: its obstacle, side and where its approach ramp began.
-  double pass_obj_s_ = NAN, pass_side_ = 0, pass_start_ = 0, pass_shift_ = 0;
+  double pass_obj_s_ = NAN, pass_side_ = 0, pass_start_ = 0, pass_from_ = 0, pass_shift_ = 0;
   bool pass_seen_ = false;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<msgs::Route>* route_in_ = nullptr;
