@@ -1,8 +1,9 @@
 #pragma once
 // Collision guard (paper Sec. II-G1): checks the trajectory against the predicted objects
-// over a time horizon, with the vehicle's own footprint (its body box from the vehicle
-// file) at each point and each object's box at the time the trajectory reaches it, both
-// apart by at least `margin` (separating axes). A missing or stale object list (or costmap,
+// over a time horizon, at the times the trajectory reaches each point: with `geometry:
+// footprint` the vehicle's own body box (from its file) against each object's oriented box,
+// apart by at least `margin` (separating axes); with `circles` (the default) three circles
+// along the ego against each object's bounding circle. A missing or stale object list (or costmap,
 // when it is used) is a violation, not a pass. Triggered (initially, and on a violation) it
 // replaces the velocities by a braking profile; when the violation is gone it applies an
 // acceleration profile from the vehicle's current speed up to the planned speeds, then
@@ -52,15 +53,21 @@ class CollisionGuard final : public stages::GuardStage {
  public:
   struct Options {
     vehicles::VehicleDescription vehicle;
-    double horizon = 3.0, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0, max_input_age = 0.5;
+    double horizon = 3.0, ego_radius = 1.1, ego_length = 4.6, margin = 0.3, brake_decel = 4.0, recover_accel = 1.0,
+           max_input_age = 0.5;
     bool use_costmap = true;
+    bool footprint = false;  // the vehicle's body box against oriented object boxes; else the circles
   };
 
   static rt::ParamSchema schema() {
     rt::ParamSchema s;
     s.add_string("vehicle", "", "vehicle file: its limits bound the braking and acceleration profiles (required)")
         .add_double("horizon", 3.0, "s", "look this far ahead along the trajectory", 0.5, 20)
-        .add_double("margin", 0.3, "m", "least clearance between the vehicle's footprint and an object's box", 0, 5)
+        .add_string("geometry", "circles", "what is checked: three circles along the ego against each object's bounding circle, "
+                    "or the vehicle's footprint box against each object's oriented box (separating axes)", {"circles", "footprint"})
+        .add_double("ego_radius", 1.1, "m", "geometry circles: radius of each of the ego's three covering circles", 0.2, 5)
+        .add_double("ego_length", 4.6, "m", "geometry circles: length covered by the circles", 0.5, 30)
+        .add_double("margin", 0.3, "m", "extra clearance (footprint: between the body box and an object's box)", 0, 5)
         .add_double("brake_decel", 4.0, "m/s^2", "braking profile deceleration (at most the vehicle's max_deceleration)", 0.5, 10)
         .add_double("recover_accel", 1.0, "m/s^2",
                     "acceleration profile after a release (at most the vehicle's max_acceleration)", 0.1, 10)
@@ -83,6 +90,9 @@ class CollisionGuard final : public stages::GuardStage {
     o.vehicle = vehicles::VehicleDescription::load(ctx.resolve_path(v));
     o.horizon = p.get_double("horizon");
     o.margin = p.get_double("margin");
+    o.footprint = p.get_string("geometry") == "footprint";
+    o.ego_radius = p.get_double("ego_radius");
+    o.ego_length = p.get_double("ego_length");
     o.brake_decel = p.get_double("brake_decel");
     o.recover_accel = p.get_double("recover_accel");
     o.max_input_age = p.get_double("max_input_age");
@@ -155,7 +165,16 @@ class CollisionGuard final : public stages::GuardStage {
       const auto body = o_.vehicle.footprint(p.x, p.y, p.heading);
       for (const auto& o : objects.objects) {
         const auto at = predicted(o, time);
-        if (quads_overlap(body, object_box(at.x, at.y, at.heading, o.extent.x, o.extent.y, o_.margin))) return true;
+        if (o_.footprint) {
+          if (quads_overlap(body, object_box(at.x, at.y, at.heading, o.extent.x, o.extent.y, o_.margin))) return true;
+          continue;
+        }
+        const double r = o_.ego_radius + std::hypot(o.extent.x, o.extent.y) / 2 * 0.8 + o_.margin;
+        for (double off : {-o_.ego_length / 3, 0.0, o_.ego_length / 3}) {
+          const double cx = p.x + (off + o_.ego_length / 2 - 1.0) * std::cos(p.heading);
+          const double cy = p.y + (off + o_.ego_length / 2 - 1.0) * std::sin(p.heading);
+          if (std::hypot(cx - at.x, cy - at.y) < r) return true;
+        }
       }
       time += t.spacing / v;
     }
@@ -169,8 +188,10 @@ class CollisionGuard final : public stages::GuardStage {
       const std::uint8_t* c = g.cell_at(x, y);
       return c ? *c : 0;
     };
-    // The body's centre line, rear to front (from the vehicle file).
-    const double to_centre = o_.vehicle.reference_to_center(), half = o_.vehicle.length / 2;
+    // The body's centre line, rear to front (from the vehicle file; with the circles, the
+    // circles' length from 1 m behind the reference point).
+    const double to_centre = o_.footprint ? o_.vehicle.reference_to_center() : o_.ego_length / 2 - 1.0,
+                 half = o_.footprint ? o_.vehicle.length / 2 : o_.ego_length / 2;
     double time = 0;
     for (std::uint32_t i = t.car_index; i + 1 < t.num_valid && time <= o_.horizon; ++i) {
       const auto& p = t.points[i];

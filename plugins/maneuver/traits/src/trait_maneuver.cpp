@@ -183,8 +183,9 @@ class TraitManeuver final : public stages::ManeuverStage {
   }
 
  private:
-  // The base area; with an extension, each side's bound over the extension's stretch is the
-  // lane's edge moved out by it (never inside the base area).
+  // The base area; over the stretch a trait asked an extension for, each side's bound is the
+  // lane's edge moved out by the resolved extension: wider where the traits agreed, and
+  // narrower than the base area where they vetoed its neighbouring lane (traffic there).
   void fill_area(msgs::DrivingArea& area, double ext_left, double ext_right) {
     const auto& base = model_.base_area();
     const bool stretch = ballot_.has_section();
@@ -194,7 +195,7 @@ class TraitManeuver final : public stages::ManeuverStage {
       const auto& pts = side == 0 ? base.left : base.right;
       const auto& ps = side == 0 ? model_.base_left_s() : model_.base_right_s();
       auto& out = side == 0 ? area.left : area.right;
-      const bool splice = stretch && ext > 0;
+      const bool splice = stretch;
       std::size_t i = 0;
       const auto copy = [&](std::size_t k) {
         out.push_back(pts[k]);
@@ -205,7 +206,7 @@ class TraitManeuver final : public stages::ManeuverStage {
       for (double s = s0; s <= std::min(s1, model_.length()); s += mv::RouteModel::kStep) {
         const mv::Sample& smp = model_.at(s);
         const mv::Side& sd = side == 0 ? smp.left : smp.right;
-        const double d = std::max(sd.area, sd.edge + ext);
+        const double d = sd.edge + ext;
         out.push_back(model_.point(s, side == 0 ? d : -d));
         if (side == 0) area.speed_limit.push_back(smp.limit);
       }

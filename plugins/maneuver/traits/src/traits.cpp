@@ -209,9 +209,6 @@ class ExtendPast : public Trait {
       if (need <= 0) return;  // it fits in the lane
       if (k == 0) side_ = left ? 1 : -1, need_ = need;  // waited for on the preferred side if no side has room
       if (need > room || !bl.parked) continue;
-      // A slow road user is overtaken only through an oncoming lane or free road beside the
-      // lane, not through a lane with traffic in our direction (no trait checks it from behind).
-      if (!standing_ && (left ? bl.permitted_left : bl.permitted_right)) continue;
       const bool committed = left ? s.ego.d > p_.commit_offset : s.ego.d < -p_.commit_offset;
       b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, need, committed ? p_.w_commit : p_.w_extend);
       b.section(bl.s0, bl.s1);
@@ -225,14 +222,20 @@ class ExtendPast : public Trait {
   void after_extension(const Situation& s, const Blocker& bl, double left, double right, Ballot& b) override {
     const int side = side_;
     side_ = 0;
+    const bool same = waiting_ && std::abs(bl.obstacle.s0 - waiting_s0_) < 3;
+    waiting_ = false;
     if (!standing_ || !bl.found || !bl.obstacle.standing || side == 0) return;
     if ((side > 0 ? left : right) >= need_ - 1e-6) return;
-    // Not parked yet: waited for only while approaching (a standing vehicle does not start a
-    // wait for something that may be a queue or a passing artefact).
-    if (!bl.parked && s.ego.v < p_.standing_speed) return;
+    // A wait begins only while approaching (a vehicle standing already does not begin one for
+    // what may be a queue or a perception artefact in front of it), and holds once begun.
+    if (!same && s.ego.v < p_.standing_speed) return;
     const double d = bl.obstacle.s0 - p_.wait_gap - s.ego.s;
-    if (d > 0) vote_stop(s, p_, d, b);  // nearer already: the planner's own gap to the obstacle applies
+    if (d <= 0 && !same) return;  // nearer already: the planner's own gap to the obstacle applies
+    vote_stop(s, p_, std::max(0.0, d), b);
+    waiting_ = true, waiting_s0_ = bl.obstacle.s0;
   }
+  bool waiting_ = false;
+  double waiting_s0_ = 0;
   int side_ = 0;
   double need_ = 0;
   TraitParams p_;
@@ -286,6 +289,45 @@ class OncomingTraffic final : public Trait {
         if (o.s1 < s.ego.s - s.ego.rear) continue;              // behind us already
         const double arrives = o.s0 + o.speed * (t_pass + p_.oncoming_time_margin);
         if (arrives < clear_s + p_.oncoming_gap) conflict = true;
+      }
+      if (conflict) b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, room + 1, -p_.w_narrow);
+    }
+  }
+  TraitParams p_;
+};
+
+// Traffic our way in the neighbouring lane an extension would use: narrow while a vehicle
+// there is beside us, or comes up from behind faster than us and would reach us before the
+// pass is done.
+class LaneTraffic final : public Trait {
+ public:
+  explicit LaneTraffic(const TraitParams& p) : p_(p) {}
+  const char* name() const override { return "lane_traffic"; }
+  void vote(const Situation& s, const Blocker& bl, Ballot& b) override {
+    if (!bl.found) return;
+    const double limit = s.route->at(s.ego.s).limit;
+    const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p_.pass_speed)), 0.5);
+    const double back_in = bl.obstacle.s1 + s.ego.rear + p_.section_after / 2;
+    const double t_pass = time_to_cover(back_in - s.ego.s, s.ego.v, v_pass, p_.pass_accel);
+    for (int left = 1; left >= 0; --left) {
+      const bool same_way = left ? !bl.oncoming_left : !bl.oncoming_right;
+      const double room = left ? bl.room_left : bl.room_right;
+      if (!same_way || room <= 0) continue;
+      bool conflict = false;
+      for (const auto& o : s.obstacles) {
+        if (o.from_costmap || o.speed < p_.standing_speed || walker(o.cls)) continue;
+        const Sample& smp = s.route->at(0.5 * (o.s0 + o.s1));
+        const double lo = left ? smp.left.edge : -smp.right.edge - room, hi = left ? smp.left.edge + room : -smp.right.edge;
+        if (o.d_hi < lo + 0.3 || o.d_lo > hi - 0.3) continue;  // not in that lane
+        const double ego_rear = s.ego.s - s.ego.rear, ego_front = s.ego.s + s.ego.front;
+        if (o.s0 > ego_front + p_.oncoming_gap) continue;  // ahead of us: the planner follows it
+        if (o.s1 > ego_rear - p_.oncoming_gap) {
+          conflict = true;  // beside us
+          break;
+        }
+        // Behind: it reaches our rear before we are back in, with the margin.
+        const double closing = o.speed - std::min(v_pass, std::max(s.ego.v, 0.0));
+        if (closing > 0 && (ego_rear - o.s1 - p_.oncoming_gap) / closing < t_pass + p_.oncoming_time_margin) conflict = true;
       }
       if (conflict) b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, room + 1, -p_.w_narrow);
     }
@@ -393,7 +435,8 @@ Blocker BlockerFinder::find(const Situation& s) {
 
 const std::vector<std::string>& trait_names() {
   static const std::vector<std::string> names = {"progress", "speed_limit", "stop_line", "right_of_way", "crosswalk",
-                                                 "parked_vehicle", "slow_road_user", "lane_change", "oncoming_traffic", "road_edge"};
+                                                 "parked_vehicle", "slow_road_user", "lane_change", "oncoming_traffic", "lane_traffic",
+                                                 "road_edge"};
   return names;
 }
 
@@ -407,6 +450,7 @@ std::unique_ptr<Trait> make_trait(const std::string& name, const TraitParams& p)
   if (name == "slow_road_user") return std::make_unique<ExtendPast>(p, false);
   if (name == "lane_change") return std::make_unique<LaneChangeTrait>(p);
   if (name == "oncoming_traffic") return std::make_unique<OncomingTraffic>(p);
+  if (name == "lane_traffic") return std::make_unique<LaneTraffic>(p);
   if (name == "road_edge") return std::make_unique<RoadEdge>(p);
   std::string known;
   for (const auto& n : trait_names()) known += (known.empty() ? "" : ", ") + n;

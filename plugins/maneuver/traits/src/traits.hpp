@@ -117,7 +117,7 @@ class BlockerFinder {
 };
 
 // The built-in traits by name: progress, speed_limit, stop_line, right_of_way, crosswalk,
-// parked_vehicle, slow_road_user, lane_change, oncoming_traffic, road_edge. Throws
+// parked_vehicle, slow_road_user, lane_change, oncoming_traffic, lane_traffic, road_edge. Throws
 // std::invalid_argument for an unknown name (listing the known ones).
 std::unique_ptr<Trait> make_trait(const std::string& name, const TraitParams& p);
 const std::vector<std::string>& trait_names();

@@ -158,7 +158,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
         if (!std::isfinite(best)) continue;
         if ((standing || slow) && now_blocking && pass_ && in.area &&
             try_pass(pts, ss, offset, best, o.extent.x, o.extent.y / 2, best_d, in.area.get(), !slow || ext_left > 0, !slow || ext_right > 0,
-                     c.s, c.d))
+                     c.s, c.d, ext_left > 0, ext_right > 0))
           continue;
         if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
@@ -321,18 +321,26 @@ class CenterlinePlanner final : public stages::PlannerStage {
   }
 
   // Tries to move the path sideways past an obstacle at arc length s_obj (half width obj_hw,
-  // centre obj_d off the line): first by a lane's width (3.5 m, into the next lane), then by
-  // the least shift that clears the obstacle by pass_clearance (an area the maneuver stage
-  // extended only so far).
+  // centre obj_d off the line). On a side the maneuver stage extended the area to
+  // (close_left / close_right): by a lane's width (3.5 m, into the next lane) or else by the
+  // least shift that clears the obstacle by pass_clearance, the pass kept while under way.
+  // On other sides: by a lane's width with the ramp anchored at the obstacle.
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
                 double obj_len, double obj_hw, double obj_d, const msgs::DrivingArea* area, bool left_ok, bool right_ok,
-                double s_here, double d_here) {
+                double s_here, double d_here, bool close_left, bool close_right) {
     auto& ring = scratch_.pass_ring;
     ring.assign(area->left.begin(), area->left.end());
     ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
     if (ring.size() < 3) return false;
     for (double side : {1.0, -1.0}) {
       if (!(side > 0 ? left_ok : right_ok)) continue;
+      // A side the maneuver stage did not extend: the lane's width, the ramp anchored at the
+      // obstacle (this planner's first behaviour, unchanged).
+      if (!(side > 0 ? close_left : close_right)) {
+        if (std::abs(obj_d - side * 3.5) < half_width_ + pass_clearance_ + 0.9) continue;  // would not clear it
+        if (try_shift(pts, ss, offset, s_obj, obj_len, side, side * 3.5, ring, -INFINITY, 0.0)) return true;
+        continue;
+      }
       // The approach ramp of a pass under way stays where it began, and its shift does not
       // shrink (perception sees less of the obstacle from beside it); a new pass nearer the
       // obstacle than a ramp's length begins where the vehicle is.

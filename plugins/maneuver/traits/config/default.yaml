@@ -1,0 +1,37 @@
+trait_maneuver:
+  vehicle: ../../../../vehicles/cocar.yaml
+  rules: de
+  traits: [progress, speed_limit, stop_line, right_of_way, crosswalk, parked_vehicle, slow_road_user, lane_change, oncoming_traffic, lane_traffic, road_edge]
+  widen_to_neighbours: true
+  max_speed: 16.7
+  lookahead: 120
+  costmap_inset: 0.3
+  w_progress: 1
+  w_extend: 1
+  w_commit: 3
+  w_narrow: 2
+  w_rule: 4
+  standing_speed: 0.5
+  parked_after: 2.0
+  overtake_max_speed: 6.0
+  overtake_speed_gain: 2.0
+  parked_clearance: 0.5
+  vehicle_clearance: 1.0
+  cyclist_clearance: 1.5
+  pass_lookahead: 60
+  section_before: 35
+  section_after: 30
+  commit_offset: 0.5
+  area_margin: 0.3
+  wait_gap: 15
+  blocker_hold: 0.6
+  pass_speed: 5.0
+  pass_accel: 1.0
+  oncoming_time_margin: 2.0
+  oncoming_gap: 10
+  amber_decel: 3.0
+  yield_time_gap: 2.5
+  yield_reach: 30
+  max_stop_decel: 4.0
+  yield_patience: 8.0
+  crosswalk_reach: 2.0
