@@ -25,7 +25,8 @@ add_executable(onestack_integration_tests
   test_recording.cpp
   test_live_view.cpp
   test_guards.cpp
-  test_mission_control.cpp)
+  test_mission_control.cpp
+  test_maneuver.cpp)
 target_link_libraries(onestack_integration_tests PRIVATE onestack_test_support onestack::dds onestack::mcap)
 find_program(NODE_EXECUTABLE NAMES node nodejs)
 if(NOT NODE_EXECUTABLE)
@@ -34,7 +35,7 @@ endif()
 target_compile_definitions(onestack_integration_tests PRIVATE ONESTACK_NODE="${NODE_EXECUTABLE}"
   ONESTACK_NODE_MODULES="${CMAKE_SOURCE_DIR}/tests/dds/wire/node_modules")
 add_dependencies(onestack_integration_tests onestack example_plugins example_stages bad_abi bad_version
-  sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area centerline_planner
+  sim_embedded lanelet2_loader ekf_gnss_odom constant_velocity_prediction route_mission route_area trait_maneuver centerline_planner
   collision_guard constraint_guards pso_planner pure_pursuit trajectory_controller lidar_perception mcap_recorder foxglove_ws)
 # The whole scenario suite runs inside one of these (about 6.5 min on 2 cores with the
 # LiDAR stack): above the presets' 300 s default.

@@ -13,6 +13,7 @@ trait_maneuver:
   w_rule: 4
   standing_speed: 0.5
   parked_after: 2.0
+  queue_gap: 10
   overtake_max_speed: 6.0
   overtake_speed_gain: 2.0
   parked_clearance: 0.5

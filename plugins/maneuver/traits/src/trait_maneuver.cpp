@@ -37,6 +37,7 @@ class TraitManeuver final : public stages::ManeuverStage {
         .add_double("w_rule", d.w_rule, "", "weight of rules: limits, stops, the road's edge", 0, 100)
         .add_double("standing_speed", d.standing_speed, "m/s", "slower objects stand", 0, 5)
         .add_double("parked_after", d.parked_after, "s", "an object standing this long counts as parked", 0, 60)
+        .add_double("queue_gap", d.queue_gap, "m", "a road user, stop line or junction this close ahead of a standing one: a queue, not parked", 0, 100)
         .add_double("overtake_max_speed", d.overtake_max_speed, "m/s", "road users slower than this may be overtaken", 0, 30)
         .add_double("overtake_speed_gain", d.overtake_speed_gain, "m/s", "the limit must exceed the road user's speed by this", 0, 30)
         .add_double("parked_clearance", d.parked_clearance, "m", "lateral clearance to a standing obstacle", 0, 5)
@@ -69,16 +70,19 @@ class TraitManeuver final : public stages::ManeuverStage {
       const auto vd = vehicles::VehicleDescription::load(ctx.resolve_path(v));
       const double c = vd.reference_to_center();
       ego_.front = c + vd.length / 2, ego_.rear = vd.length / 2 - c, ego_.half_width = vd.width / 2;
+      vehicle_max_speed_ = vd.max_speed;
     }
     rules_ = q.get_string("rules");
     options_.widen_to_neighbours = q.get_bool("widen_to_neighbours");
     max_speed_ = q.get_double("max_speed");
+    if (vehicle_max_speed_ > 0) max_speed_ = std::min(max_speed_, vehicle_max_speed_);  // no faster than the vehicle can
     lookahead_ = q.get_double("lookahead");
     inset_ = q.get_double("costmap_inset");
     auto& p = params_;
     p.w_progress = q.get_double("w_progress"), p.w_extend = q.get_double("w_extend"), p.w_commit = q.get_double("w_commit");
     p.w_narrow = q.get_double("w_narrow"), p.w_rule = q.get_double("w_rule");
     p.standing_speed = q.get_double("standing_speed"), p.parked_after = q.get_double("parked_after");
+    p.queue_gap = q.get_double("queue_gap");
     p.overtake_max_speed = q.get_double("overtake_max_speed"), p.overtake_speed_gain = q.get_double("overtake_speed_gain");
     p.parked_clearance = q.get_double("parked_clearance"), p.vehicle_clearance = q.get_double("vehicle_clearance");
     p.cyclist_clearance = q.get_double("cyclist_clearance"), p.pass_lookahead = q.get_double("pass_lookahead");
@@ -238,7 +242,7 @@ class TraitManeuver final : public stages::ManeuverStage {
   rt::Context* ctx_ = nullptr;
   std::string rules_;
   mv::RouteModelOptions options_;
-  double max_speed_ = 16.7, lookahead_ = 120, inset_ = 0.3;
+  double max_speed_ = 16.7, vehicle_max_speed_ = 0, lookahead_ = 120, inset_ = 0.3;
   mv::TraitParams params_;
   mv::Ego ego_;
   std::vector<std::unique_ptr<mv::Trait>> traits_;

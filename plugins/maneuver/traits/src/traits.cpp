@@ -367,6 +367,22 @@ double BlockerFinder::standing_for(const Obstacle& o, const RouteModel& r, runti
   return 0;
 }
 
+// A standing obstacle with a road user, a stop line or a junction entry within queue_gap
+// in front of it is waiting in a queue, not parked.
+bool BlockerFinder::queueing(const Situation& s, const Obstacle& o) const {
+  const double end = o.s1 + p_.queue_gap;
+  for (const auto& q : s.obstacles) {
+    if (&q == &o || walker(q.cls) || q.s0 <= o.s1 - 0.5 || q.s0 > end) continue;
+    const Sample& smp = s.route->at(0.5 * (q.s0 + q.s1));
+    if (q.d_hi > -smp.right.edge && q.d_lo < smp.left.edge) return true;
+  }
+  for (const auto& l : s.route->stop_lines())
+    if (l.s > o.s1 - 0.5 && l.s <= end) return true;
+  for (const auto& j : s.route->junctions())
+    if (j.s > o.s1 - 0.5 && j.s <= end) return true;
+  return false;
+}
+
 Blocker BlockerFinder::find(const Situation& s) {
   Blocker best;
   const RouteModel& r = *s.route;
@@ -378,7 +394,7 @@ Blocker BlockerFinder::find(const Situation& s) {
     if (o.d_hi <= -smp.right.edge || o.d_lo >= smp.left.edge) continue;  // not in our lane
     const bool standing = o.standing;
     bool parked = true;
-    if (standing) parked = standing_for(o, r, s.now) >= p_.parked_after;
+    if (standing) parked = standing_for(o, r, s.now) >= p_.parked_after && !queueing(s, o);
     else if (o.speed < p_.standing_speed || o.speed > p_.overtake_max_speed || std::min(limit, s.max_speed) - o.speed < p_.overtake_speed_gain)
       continue;
     if (best.found && o.s0 >= best.obstacle.s0) continue;

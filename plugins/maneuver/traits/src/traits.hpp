@@ -57,6 +57,7 @@ struct TraitParams {
   // Blocker
   double standing_speed = 0.5;        // m/s: slower is standing
   double parked_after = 2.0;          // s an object stands before it counts as parked (not queueing)
+  double queue_gap = 10;              // m: a road user, stop line or junction this close ahead of it: a queue
   double overtake_max_speed = 6.0;    // m/s: a road user slower than this may be overtaken
   double overtake_speed_gain = 2.0;   // m/s the limit must exceed its speed by
   double parked_clearance = 0.5;      // m lateral clearance to a standing obstacle
@@ -110,6 +111,7 @@ class BlockerFinder {
   };
   // How long this obstacle has stood here (objects by id, costmap obstacles within 1.5 m).
   double standing_for(const Obstacle& o, const RouteModel& r, runtime::Time now);
+  bool queueing(const Situation& s, const Obstacle& o) const;
   TraitParams p_;
   std::vector<Seen> seen_;
   Blocker last_;

@@ -107,6 +107,12 @@ struct Stage {
     ego_s = s.ego.s;
     return d;
   }
+  // Decisions at 10 Hz from t0 to t1 (the stage's rate), the ego held where it is; the last.
+  Decision hold(double t0, double t1, double x, double y, double v, const std::vector<msgs::Object>& objs) {
+    Decision d;
+    for (double t = t0; t <= t1 + 1e-9; t += 0.1) d = decide(t, x, y, v, objs);
+    return d;
+  }
   std::shared_ptr<map::LaneletMap> map;
   map::RoutingGraph graph;
   TraitParams params;
@@ -157,12 +163,27 @@ TEST_CASE("a parked car in our lane: extend left just by what the footprint need
   CHECK(d.left == 0);   // standing, but not yet for parked_after: it may be a queue
   CHECK(d.stop > 0);    // approaching: wait where a pass can still begin
   CHECK(st.ego_s + d.stop == Approx(st.model.project({-60 - 2.3, 98.5}).s - st.params.wait_gap).margin(0.1));
-  d = st.decide(st.params.parked_after + 0.1, -80, 98.5, 5, {parked});
+  d = st.hold(0.1, st.params.parked_after + 0.1, -80, 98.5, 5, {parked});
   REQUIRE(d.blocker.parked);
   // need = its left side (-0.2) + clearance 0.5 + the car's width 1.89 + margin 0.3 - the lane's half width 1.5
   CHECK(d.left == Approx(-0.2 + 0.5 + 1.89 + 0.3 - 1.5).margin(0.02));
   CHECK(d.right == 0);
   CHECK(d.stop == -1);
+}
+
+TEST_CASE("a queue is no parked car: a standing car with another one just ahead of it is not passed") {
+  auto m = urban();
+  map::RoutingGraph g(*m, map::TrafficRules("de", map::Participant::kVehicle));
+  Stage st(m, route_between(g, -88, 98.5, 0, 40, 98.5, 0));
+  const auto last = object(7, kCar, -60, 98.5, 0, 0), ahead = object(8, kCar, -53, 98.5, 0, 0);
+  auto d = st.hold(0, 4, -80, 98.5, 0, {last, ahead});
+  REQUIRE(d.blocker.found);
+  CHECK_FALSE(d.blocker.parked);
+  CHECK(d.left == 0);
+  // Alone, the same car is parked after parked_after.
+  Stage alone(m, route_between(g, -88, 98.5, 0, 40, 98.5, 0));
+  d = alone.hold(0, 4, -80, 98.5, 0, {last});
+  CHECK(d.blocker.parked);
 }
 
 TEST_CASE("oncoming traffic narrows the extension until the gap allows it, a pass under way keeps it") {
@@ -173,19 +194,22 @@ TEST_CASE("oncoming traffic narrows the extension until the gap allows it, a pas
   st.decide(0.0, -85, 98.5, 3, {parked});  // approaching: the wait begins
   // The ego waits behind it; a car comes the other way 40 m beyond it at 8 m/s.
   const auto oncoming = object(9, kCar, -20, 101.5, M_PI, 8);
-  auto d = st.decide(3.0, -82, 98.5, 0, {parked, oncoming});
+  auto d = st.hold(0.1, 3.0, -82, 98.5, 0, {parked, oncoming});
   CHECK(d.left == 0);
   CHECK(d.stop > 0);  // and waits
   // The same car 150 m away: the pass (about 30 m from standstill) is done long before.
   const auto far = object(9, kCar, 90, 101.5, M_PI, 8);
   d = st.decide(3.1, -82, 98.5, 0, {parked, far});
-  CHECK(d.left > 1.0);
+  CHECK(d.left == Approx(d.blocker.need_left));
+  CHECK(d.left > 0.9);
   // A car of ours going the same way in the oncoming lane is no oncoming traffic.
   d = st.decide(3.2, -82, 98.5, 0, {parked, object(10, kCar, -20, 101.5, 0, 8)});
-  CHECK(d.left > 1.0);
+  CHECK(d.left == Approx(d.blocker.need_left));
+  CHECK(d.left > 0.9);
   // Once the ego is out in the oncoming lane beside the car, the pass is kept.
   d = st.decide(3.3, -63, 98.5 + 1.0, 4, {parked, oncoming});
-  CHECK(d.left > 1.0);
+  CHECK(d.left == Approx(d.blocker.need_left));
+  CHECK(d.left > 0.9);
 }
 
 TEST_CASE("no room beside the lane: no extension, the ego waits") {
@@ -195,7 +219,7 @@ TEST_CASE("no room beside the lane: no extension, the ego waits") {
   // A van across our lane and most of the oncoming one: the road edge bounds the extension.
   const auto van = object(7, kCar, -60, 99.5, 0, 0, 6.0, 4.0);
   st.decide(0.0, -85, 98.5, 4, {van});
-  const auto d = st.decide(5.0, -84, 98.5, 4, {van});
+  const auto d = st.hold(0.1, 5.0, -84, 98.5, 4, {van});
   REQUIRE(d.blocker.parked);
   CHECK(d.blocker.need_left > d.blocker.room_left);
   CHECK(d.left == 0);

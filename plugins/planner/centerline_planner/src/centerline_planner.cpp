@@ -139,7 +139,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
         for (const auto& tr : o.predictions)
           for (const auto& p : tr.points)
             if (p.t <= look) where.push_back({p.x, p.y});
-        double best = INFINITY, best_d = 0;
+        double best = INFINITY, best_d = 0, farthest = -INFINITY;  // nearest / farthest point in the corridor, now or predicted
         bool now_blocking = false;
         const bool standing = std::abs(o.velocity) < 0.3 && o.classification != msgs::ObjectClass::kPedestrian;
         // A slow road user is passed only on a side the maneuver stage extended the area to.
@@ -153,12 +153,13 @@ class CenterlinePlanner final : public stages::PlannerStage {
           const double lateral = std::abs(oc.d) - o.extent.y / 2 - half_width_;
           if (lateral > corridor_ - half_width_ + 0.3 + widen) continue;
           if (oc.s < best) best = oc.s, best_d = oc.d;
+          farthest = std::max(farthest, oc.s);
           now_blocking = now_blocking || w == 0;
         }
         if (!std::isfinite(best)) continue;
         if ((standing || slow) && now_blocking && pass_ && in.area &&
             try_pass(pts, ss, offset, best, o.extent.x, o.extent.y / 2, best_d, in.area.get(), !slow || ext_left > 0, !slow || ext_right > 0,
-                     c.s, c.d, ext_left > 0, ext_right > 0))
+                     c.s, c.d, ext_left > 0, ext_right > 0, slow ? farthest - best : 0.0))
           continue;
         if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
@@ -327,7 +328,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // On other sides: by a lane's width with the ramp anchored at the obstacle.
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
                 double obj_len, double obj_hw, double obj_d, const msgs::DrivingArea* area, bool left_ok, bool right_ok,
-                double s_here, double d_here, bool close_left, bool close_right) {
+                double s_here, double d_here, bool close_left, bool close_right, double moves = 0) {
     auto& ring = scratch_.pass_ring;
     ring.assign(area->left.begin(), area->left.end());
     ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
@@ -353,7 +354,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       // The smallest shift that clears the obstacle on this side.
       const double least = std::max(side * obj_d + obj_hw + half_width_ + pass_clearance_, same ? pass_shift_ : 0.0);
       const auto attempt = [&](double mag) {
-        if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start, from)) return false;
+        if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start, from, moves)) return false;
         pass_obj_s_ = rear, pass_side_ = side, pass_start_ = std::max(start, s_obj - obj_len / 2 - front_ - 4 - pass_ramp_), pass_from_ = from;
         pass_shift_ = mag;
         pass_seen_ = true;
@@ -373,12 +374,14 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // can steer (a cosine ramp of lateral change h over length L bends by at most
   // h pi^2 / (2 L^2)) or the shifted footprint leaves the area.
   bool try_shift(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
-                 double obj_len, double side, double shift, const std::vector<Point2>& ring, double start, double from) {
+                 double obj_len, double side, double shift, const std::vector<Point2>& ring, double start, double from,
+                 double moves = 0) {
     auto& trial = scratch_.trial;
     trial.assign(offset.begin(), offset.end());
     // Full shift 4 m before the obstacle's rear reaches the front; a pass continued from an
     // offset needs it only just before the rear.
-    const double hold0 = s_obj - obj_len / 2 - front_ - (from != 0 ? 0.5 : 4.0), hold1 = s_obj + obj_len / 2 + 4;
+    // A road user passed while it moves on: the shift holds over where it is predicted to be.
+    const double hold0 = s_obj - obj_len / 2 - front_ - (from != 0 ? 0.5 : 4.0), hold1 = s_obj + std::max(0.0, moves) + obj_len / 2 + 4;
     start = std::max(start, hold0 - pass_ramp_);
     const double ramp = hold0 - start, change = std::abs(shift - from);
     if (ramp < pass_ramp_) {

@@ -1,6 +1,6 @@
 scenario: urban_parked_oncoming
 description: "a car parked half on the parking strip takes 1.3 m of the ego's lane on a two-lane street (3 m lanes, dashed centre line) with oncoming traffic: wait for a gap, then pass it across the centre line"
-map: ../maps/urban_right.osm
+map: ../../maps/urban_right.osm
 rules: de
 vehicles: [cocar, ez10_shuttle]
 duration_s: 50

@@ -1,6 +1,6 @@
 scenario: urban_rbl_both_sides
 description: "unmarked junction J2, right before left: the ego (eastbound on D) yields to a car from the right (northbound on C) while a car from the left (southbound on C) waits for the ego"
-map: ../maps/urban_right.osm
+map: ../../maps/urban_right.osm
 rules: de
 vehicles: [cocar, ez10_shuttle]
 duration_s: 40

@@ -1,6 +1,6 @@
 scenario: town_overtake_cyclist
 description: "a cyclist rides at 16 km/h in the avenue's outer lane; a car comes up fast in the inner lane; let it pass, then overtake the cyclist through the inner lane with 1.5 m of clearance"
-map: ../maps/town_right.osm
+map: ../../maps/town_right.osm
 rules: de
 vehicles: [cocar, ez10_shuttle]
 duration_s: 50
