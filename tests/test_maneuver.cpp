@@ -106,6 +106,7 @@ TEST_CASE("maneuver traits: a cyclist overtaken through the inner lane once the 
   INFO(r.dump());
   for (const auto& f : r["failed_checks"]) CHECK(f.get<std::string>().rfind("ego_is_comfortable", 0) == 0);
   safe(r);
+  CHECK(r["measures"]["at_fault_collisions"].get<int>() == 0);
   const auto overtake = episodes(r, "slow_road_user", "extend_left", true);
   const auto traffic = episodes(r, "lane_traffic", "extend_left", false);
   REQUIRE(!overtake.empty());

@@ -169,6 +169,12 @@ TEST_CASE("a parked car in our lane: extend left just by what the footprint need
   CHECK(d.left == Approx(-0.2 + 0.5 + 1.89 + 0.3 - 1.5).margin(0.02));
   CHECK(d.right == 0);
   CHECK(d.stop == -1);
+  // From beside it, perception sees less of it (narrower): the need does not shrink.
+  const double need = d.left;
+  auto narrow = parked;
+  narrow.extent.y = 1.0, narrow.position.y = 97.0;
+  d = st.decide(st.params.parked_after + 0.2, -75, 98.5, 5, {narrow});
+  CHECK(d.left == Approx(need));
 }
 
 TEST_CASE("a queue is no parked car: a standing car with another one just ahead of it is not passed") {
@@ -210,6 +216,25 @@ TEST_CASE("oncoming traffic narrows the extension until the gap allows it, a pas
   d = st.decide(3.3, -63, 98.5 + 1.0, 4, {parked, oncoming});
   CHECK(d.left == Approx(d.blocker.need_left));
   CHECK(d.left > 0.9);
+}
+
+TEST_CASE("a cyclist is overtaken through the lane beside ours, not while a car comes up in it") {
+  auto m = town();
+  map::RoutingGraph g(*m, map::TrafficRules("de", map::Participant::kVehicle));
+  // The avenue eastbound, outer lane (y = -5.25); the inner lane (y = -1.75) beside it our way.
+  Stage st(m, route_between(g, -240, -5.25, 0, -40, -5.25, 0));
+  const auto bike = object(2, msgs::ObjectClass::kBicycle, -180, -6.05, 0, 4.5, 1.8, 0.7);
+  auto d = st.decide(0, -200, -5.25, 8, {bike, object(3, kCar, -230, -1.75, 0, 13)});
+  REQUIRE(d.blocker.found);
+  CHECK(d.blocker.clearance == Approx(1.5));
+  CHECK(d.left == 0);  // the car behind would reach us during the pass
+  d = st.decide(0.1, -200, -5.25, 8, {bike, object(3, kCar, -400, -1.75, 0, 13)});
+  CHECK(d.left > 1.0);  // far behind: overtake
+  d = st.decide(0.2, -200, -5.25, 8, {bike, object(3, kCar, -203, -1.75, 0, 8)});
+  CHECK(d.left == 0);  // beside us
+  // A cyclist as fast as the limit allows less overtake_speed_gain is followed.
+  d = st.decide(1.5, -200, -5.25, 8, {object(2, msgs::ObjectClass::kBicycle, -180, -6.05, 0, 12.5, 1.8, 0.7)});  // (past blocker_hold)
+  CHECK_FALSE(d.blocker.found);
 }
 
 TEST_CASE("no room beside the lane: no extension, the ego waits") {
