@@ -1,7 +1,7 @@
 // The maneuver traits in the closed loop (docs/maneuver.md, plugins/maneuver/traits): the
 // scenarios of configs/scenarios/maneuver with trait_maneuver in place of route_area, on the
-// simulator's objects (ground_truth_perception) and the collision guard's footprint
-// geometry, for the shuttle (the car misses the judge's comfort bound in most runs of the
+// simulator's objects (ground_truth_perception), the collision guard's footprint geometry
+// and the planner's hard stops behind a followed vehicle (docs/maneuver.md), for the shuttle (the car misses the judge's comfort bound in most runs of the
 // suite, which is not what these test). Each shows what the traits decide and that the run
 // is safe; the parked car also without oncoming_traffic, where it is not.
 #include <filesystem>
@@ -27,6 +27,8 @@ std::filesystem::path traits_pipeline(const std::string& name, const std::string
                               "{name: perception, component: ground_truth_perception}"));
   REQUIRE(test::replace_first(text, "{name: guard, component: collision_guard, params: {vehicle: ../vehicles/cocar.yaml}}",
                               "{name: guard, component: collision_guard, params: {vehicle: ../vehicles/cocar.yaml, geometry: footprint}}"));
+  REQUIRE(test::replace_first(text, "{name: planner, component: centerline_planner, params: {vehicle: ../vehicles/cocar.yaml}}",
+                              "{name: planner, component: centerline_planner, params: {vehicle: ../vehicles/cocar.yaml, hard_stops_behind_lead: true}}"));
   return test::write_pipeline_copy(text, kOut / (name + "_pipeline.yaml"));
 }
 

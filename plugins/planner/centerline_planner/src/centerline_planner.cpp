@@ -34,6 +34,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
         .add_double("corridor", 1.6, "m", "lateral half width in which objects block the path", 0.5, 10)
         .add_bool("pass_obstacles", true, "pass standing obstacles through a permitted neighbouring lane")
         .add_double("pass_ramp", 25, "m", "length of each lateral transition when passing", 5, 100)
+        .add_bool("hard_stops_behind_lead", false, "the goal and the maneuver's stop also hold when a nearer vehicle is followed at its speed")
         .add_double("pass_clearance", 0.5, "m", "least lateral clearance to an obstacle being passed", 0, 3)
         .add_double("pass_moving_max", 6.0, "m/s", "road users slower than this are passed where the maneuver stage extended the area", 0, 30)
         .add_bool("use_costmap", true, "lethal costmap cells inside the driving area are standing obstacles")
@@ -68,6 +69,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
     pass_ = p.get_bool("pass_obstacles");
     pass_ramp_ = p.get_double("pass_ramp");
     pass_clearance_ = p.get_double("pass_clearance");
+    hard_stops_ = p.get_bool("hard_stops_behind_lead");
     pass_moving_max_ = p.get_double("pass_moving_max");
     use_costmap_ = p.get_bool("use_costmap");
     costmap_inset_ = p.get_double("costmap_inset");
@@ -180,8 +182,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
     // The vehicle answers late: actuator delay, and the jerk limit ramps the deceleration up.
     // Stop that much earlier, so that the executed stop lands where the plan put it.
     const double reaction = v0 * (delay_ + decel_ / (2 * jerk_));
-    // Hard stops (the goal, the maneuver's stop) hold even behind a nearer vehicle followed
-    // at its speed.
+    // Hard stops (the goal, the maneuver's stop): the nearest constraint wins; with
+    // hard_stops_behind_lead they also hold behind a nearer vehicle followed at its speed.
     double hard_s = goal_s_ - reaction;  // the mission's goal (or the route's end)
     if (in.limits && in.limits->stop_distance >= 0)
       hard_s = std::min(hard_s, c.s + in.limits->stop_distance - front_ - stop_margin_ - reaction);
@@ -228,7 +230,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       if (std::abs(curv[i]) > 1e-4) vi = std::min(vi, std::sqrt(a_lat_ / std::abs(curv[i])));
       const double to_stop = (c.s + si) - stop_s;
       if (to_stop >= 0) vi = std::min(vi, lead_v);
-      if ((c.s + si) >= hard_s) vi = 0;
+      if (hard_stops_ && (c.s + si) >= hard_s) vi = 0;
       v[i] = std::max(0.0, vi);
     }
     // Stops: the speed must reach the stop speed at the stop point (backward pass), and the
@@ -238,7 +240,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
         const double dist = stop_s - (c.s + s0 + i * ds_);
         if (dist >= 0) v[i] = std::min(v[i], std::sqrt(lead_v * lead_v + 2 * decel_ * dist));
         const double to_hard = hard_s - (c.s + s0 + i * ds_);
-        if (to_hard >= 0) v[i] = std::min(v[i], std::sqrt(2 * decel_ * to_hard));
+        if (hard_stops_ && to_hard >= 0) v[i] = std::min(v[i], std::sqrt(2 * decel_ * to_hard));
       }
     }
     for (std::size_t i = n - 1; i-- > 0;) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * decel_ * ds_));
@@ -457,6 +459,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // The pass under way: its obstacle, side and where its approach ramp began.
   double pass_obj_s_ = NAN, pass_side_ = 0, pass_start_ = 0, pass_from_ = 0, pass_shift_ = 0;
   bool pass_seen_ = false;
+  bool hard_stops_ = false;
   rt::Reader<map::LaneletMap>* map_in_ = nullptr;
   rt::Reader<msgs::Route>* route_in_ = nullptr;
   std::shared_ptr<const map::LaneletMap> map_;
