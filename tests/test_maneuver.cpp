@@ -84,7 +84,9 @@ TEST_CASE("maneuver traits: a parked car with oncoming traffic, the extension on
   REQUIRE(!wait.empty());
   REQUIRE(!ext.empty());
   CHECK(veto.back().to > 5.0);  // both oncoming cars
-  CHECK(ext.back().from <= veto.back().to + 0.2);  // voted while vetoed, then granted:
+  // The resolved extension (not only the vote) began once the last veto had ended.
+  CHECK(r["maneuver"]["first_extension_left"].get<double>() >= veto.back().to - 1e-6);
+  CHECK(wait.front().from < veto.back().to);  // waited while vetoed
   const double granted = r["maneuver"]["max_extension_left"].get<double>();
   CHECK(granted > 0.5);
   CHECK(granted < 1.5);
@@ -108,7 +110,6 @@ TEST_CASE("maneuver traits: a cyclist overtaken through the inner lane once the 
   INFO(r.dump());
   for (const auto& f : r["failed_checks"]) CHECK(f.get<std::string>().rfind("ego_is_comfortable", 0) == 0);
   safe(r);
-  CHECK(r["measures"]["at_fault_collisions"].get<int>() == 0);
   const auto overtake = episodes(r, "slow_road_user", "extend_left", true);
   const auto traffic = episodes(r, "lane_traffic", "extend_left", false);
   REQUIRE(!overtake.empty());
@@ -118,7 +119,7 @@ TEST_CASE("maneuver traits: a cyclist overtaken through the inner lane once the 
   CHECK(r["maneuver"]["max_extension_left"].get<double>() > 1.0);
   // Overtaking, the ego arrives well before a follower at the cyclist's 4.5 m/s would.
   const json follow = run("town_overtake_cyclist", traits_pipeline("follow", "progress, speed_limit, stop_line, road_edge"), "cocar");
-  CHECK(episodes(follow, "slow_road_user", "extend_left", true).empty());
+  REQUIRE(std::isfinite(arrived_at(follow)));
   CHECK(arrived_at(r) + 5 < arrived_at(follow));
 }
 

@@ -87,6 +87,7 @@ struct ManeuverLimits {
   double stop_distance = -1;      // m along the route to a required stop, -1 = none
   double left_extension = 0;      // m the driving area may grow (+) or shrink (-)
   double right_extension = 0;
+  double pass_clearance = 0;      // m to keep to what is passed on an extended side (0: the planner's own)
 };
 
 // The maneuver stage's trait votes of one decision and what the resolver made of them
@@ -99,6 +100,7 @@ struct ManeuverVotes {
   struct Entry {
     std::array<char, 24> trait{};  // name, zero-terminated (cut to 23 characters)
     Quantity quantity = Quantity::kExtendLeft;
+    std::array<std::uint8_t, 7> reserved_{};  // explicit padding: byte-comparable
     double min = 0, max = 0, weight = 0;
   };
   runtime::Time stamp{0};
@@ -107,6 +109,7 @@ struct ManeuverVotes {
   std::uint32_t dropped = 0;
   std::array<double, kQuantities> result{};  // the resolved value per quantity
   std::array<bool, kQuantities> decided{};
+  std::array<std::uint8_t, 4> reserved_{};  // explicit padding
 };
 
 struct ControlCommand {

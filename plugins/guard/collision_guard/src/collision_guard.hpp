@@ -162,7 +162,8 @@ class CollisionGuard final : public stages::GuardStage {
       const auto& p = t.points[i];
       const double v = std::max(0.3, 0.5 * (p.velocity + t.points[i + 1].velocity));
       if (p.velocity < 0.05 && t.points[i + 1].velocity < 0.05) break;  // the plan stops here
-      const auto body = o_.vehicle.footprint(p.x, p.y, p.heading);
+      std::array<msgs::Point2, 4> body{};
+      if (o_.footprint) body = o_.vehicle.footprint(p.x, p.y, p.heading);
       for (const auto& o : objects.objects) {
         const auto at = predicted(o, time);
         if (o_.footprint) {

@@ -196,11 +196,15 @@ bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, con
 }
 
 const Sample& RouteModel::at(double s) const {
+  static const Sample kNone;
+  if (samples_.empty()) return kNone;
+  if (!std::isfinite(s)) s = 0;
   const double i = std::clamp(std::round(s / kStep), 0.0, static_cast<double>(samples_.size() - 1));
   return samples_[static_cast<std::size_t>(i)];
 }
 
 Point2 RouteModel::point(double s, double d) const {
+  if (samples_.empty() || !std::isfinite(s)) return {NAN, NAN};
   const Sample& a = at(s);
   const double ds = s - std::clamp(std::round(s / kStep), 0.0, static_cast<double>(samples_.size() - 1)) * kStep;
   return {a.p.x + std::cos(a.heading) * ds - std::sin(a.heading) * d, a.p.y + std::sin(a.heading) * ds + std::cos(a.heading) * d};
@@ -209,7 +213,9 @@ Point2 RouteModel::point(double s, double d) const {
 void add_objects(Situation& sit, const msgs::ObjectList& objects, double behind, double standing_speed) {
   const RouteModel& r = *sit.route;
   for (const auto& o : objects.objects) {
-    if (!std::isfinite(o.position.x) || !std::isfinite(o.position.y) || !std::isfinite(o.heading)) continue;
+    if (!std::isfinite(o.position.x) || !std::isfinite(o.position.y) || !std::isfinite(o.heading) || !std::isfinite(o.extent.x) ||
+        !std::isfinite(o.extent.y) || o.extent.x > 100 || o.extent.y > 100)
+      continue;  // not a usable box
     const auto c = r.project({o.position.x, o.position.y});
     if (c.s < sit.ego.s - behind || c.s > sit.ego.s + sit.lookahead || std::abs(c.d) > 15) continue;
     Obstacle ob;
@@ -230,7 +236,6 @@ void add_objects(Situation& sit, const msgs::ObjectList& objects, double behind,
     ob.standing = std::abs(v) < standing_speed;
     ob.cls = o.classification;
     ob.id = o.id;
-    ob.object = &o;
     sit.obstacles.push_back(ob);
   }
 }

@@ -108,7 +108,6 @@ struct Obstacle {
   bool from_costmap = false;
   msgs::ObjectClass cls = msgs::ObjectClass::kUnknown;
   std::uint64_t id = 0;
-  const msgs::Object* object = nullptr;  // null for costmap obstacles
 };
 
 struct Ego {

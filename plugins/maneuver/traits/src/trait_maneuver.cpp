@@ -93,9 +93,13 @@ class TraitManeuver final : public stages::ManeuverStage {
     p.amber_decel = q.get_double("amber_decel"), p.yield_time_gap = q.get_double("yield_time_gap");
     p.yield_reach = q.get_double("yield_reach"), p.max_stop_decel = q.get_double("max_stop_decel");
     p.yield_patience = q.get_double("yield_patience"), p.crosswalk_reach = q.get_double("crosswalk_reach");
-    for (const auto& name : q.get<std::vector<std::string>>("traits")) {
+    const auto names = q.get<std::vector<std::string>>("traits");
+    if (names.empty()) throw std::runtime_error("parameter 'traits': empty (at least progress and speed_limit are needed)");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i)
+        throw std::runtime_error("parameter 'traits': '" + names[i] + "' is listed twice");
       try {
-        traits_.push_back(mv::make_trait(name, p));
+        traits_.push_back(mv::make_trait(names[i], p));
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(std::string("parameter 'traits': ") + e.what());
       }
@@ -139,7 +143,7 @@ class TraitManeuver final : public stages::ManeuverStage {
     sit_.lookahead = lookahead_;
     sit_.max_speed = max_speed_;
     sit_.obstacles.clear();
-    if (in.objects) mv::add_objects(sit_, *in.objects, 30, params_.standing_speed);
+    if (in.objects) mv::add_objects(sit_, *in.objects, kBehind, params_.standing_speed);
     const auto grid = costmap_in_->latest();
     if (grid) mv::add_costmap(sit_, *grid, 10, inset_);
     const mv::Blocker blocker = finder_->find(sit_);
@@ -160,8 +164,9 @@ class TraitManeuver final : public stages::ManeuverStage {
       try {
         mv::resolve(ballot_.votes(static_cast<mv::Quantity>(k)), fallback[k], res_[k], ends_);
       } catch (const std::invalid_argument& e) {
+        // A broken vote fails safe: no extension, speed 0, a stop here.
         ctx_->status().error(e.what());
-        res_[k].value = fallback[k], res_[k].decided = false;
+        res_[k].value = 0, res_[k].decided = true;
       }
     }
     const double ext_left = std::max(0.0, res_[0].value), ext_right = std::max(0.0, res_[1].value);
@@ -172,6 +177,7 @@ class TraitManeuver final : public stages::ManeuverStage {
     limits.stop_distance = res_[3].decided && res_[3].value < lookahead_ - 1e-6 ? std::max(0.0, res_[3].value) : -1;
     limits.left_extension = ext_left;
     limits.right_extension = ext_right;
+    limits.pass_clearance = blocker.found && (ext_left > 0 || ext_right > 0) ? blocker.clearance : 0;
     publish_votes(in.now);
     if (debug_)
       std::fprintf(stderr, "t %.1f s %.1f d %.2f v %.2f blocker %d%d [%.1f %.1f]x[%.2f %.2f] cm %d st %d need %.2f room %.2f ext %.2f stop %.1f obst %zu\n",
@@ -260,6 +266,7 @@ class TraitManeuver final : public stages::ManeuverStage {
   std::vector<double> ends_;
   msgs::ManeuverVotes votes_;
   bool debug_ = std::getenv("ONESTACK_TRAITS_DEBUG") != nullptr;
+  static constexpr double kBehind = 80;  // m behind the ego objects are looked at (traffic coming up in the lane beside)
 };
 
 }  // namespace onestack::plugins

@@ -151,9 +151,15 @@ class RightOfWay final : public Trait {
       // standing, the vote pauses for half that.
       if (s.ego.v < 0.1) {
         if (waiting_since_ < 0) waiting_since_ = runtime::to_seconds(s.now);
-        if (runtime::to_seconds(s.now) - waiting_since_ > p_.yield_patience) pause_until_ = runtime::to_seconds(s.now) + p_.yield_patience / 2;
+        if (runtime::to_seconds(s.now) - waiting_since_ > p_.yield_patience) {
+          pause_until_ = runtime::to_seconds(s.now) + p_.yield_patience / 2;
+          waiting_since_ = -1;  // the next wait counts afresh
+        }
       }
-      if (runtime::to_seconds(s.now) < pause_until_) return;
+      if (runtime::to_seconds(s.now) < pause_until_) {
+        waiting_since_ = -1;
+        return;
+      }
       vote_stop(s, p_, j.s - s.ego.s, b);
       voted = true;
       break;
@@ -224,7 +230,7 @@ class ExtendPast : public Trait {
     side_ = 0;
     const bool same = waiting_ && std::abs(bl.obstacle.s0 - waiting_s0_) < 3;
     waiting_ = false;
-    if (!standing_ || !bl.found || !bl.obstacle.standing || side == 0) return;
+    if (!standing_ || !bl.found || !bl.obstacle.standing || bl.queue || side == 0) return;
     if ((side > 0 ? left : right) >= need_ - 1e-6) return;
     // A wait begins only while approaching (a vehicle standing already does not begin one for
     // what may be a queue or a perception artefact in front of it), and holds once begun.
@@ -393,13 +399,17 @@ Blocker BlockerFinder::find(const Situation& s) {
     const Sample& smp = r.at(0.5 * (o.s0 + o.s1));
     if (o.d_hi <= -smp.right.edge || o.d_lo >= smp.left.edge) continue;  // not in our lane
     const bool standing = o.standing;
-    bool parked = true;
-    if (standing) parked = standing_for(o, r, s.now) >= p_.parked_after && !queueing(s, o);
+    bool parked = true, queue = false;
+    if (standing) {
+      queue = queueing(s, o);
+      parked = standing_for(o, r, s.now) >= p_.parked_after && !queue;
+    }
     else if (o.speed < p_.standing_speed || o.speed > p_.overtake_max_speed || std::min(limit, s.max_speed) - o.speed < p_.overtake_speed_gain)
       continue;
     if (best.found && o.s0 >= best.obstacle.s0) continue;
     best.found = true;
     best.parked = parked;
+    best.queue = queue;
     best.obstacle = o;
   }
   if (!best.found) {
@@ -420,7 +430,8 @@ Blocker BlockerFinder::find(const Situation& s) {
   if (last_.found && std::abs(o.s0 - last_.obstacle.s0) < 3 && std::abs(0.5 * (o.d_lo + o.d_hi) - 0.5 * (last_.obstacle.d_lo + last_.obstacle.d_hi)) < 1.5) {
     best.need_left = std::max(best.need_left, last_.need_left);
     best.need_right = std::max(best.need_right, last_.need_right);
-    best.parked = best.parked || last_.parked;  // parked stays parked
+    // Parked stays parked (while it stands and nothing queues in front of it).
+    best.parked = best.parked || (last_.parked && last_.obstacle.standing && o.standing && !best.queue);
   }
   best.s0 = std::max(0.0, o.s0 - s.ego.front - p_.section_before);
   best.s1 = o.s1 + s.ego.rear + p_.section_after;
@@ -444,7 +455,6 @@ Blocker BlockerFinder::find(const Situation& s) {
   best.oncoming_left = at.left.oncoming, best.oncoming_right = at.right.oncoming;
   best.permitted_left = at.left.permitted, best.permitted_right = at.right.permitted;
   last_ = best;
-  last_.obstacle.object = nullptr;  // the list it came from does not outlive this step
   last_seen_ = s.now;
   return best;
 }

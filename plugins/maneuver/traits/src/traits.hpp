@@ -43,6 +43,7 @@ class Ballot {
 struct Blocker {
   bool found = false;
   bool parked = false;   // standing for parked_after (or a slow road user): it may be passed
+  bool queue = false;    // standing with a road user, stop line or junction just ahead: waiting, not parked
   Obstacle obstacle;
   double need_left = 0, need_right = 0;  // m beyond the lane's edge the vehicle needs to pass on that side
   double room_left = 0, room_right = 0;  // m of road beside the lane over the passing stretch (obstacles there removed)

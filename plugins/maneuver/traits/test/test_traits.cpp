@@ -86,7 +86,7 @@ struct Stage {
     s.objects = &list;
     s.lookahead = 120;
     s.max_speed = 16.7;
-    add_objects(s, list, 30, params.standing_speed);
+    add_objects(s, list, 80, params.standing_speed);
     Decision d;
     d.blocker = finder.find(s);
     Ballot b;
@@ -184,8 +184,11 @@ TEST_CASE("a queue is no parked car: a standing car with another one just ahead 
   const auto last = object(7, kCar, -60, 98.5, 0, 0), ahead = object(8, kCar, -53, 98.5, 0, 0);
   auto d = st.hold(0, 4, -80, 98.5, 0, {last, ahead});
   REQUIRE(d.blocker.found);
+  CHECK(d.blocker.queue);
   CHECK_FALSE(d.blocker.parked);
   CHECK(d.left == 0);
+  d = st.decide(4.1, -80, 98.5, 6, {last, ahead});  // approaching a queue: no wait far behind it
+  CHECK(d.stop == -1);
   // Alone, the same car is parked after parked_after.
   Stage alone(m, route_between(g, -88, 98.5, 0, 40, 98.5, 0));
   d = alone.hold(0, 4, -80, 98.5, 0, {last});
@@ -313,6 +316,11 @@ TEST_CASE("the speed is the lane's limit, and an unknown trait is refused with t
   CHECK(d.left == 0);
   CHECK(d.right == 0);
   CHECK(d.stop == -1);
+  // Objects without a usable box are left out.
+  auto huge = object(9, kCar, -70, 98.5, 0, 0);
+  huge.extent.x = INFINITY;
+  const auto n = st.decide(1, -80, 98.5, 5, {huge});
+  CHECK_FALSE(n.blocker.found);
   CHECK_THROWS_WITH(make_trait("overtake_everything", {}), Catch::Contains("unknown trait 'overtake_everything'") &&
                                                              Catch::Contains("parked_vehicle"));
 }

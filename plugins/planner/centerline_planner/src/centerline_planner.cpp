@@ -161,7 +161,8 @@ class CenterlinePlanner final : public stages::PlannerStage {
         if (!std::isfinite(best)) continue;
         if ((standing || slow) && now_blocking && pass_ && in.area &&
             try_pass(pts, ss, offset, best, o.extent.x, o.extent.y / 2, best_d, in.area.get(), !slow || ext_left > 0, !slow || ext_right > 0,
-                     c.s, c.d, ext_left > 0, ext_right > 0, slow ? farthest - best : 0.0))
+                     c.s, c.d, ext_left > 0, ext_right > 0, slow ? farthest - best : 0.0,
+                     in.limits ? std::max(pass_clearance_, in.limits->pass_clearance) : pass_clearance_))
           continue;
         if (best < c.s - 1.0) continue;  // beside or behind the vehicle: nothing to stop for
         const double gap = min_gap_ + time_gap_ * std::max(0.0, o.velocity);
@@ -326,11 +327,12 @@ class CenterlinePlanner final : public stages::PlannerStage {
   // Tries to move the path sideways past an obstacle at arc length s_obj (half width obj_hw,
   // centre obj_d off the line). On a side the maneuver stage extended the area to
   // (close_left / close_right): by a lane's width (3.5 m, into the next lane) or else by the
-  // least shift that clears the obstacle by pass_clearance, the pass kept while under way.
+  // least shift that clears the obstacle by `clearance` (the larger of pass_clearance and the
+  // maneuver's), the pass kept while under way.
   // On other sides: by a lane's width with the ramp anchored at the obstacle.
   bool try_pass(const std::vector<Point2>& pts, const std::vector<double>& ss, std::vector<double>& offset, double s_obj,
                 double obj_len, double obj_hw, double obj_d, const msgs::DrivingArea* area, bool left_ok, bool right_ok,
-                double s_here, double d_here, bool close_left, bool close_right, double moves = 0) {
+                double s_here, double d_here, bool close_left, bool close_right, double moves, double clearance) {
     auto& ring = scratch_.pass_ring;
     ring.assign(area->left.begin(), area->left.end());
     ring.insert(ring.end(), area->right.rbegin(), area->right.rend());
@@ -354,7 +356,7 @@ class CenterlinePlanner final : public stages::PlannerStage {
       const bool out = !same && side * d_here > 0.3;
       const double start = same ? pass_start_ : s_here, from = same ? pass_from_ : out ? d_here : 0.0;
       // The smallest shift that clears the obstacle on this side.
-      const double least = std::max(side * obj_d + obj_hw + half_width_ + pass_clearance_, same ? pass_shift_ : 0.0);
+      const double least = std::max(side * obj_d + obj_hw + half_width_ + clearance, same ? pass_shift_ : 0.0);
       const auto attempt = [&](double mag) {
         if (!try_shift(pts, ss, offset, s_obj, obj_len, side, side * mag, ring, start, from, moves)) return false;
         pass_obj_s_ = rear, pass_side_ = side, pass_start_ = std::max(start, s_obj - obj_len / 2 - front_ - 4 - pass_ramp_), pass_from_ = from;
@@ -384,9 +386,10 @@ class CenterlinePlanner final : public stages::PlannerStage {
     // offset needs it only just before the rear.
     // A road user passed while it moves on: the shift holds over where it is predicted to be.
     const double hold0 = s_obj - obj_len / 2 - front_ - (from != 0 ? 0.5 : 4.0), hold1 = s_obj + std::max(0.0, moves) + obj_len / 2 + 4;
-    start = std::max(start, hold0 - pass_ramp_);
-    const double ramp = hold0 - start, change = std::abs(shift - from);
-    if (ramp < pass_ramp_) {
+    const bool moved = start > hold0 - pass_ramp_;
+    start = moved ? start : hold0 - pass_ramp_;
+    const double ramp = moved ? hold0 - start : pass_ramp_, change = std::abs(shift - from);
+    if (moved) {
       if (ramp <= 0.5 ? change > 0.5 : change * M_PI * M_PI / (2 * ramp * ramp) > 0.7 * max_curvature_) return false;
     }
     for (std::size_t i = 0; i < pts.size(); ++i) {

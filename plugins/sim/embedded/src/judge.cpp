@@ -115,6 +115,7 @@ void Judge::start() {
   trait_episodes_.clear();
   trait_episodes_dropped_ = 0;
   max_extension_[0] = max_extension_[1] = 0;
+  first_extension_[0] = first_extension_[1] = -1;
   truth_tracks_.clear();
   prediction_samples_.clear();
   next_prediction_sample_ = 0;
@@ -126,7 +127,10 @@ void Judge::sample_votes() {
   last_votes_ = v->stamp;
   const double t = rt::to_seconds(v->stamp);
   for (int k = 0; k < 2; ++k)
-    if (v->decided[k] && std::isfinite(v->result[k])) max_extension_[k] = std::max(max_extension_[k], v->result[k]);
+    if (v->decided[k] && std::isfinite(v->result[k])) {
+      max_extension_[k] = std::max(max_extension_[k], v->result[k]);
+      if (v->result[k] > 0 && first_extension_[k] < 0) first_extension_[k] = t;
+    }
   const std::size_t n = std::min<std::size_t>(v->count, msgs::ManeuverVotes::kMax);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& e = v->votes[i];
@@ -469,7 +473,8 @@ void Judge::write_reports(const judge::Result& r) const {
       << ", \"kind\": " << json_string(m.state) << ", \"reason\": " << json_string(m.reason) << "}";
   }
   j << "],\n  \"maneuver\": {\"max_extension_left\": " << num(max_extension_[0], 2) << ", \"max_extension_right\": "
-    << num(max_extension_[1], 2) << ", \"episodes_dropped\": " << trait_episodes_dropped_ << ", \"episodes\": [";
+    << num(max_extension_[1], 2) << ", \"first_extension_left\": " << num(first_extension_[0], 2)
+    << ", \"first_extension_right\": " << num(first_extension_[1], 2) << ", \"episodes_dropped\": " << trait_episodes_dropped_ << ", \"episodes\": [";
   static const char* const kQuantity[] = {"extend_left", "extend_right", "speed", "stop"};
   for (std::size_t i = 0; i < trait_episodes_.size(); ++i) {
     const auto& e = trait_episodes_[i];

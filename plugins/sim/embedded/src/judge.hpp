@@ -95,7 +95,8 @@ class Judge final : public rt::Component {
   rt::Time last_votes_{-1};
   std::vector<TraitEpisode> trait_episodes_;
   std::size_t trait_episodes_dropped_ = 0;
-  double max_extension_[2] = {0, 0};  // the largest resolved extension per side (left, right)
+  double max_extension_[2] = {0, 0};          // the largest resolved extension per side (left, right)
+  double first_extension_[2] = {-1, -1};      // when each side's resolved extension was first above 0
   // Prediction against the truth (prediction_eval.hpp): the actors' tracks at the judge's
   // rate, and every 0.5 s the predicted objects matched to them.
   void sample_prediction(double t, const msgs::ObjectList* truth);
