@@ -266,6 +266,36 @@ class LaneChangeTrait final : public Trait {
   TraitParams p_;
 };
 
+// How long a pass takes: to where the vehicle is back in its lane, past the obstacle (which
+// moves on meanwhile) with its rear clear, at least at pass_speed (reached with pass_accel).
+struct PassTiming {
+  double t_pass = 0;   // s
+  double clear_s = 0;  // route arc length where the vehicle is back in lane then
+};
+PassTiming pass_timing(const Situation& s, const Blocker& bl, const TraitParams& p) {
+  const double limit = s.route->at(s.ego.s).limit;
+  const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p.pass_speed)), 0.5);
+  const double back_in = bl.obstacle.s1 + s.ego.rear + p.section_after / 2;
+  PassTiming t;
+  if (bl.obstacle.standing) {
+    t.t_pass = time_to_cover(back_in - s.ego.s, s.ego.v, v_pass, p.pass_accel);
+    t.clear_s = back_in;
+  } else {
+    const double rel = std::max(0.5, v_pass - std::max(0.0, bl.obstacle.speed));
+    t.t_pass = (back_in - s.ego.s) / rel;
+    t.clear_s = back_in + bl.obstacle.speed * t.t_pass;
+  }
+  return t;
+}
+
+// The obstacle lies in the lane beside ours on that side (`room` wide), within `tol` (m;
+// positive widens the band, negative narrows it).
+bool beside_lane(const Situation& s, const Obstacle& o, bool left, double room, double tol) {
+  const Sample& smp = s.route->at(0.5 * (o.s0 + o.s1));
+  const double lo = left ? smp.left.edge : -smp.right.edge - room, hi = left ? smp.left.edge + room : -smp.right.edge;
+  return o.d_hi >= lo - tol && o.d_lo <= hi + tol;
+}
+
 // Oncoming traffic in the lane an extension would use: narrow (no extension) unless the
 // vehicle is back in its lane, with a margin, before the oncoming one gets there.
 class OncomingTraffic final : public Trait {
@@ -274,14 +304,7 @@ class OncomingTraffic final : public Trait {
   const char* name() const override { return "oncoming_traffic"; }
   void vote(const Situation& s, const Blocker& bl, Ballot& b) override {
     if (!bl.found) return;
-    const double limit = s.route->at(s.ego.s).limit;
-    const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p_.pass_speed)), 0.5);
-    // Where we are back in our lane: past the obstacle (it moves on meanwhile) and our rear clear.
-    const double rel = std::max(0.5, v_pass - std::max(0.0, bl.obstacle.speed));
-    const double back_in = bl.obstacle.s1 + s.ego.rear + p_.section_after / 2;
-    const double t_pass = bl.obstacle.standing ? time_to_cover(back_in - s.ego.s, s.ego.v, v_pass, p_.pass_accel)
-                                               : (back_in - s.ego.s) / rel;
-    const double clear_s = back_in + (bl.obstacle.standing ? 0.0 : bl.obstacle.speed * t_pass);
+    const PassTiming pt = pass_timing(s, bl, p_);
     for (int left = 1; left >= 0; --left) {
       const bool oncoming = left ? bl.oncoming_left : bl.oncoming_right;
       const double room = left ? bl.room_left : bl.room_right;
@@ -289,12 +312,10 @@ class OncomingTraffic final : public Trait {
       bool conflict = false;
       for (const auto& o : s.obstacles) {
         if (o.from_costmap || o.standing || o.speed > -p_.standing_speed) continue;  // towards us only
-        const Sample& smp = s.route->at(0.5 * (o.s0 + o.s1));
-        const double lo = left ? smp.left.edge : -smp.right.edge - room, hi = left ? smp.left.edge + room : -smp.right.edge;
-        if (o.d_hi < lo - 0.5 || o.d_lo > hi + 0.5) continue;  // not in that lane
-        if (o.s1 < s.ego.s - s.ego.rear) continue;              // behind us already
-        const double arrives = o.s0 + o.speed * (t_pass + p_.oncoming_time_margin);
-        if (arrives < clear_s + p_.oncoming_gap) conflict = true;
+        if (!beside_lane(s, o, left, room, 0.5)) continue;                           // not in that lane
+        if (o.s1 < s.ego.s - s.ego.rear) continue;                                  // behind us already
+        const double arrives = o.s0 + o.speed * (pt.t_pass + p_.oncoming_time_margin);
+        if (arrives < pt.clear_s + p_.oncoming_gap) conflict = true;
       }
       if (conflict) b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, room + 1, -p_.w_narrow);
     }
@@ -311,10 +332,9 @@ class LaneTraffic final : public Trait {
   const char* name() const override { return "lane_traffic"; }
   void vote(const Situation& s, const Blocker& bl, Ballot& b) override {
     if (!bl.found) return;
+    const PassTiming pt = pass_timing(s, bl, p_);
     const double limit = s.route->at(s.ego.s).limit;
     const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p_.pass_speed)), 0.5);
-    const double back_in = bl.obstacle.s1 + s.ego.rear + p_.section_after / 2;
-    const double t_pass = time_to_cover(back_in - s.ego.s, s.ego.v, v_pass, p_.pass_accel);
     for (int left = 1; left >= 0; --left) {
       const bool same_way = left ? !bl.oncoming_left : !bl.oncoming_right;
       const double room = left ? bl.room_left : bl.room_right;
@@ -322,9 +342,7 @@ class LaneTraffic final : public Trait {
       bool conflict = false;
       for (const auto& o : s.obstacles) {
         if (o.from_costmap || o.speed < p_.standing_speed || walker(o.cls)) continue;
-        const Sample& smp = s.route->at(0.5 * (o.s0 + o.s1));
-        const double lo = left ? smp.left.edge : -smp.right.edge - room, hi = left ? smp.left.edge + room : -smp.right.edge;
-        if (o.d_hi < lo + 0.3 || o.d_lo > hi - 0.3) continue;  // not in that lane
+        if (!beside_lane(s, o, left, room, -0.3)) continue;  // not (well) in that lane
         const double ego_rear = s.ego.s - s.ego.rear, ego_front = s.ego.s + s.ego.front;
         if (o.s0 > ego_front + p_.oncoming_gap) continue;  // ahead of us: the planner follows it
         if (o.s1 > ego_rear - p_.oncoming_gap) {
@@ -333,7 +351,7 @@ class LaneTraffic final : public Trait {
         }
         // Behind: it reaches our rear before we are back in, with the margin.
         const double closing = o.speed - std::min(v_pass, std::max(s.ego.v, 0.0));
-        if (closing > 0 && (ego_rear - o.s1 - p_.oncoming_gap) / closing < t_pass + p_.oncoming_time_margin) conflict = true;
+        if (closing > 0 && (ego_rear - o.s1 - p_.oncoming_gap) / closing < pt.t_pass + p_.oncoming_time_margin) conflict = true;
       }
       if (conflict) b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, room + 1, -p_.w_narrow);
     }
