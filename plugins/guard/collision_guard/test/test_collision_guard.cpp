@@ -175,3 +175,52 @@ TEST_CASE("the braking profile stays within the vehicle's deceleration limit") {
   REQUIRE(g.guard(in, out));
   CHECK(out.points[4].velocity == Approx(std::sqrt(25 - 2 * 3.0 * 2.0)).margin(1e-6));  // 3 m/s^2 over 2 m
 }
+
+TEST_CASE("geometry footprint: the vehicle's own body box, so the wider shuttle meets an object the car passes") {
+  // An object's box 2.17 m beside the path: the car's half width 0.945 + margin 0.3 + the
+  // object's half width 0.9 = 2.145 clears it; the shuttle's 1.0 + 0.3 + 0.9 = 2.2 does not.
+  for (const auto& [name, hits] : {std::pair<std::string, bool>{"cocar", false}, {"ez10_shuttle", true}}) {
+    INFO(name);
+    auto o = options(name);
+    o.footprint = true;
+    plugins::CollisionGuard g(o);
+    g.start();
+    auto in = inputs();
+    std::const_pointer_cast<msgs::ObjectList>(in.objects)->objects = {standing(15, 2.17)};
+    msgs::Curvepoints out = *in.trajectory;
+    g.guard(in, out);  // the initial trigger's recovery
+    out = *in.trajectory;
+    CHECK(g.guard(in, out) == hits);
+  }
+  // The box is oriented: the same object turned across the path at 2.17 m reaches into it.
+  auto o = options();
+  o.footprint = true;
+  plugins::CollisionGuard g(o);
+  g.start();
+  auto in = inputs();
+  auto across = standing(15, 2.17);
+  across.heading = M_PI / 2;
+  std::const_pointer_cast<msgs::ObjectList>(in.objects)->objects = {across};
+  msgs::Curvepoints out = *in.trajectory;
+  CHECK(g.guard(in, out));
+  CHECK(g.violation() == "an object within the margin along the trajectory");
+  // The default circles brake for the object 2.17 m aside even with the car.
+  plugins::CollisionGuard circles(options());
+  circles.start();
+  auto in2 = inputs();
+  std::const_pointer_cast<msgs::ObjectList>(in2.objects)->objects = {standing(15, 2.17)};
+  out = *in2.trajectory;
+  circles.guard(in2, out);
+  out = *in2.trajectory;
+  CHECK(circles.guard(in2, out));
+}
+
+TEST_CASE("two boxes overlap exactly when no edge separates them") {
+  const auto a = plugins::object_box(0, 0, 0, 2, 2, 0);
+  CHECK(plugins::quads_overlap(a, plugins::object_box(1.9, 0, 0, 2, 2, 0)));
+  CHECK_FALSE(plugins::quads_overlap(a, plugins::object_box(2.1, 0, 0, 2, 2, 0)));
+  CHECK(plugins::quads_overlap(a, plugins::object_box(2.1, 0, 0, 2, 2, 0.1)));  // the margin closes the gap
+  // Diagonal: corner to corner at 45 degrees, apart along the diagonal.
+  CHECK_FALSE(plugins::quads_overlap(a, plugins::object_box(2.5, 2.5, M_PI / 4, 2, 2, 0)));
+  CHECK(plugins::quads_overlap(a, plugins::object_box(1.6, 1.6, M_PI / 4, 2, 2, 0)));
+}
