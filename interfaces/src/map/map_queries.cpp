@@ -149,4 +149,17 @@ RouteLine route_line(const RoutingGraph& graph, const msgs::Route& route) {
   return r;
 }
 
+std::vector<RouteStopLine> route_stop_lines(const LaneletMap& map, const RoutePath& route, const std::vector<msgs::Point2>& line) {
+  std::vector<RouteStopLine> out;
+  for (const auto& st : route.steps)
+    for (Index r : map.lanelets[st.vertex.lanelet].regulatory) {
+      const auto& e = map.regulatory[r];
+      const auto sl = map.stop_line(e);
+      if (!sl) continue;
+      const msgs::Point2 mid{(sl->first.x + sl->second.x) / 2, (sl->first.y + sl->second.y) / 2};
+      out.push_back({project(line, mid).s, e.id});
+    }
+  return out;
+}
+
 }  // namespace onestack::map

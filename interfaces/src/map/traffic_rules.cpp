@@ -1,5 +1,7 @@
 #include "onestack/map/traffic_rules.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 
 namespace onestack::map {
@@ -133,6 +135,25 @@ double TrafficRules::speed_limit(const LaneletMap& map, const Lanelet& l) const 
   if (l.subtype == "highway") return highway_;
   if (l.subtype == "play_street") return 7 * kKmh;
   return l.location == "nonurban" ? nonurban_ : urban_;
+}
+
+int right_of_way_role(const LaneletMap& map, Index lanelet) {
+  int r = 0;
+  for (Index ri : map.lanelets[lanelet].regulatory) {
+    const auto& e = map.regulatory[ri];
+    if (e.kind != RegulatoryKind::kRightOfWay) continue;
+    if (std::find(e.yield.begin(), e.yield.end(), lanelet) != e.yield.end()) r = -1;
+    if (std::find(e.right_of_way.begin(), e.right_of_way.end(), lanelet) != e.right_of_way.end()) r = 1;
+  }
+  return r;
+}
+
+int approach_role(int before, int at) { return std::min(before, at) < 0 ? -1 : std::max(before, at); }
+
+bool has_traffic_light(const LaneletMap& map, Index lanelet) {
+  for (Index ri : map.lanelets[lanelet].regulatory)
+    if (map.regulatory[ri].kind == RegulatoryKind::kTrafficLight) return true;
+  return false;
 }
 
 }  // namespace onestack::map

@@ -60,4 +60,13 @@ RouteLine route_line(const RoutingGraph& graph, const msgs::Route& route);
 
 bool point_in_polygon(const std::vector<msgs::Point2>& ring, msgs::Point2 p);
 
+// The stop lines of the route's traffic lights: where each line's midpoint projects onto
+// `line` (the route's centre line), with the light's regulatory element id (its SPaT signal
+// group), in route order.
+struct RouteStopLine {
+  double s = 0;
+  Id regulatory = 0;
+};
+std::vector<RouteStopLine> route_stop_lines(const LaneletMap& map, const RoutePath& route, const std::vector<msgs::Point2>& line);
+
 }  // namespace onestack::map

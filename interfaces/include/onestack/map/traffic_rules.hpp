@@ -15,6 +15,15 @@ enum class LaneChange { kNone, kToLeft, kToRight, kBoth };
 enum class Handedness { kRight, kLeft };
 
 Participant participant_from_string(const std::string& s);  // throws std::invalid_argument
+
+// Right of way from the map's right_of_way regulatory elements: -1 the lanelet yields, +1 it
+// has right of way, 0 neither.
+int right_of_way_role(const LaneletMap& map, Index lanelet);
+// The role of an approach (the lanelet before a junction, the junction lanelet): it yields
+// when either yields, else it has right of way when either has it.
+int approach_role(int before, int at);
+// The lanelet has a traffic light (a traffic_light regulatory element).
+bool has_traffic_light(const LaneletMap& map, Index lanelet);
 const char* to_string(Participant p);
 
 class TrafficRules {

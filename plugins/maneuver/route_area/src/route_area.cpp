@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "onestack/maneuver/signals.hpp"
 #include "onestack/map/driving_area.hpp"
 #include "onestack/map/map_queries.hpp"
 #include "onestack/stages/maneuver_stage.hpp"
@@ -57,10 +58,7 @@ class RouteArea final : public stages::ManeuverStage {
     for (const auto& stop : stops_) {
       const double d = stop.s - c.s;
       if (d < -0.5 || d > lookahead_) continue;
-      const std::string state = signal(in, stop.regulatory);
-      bool must_stop = state == "red" || state == "red_amber";
-      if (state == "amber") must_stop = v * v / (2 * std::max(0.1, d)) <= amber_decel_;
-      if (must_stop) {
+      if (maneuver::stop_for_signal(in.spat.get(), static_cast<std::uint32_t>(stop.regulatory), v, d, amber_decel_)) {
         limits.stop_distance = std::max(0.0, d);
         break;
       }
@@ -69,27 +67,6 @@ class RouteArea final : public stages::ManeuverStage {
   }
 
  private:
-  struct Stop {
-    double s;
-    std::int64_t regulatory;
-  };
-
-  std::string signal(const stages::ManeuverInputs& in, std::int64_t id) const {
-    if (!in.spat) return "unknown";
-    for (const auto& s : in.spat->signals)
-      if (s.signal_group == static_cast<std::uint32_t>(id)) {
-        using P = msgs::SignalState::Phase;
-        switch (s.phase) {
-          case P::kRed: return "red";
-          case P::kAmber: return "amber";
-          case P::kRedAmber: return "red_amber";
-          case P::kGreen: return "green";
-          default: return "unknown";
-        }
-      }
-    return "unknown";
-  }
-
   void rebuild(const msgs::Route& route) {
     revision_ = route.revision;
     std::size_t missing = 0;
@@ -103,20 +80,12 @@ class RouteArea final : public stages::ManeuverStage {
     centerline_ = map::route_centerline(*graph_, path_);
     // Where each route lanelet starts along the centerline, and the stop lines of its lights.
     starts_.clear();
-    stops_.clear();
     double s = 0;
     for (const auto& st : path_.steps) {
       starts_.push_back(s);
-      const auto& l = map_->lanelets[st.vertex.lanelet];
-      for (map::Index r : l.regulatory) {
-        const auto& e = map_->regulatory[r];
-        const auto sl = map_->stop_line(e);
-        if (!sl) continue;
-        const msgs::Point2 mid{(sl->first.x + sl->second.x) / 2, (sl->first.y + sl->second.y) / 2};
-        stops_.push_back({map::project(centerline_, mid).s, e.id});
-      }
-      if (st.change_to_next == map::LaneChange::kNone) s += l.length;
+      if (st.change_to_next == map::LaneChange::kNone) s += map_->lanelets[st.vertex.lanelet].length;
     }
+    stops_ = map::route_stop_lines(*map_, path_, centerline_);
   }
 
   rt::Context* ctx_ = nullptr;
@@ -131,7 +100,7 @@ class RouteArea final : public stages::ManeuverStage {
   map::DrivingAreaBounds bounds_;
   std::vector<msgs::Point2> centerline_;
   std::vector<double> starts_;
-  std::vector<Stop> stops_;
+  std::vector<map::RouteStopLine> stops_;
 };
 
 }  // namespace onestack::plugins

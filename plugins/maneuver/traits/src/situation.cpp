@@ -10,27 +10,6 @@ namespace {
 
 double dist_to_line(const std::vector<Point2>& line, Point2 p) { return std::abs(map::project(line, p).d); }
 
-// Role of a lanelet in the map's right-of-way elements: -1 yield, +1 right of way, 0 none.
-int role_of(const map::LaneletMap& m, map::Index l) {
-  int r = 0;
-  for (map::Index ri : m.lanelets[l].regulatory) {
-    const auto& e = m.regulatory[ri];
-    if (e.kind != map::RegulatoryKind::kRightOfWay) continue;
-    if (std::find(e.yield.begin(), e.yield.end(), l) != e.yield.end()) r = -1;
-    if (std::find(e.right_of_way.begin(), e.right_of_way.end(), l) != e.right_of_way.end()) r = 1;
-  }
-  return r;
-}
-// An approach yields when its lanelet or the junction lanelet yields, else it has right of
-// way when either has it (the simulator's rule).
-int approach_role(int before, int at) { return std::min(before, at) < 0 ? -1 : std::max(before, at); }
-
-bool lit(const map::LaneletMap& m, map::Index l) {
-  for (map::Index ri : m.lanelets[l].regulatory)
-    if (m.regulatory[ri].kind == map::RegulatoryKind::kTrafficLight) return true;
-  return false;
-}
-
 }  // namespace
 
 bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, const RouteModelOptions& o, std::string& error) {
@@ -59,7 +38,6 @@ bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, con
     bool left_oncoming = false, right_oncoming = false, left_permitted = false, right_permitted = false;
   };
   std::vector<StepInfo> steps;
-  double s = 0;
   for (const auto& st : path.steps) {
     StepInfo si;
     const auto& l = m.lanelets[st.vertex.lanelet];
@@ -97,7 +75,6 @@ bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, con
       (side == 0 ? si.left_permitted : si.right_permitted) = permitted;
     }
     steps.push_back(std::move(si));
-    (void)s;
   }
   // Samples every kStep along the centre line.
   const double total = cs.back();
@@ -135,27 +112,19 @@ bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, con
   base_left_s_.clear(), base_right_s_.clear();
   for (const auto& p : base_.left) base_left_s_.push_back(project(p).s);
   for (const auto& p : base_.right) base_right_s_.push_back(project(p).s);
-  // Traffic lights' stop lines.
-  for (const auto& st : steps)
-    for (map::Index r : m.lanelets[st.lanelet].regulatory) {
-      const auto& e = m.regulatory[r];
-      const auto sl = m.stop_line(e);
-      if (!sl) continue;
-      const Point2 mid{(sl->first.x + sl->second.x) / 2, (sl->first.y + sl->second.y) / 2};
-      stop_lines_.push_back({project(mid).s, e.id});
-    }
+  stop_lines_ = map::route_stop_lines(m, path, line_);  // traffic lights
   // Junction lanelets without lights.
   for (std::size_t k = 1; k < steps.size(); ++k) {
     const auto& st = steps[k];
     const auto& conflicts = g.conflicting(st.v);
-    if (conflicts.empty() || lit(m, st.lanelet) || lit(m, steps[k - 1].lanelet)) continue;
+    if (conflicts.empty() || map::has_traffic_light(m, st.lanelet) || map::has_traffic_light(m, steps[k - 1].lanelet)) continue;
     JunctionEntry j;
     j.s = std::max(0.0, st.s0);
     j.at = at(j.s).p;
-    j.our_role = approach_role(role_of(m, steps[k - 1].lanelet), role_of(m, st.lanelet));
+    j.our_role = map::approach_role(map::right_of_way_role(m, steps[k - 1].lanelet), map::right_of_way_role(m, st.lanelet));
     for (std::size_t c : conflicts) {
       const map::Index cl = g.at(c).lanelet;
-      if (lit(m, cl)) continue;
+      if (map::has_traffic_light(m, cl)) continue;
       JunctionEntry::Other other;
       const auto& l = m.lanelets[cl];
       other.polygon = m.polygon(g.left_bound(c), g.right_bound(c));
@@ -170,11 +139,11 @@ bool RouteModel::build(const map::RoutingGraph& g, const msgs::Route& route, con
         other.line = pl.centerline;
         if (g.at(pv).inverted) std::reverse(other.line.begin(), other.line.end());
         other.start = map::arc_lengths(other.line).back();
-        before = role_of(m, g.at(pv).lanelet);
+        before = map::right_of_way_role(m, g.at(pv).lanelet);
       }
       other.line.insert(other.line.end(), own.begin(), own.end());
       other.length = l.length;
-      other.role = approach_role(before, role_of(m, cl));
+      other.role = map::approach_role(before, map::right_of_way_role(m, cl));
       j.others.push_back(std::move(other));
     }
     if (!j.others.empty()) junctions_.push_back(std::move(j));
@@ -261,14 +230,15 @@ void add_costmap(Situation& sit, const msgs::OccupancyGrid& g, double behind, do
   const double s_from = std::max(0.0, sit.ego.s - behind), s_to = std::min(r.length(), sit.ego.s + sit.lookahead);
   for (double s = s_from; s <= s_to; s += step) {
     const Sample& smp = r.at(s);
+    const Point2 on = r.point(s, 0);  // on the centre line; the lateral cells along the normal
+    const double nx = -std::sin(smp.heading), ny = std::cos(smp.heading);
     const double band_lo[3] = {-smp.right.edge + inset, smp.left.edge, -smp.right.edge - smp.right.room + inset};
     const double band_hi[3] = {smp.left.edge - inset, smp.left.edge + smp.left.room - inset, -smp.right.edge};
     for (int b = 0; b < 3; ++b) {
       bool hit = false;
       double lo = 0, hi = 0;
       for (double d = band_lo[b]; d <= band_hi[b] + 1e-9; d += g.resolution) {
-        const Point2 p = r.point(s, d);
-        const std::uint8_t* cell = g.cell_at(p.x, p.y);
+        const std::uint8_t* cell = g.cell_at(on.x + nx * d, on.y + ny * d);
         if (!cell || *cell != msgs::OccupancyGrid::kLethal) continue;
         if (!hit) lo = hi = d, hit = true;
         lo = std::min(lo, d), hi = std::max(hi, d);

@@ -59,11 +59,6 @@ struct Crosswalk {
   std::vector<msgs::Point2> polygon;
 };
 
-struct StopLine {
-  double s = 0;
-  std::int64_t signal = 0;  // the traffic light's regulatory element id (SPaT signal group)
-};
-
 struct RouteModelOptions {
   bool widen_to_neighbours = true;
 };
@@ -84,7 +79,7 @@ class RouteModel {
   const std::vector<Sample>& samples() const { return samples_; }
   const std::vector<JunctionEntry>& junctions() const { return junctions_; }
   const std::vector<Crosswalk>& crosswalks() const { return crosswalks_; }
-  const std::vector<StopLine>& stop_lines() const { return stop_lines_; }
+  const std::vector<map::RouteStopLine>& stop_lines() const { return stop_lines_; }
   const map::DrivingAreaBounds& base_area() const { return base_; }
   const std::vector<double>& base_left_s() const { return base_left_s_; }
   const std::vector<double>& base_right_s() const { return base_right_s_; }
@@ -94,7 +89,7 @@ class RouteModel {
   std::vector<Sample> samples_;
   std::vector<JunctionEntry> junctions_;
   std::vector<Crosswalk> crosswalks_;
-  std::vector<StopLine> stop_lines_;
+  std::vector<map::RouteStopLine> stop_lines_;
   map::DrivingAreaBounds base_;
   std::vector<double> base_left_s_, base_right_s_;  // route arc length of each base bound point
 };

@@ -205,14 +205,13 @@ class TraitManeuver final : public stages::ManeuverStage {
       const auto& pts = side == 0 ? base.left : base.right;
       const auto& ps = side == 0 ? model_.base_left_s() : model_.base_right_s();
       auto& out = side == 0 ? area.left : area.right;
-      const bool splice = stretch;
       std::size_t i = 0;
       const auto copy = [&](std::size_t k) {
         out.push_back(pts[k]);
         if (side == 0) area.speed_limit.push_back(k < base.speed_limit.size() ? base.speed_limit[k] : 0.0);
       };
-      for (; i < pts.size() && (!splice || ps[i] < s0); ++i) copy(i);
-      if (!splice) continue;
+      for (; i < pts.size() && (!stretch || ps[i] < s0); ++i) copy(i);
+      if (!stretch) continue;
       for (double s = s0; s <= std::min(s1, model_.length()); s += mv::RouteModel::kStep) {
         const mv::Sample& smp = model_.at(s);
         const mv::Side& sd = side == 0 ? smp.left : smp.right;

@@ -1,5 +1,7 @@
 #include "traits.hpp"
 
+#include "onestack/maneuver/signals.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -95,13 +97,8 @@ class StopLineTrait final : public Trait {
     for (const auto& line : s.route->stop_lines()) {
       const double d = line.s - s.ego.s;
       if (d < -0.5 || d > s.lookahead) continue;
-      for (const auto& sig : s.spat->signals) {
-        if (sig.signal_group != static_cast<std::uint32_t>(line.signal)) continue;
-        using P = msgs::SignalState::Phase;
-        bool stop = sig.phase == P::kRed || sig.phase == P::kRedAmber;
-        if (sig.phase == P::kAmber) stop = s.ego.v * s.ego.v / (2 * std::max(0.1, d)) <= p_.amber_decel;
-        if (stop) b.vote(Q::kStop, std::max(0.0, d), s.lookahead + 1, -p_.w_rule);
-      }
+      if (stop_for_signal(s.spat, static_cast<std::uint32_t>(line.regulatory), s.ego.v, d, p_.amber_decel))
+        b.vote(Q::kStop, std::max(0.0, d), s.lookahead + 1, -p_.w_rule);
     }
   }
   TraitParams p_;
@@ -269,6 +266,7 @@ class LaneChangeTrait final : public Trait {
 // How long a pass takes: to where the vehicle is back in its lane, past the obstacle (which
 // moves on meanwhile) with its rear clear, at least at pass_speed (reached with pass_accel).
 struct PassTiming {
+  double v_pass = 0;   // m/s
   double t_pass = 0;   // s
   double clear_s = 0;  // route arc length where the vehicle is back in lane then
 };
@@ -277,6 +275,7 @@ PassTiming pass_timing(const Situation& s, const Blocker& bl, const TraitParams&
   const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p.pass_speed)), 0.5);
   const double back_in = bl.obstacle.s1 + s.ego.rear + p.section_after / 2;
   PassTiming t;
+  t.v_pass = v_pass;
   if (bl.obstacle.standing) {
     t.t_pass = time_to_cover(back_in - s.ego.s, s.ego.v, v_pass, p.pass_accel);
     t.clear_s = back_in;
@@ -333,8 +332,6 @@ class LaneTraffic final : public Trait {
   void vote(const Situation& s, const Blocker& bl, Ballot& b) override {
     if (!bl.found) return;
     const PassTiming pt = pass_timing(s, bl, p_);
-    const double limit = s.route->at(s.ego.s).limit;
-    const double v_pass = std::max(std::min(limit > 0 ? limit : s.max_speed, std::max(s.ego.v, p_.pass_speed)), 0.5);
     for (int left = 1; left >= 0; --left) {
       const bool same_way = left ? !bl.oncoming_left : !bl.oncoming_right;
       const double room = left ? bl.room_left : bl.room_right;
@@ -350,7 +347,7 @@ class LaneTraffic final : public Trait {
           break;
         }
         // Behind: it reaches our rear before we are back in, with the margin.
-        const double closing = o.speed - std::min(v_pass, std::max(s.ego.v, 0.0));
+        const double closing = o.speed - std::min(pt.v_pass, std::max(s.ego.v, 0.0));
         if (closing > 0 && (ego_rear - o.s1 - p_.oncoming_gap) / closing < pt.t_pass + p_.oncoming_time_margin) conflict = true;
       }
       if (conflict) b.vote(left ? Q::kExtendLeft : Q::kExtendRight, 0, room + 1, -p_.w_narrow);

@@ -113,6 +113,7 @@ void Judge::start() {
   trips_.clear();
   last_votes_ = rt::Time{-1};
   trait_episodes_.clear();
+  open_episodes_.clear();
   trait_episodes_dropped_ = 0;
   max_extension_[0] = max_extension_[1] = 0;
   first_extension_[0] = first_extension_[1] = -1;
@@ -137,23 +138,26 @@ void Judge::sample_votes() {
     const std::string name(e.trait.data(), strnlen(e.trait.data(), e.trait.size()));
     const int q = static_cast<int>(e.quantity);
     TraitEpisode* ep = nullptr;
-    for (auto it = trait_episodes_.rbegin(); it != trait_episodes_.rend(); ++it)
-      if (it->open && it->trait == name && it->quantity == q && (it->weight > 0) == (e.weight > 0)) {
-        ep = &*it;
+    for (std::size_t k : open_episodes_) {
+      auto& o = trait_episodes_[k];
+      if (o.trait == name && o.quantity == q && (o.weight > 0) == (e.weight > 0)) {
+        ep = &o;
         break;
       }
+    }
     if (!ep) {
       if (trait_episodes_.size() >= kMaxTraitEpisodes) {
         ++trait_episodes_dropped_;
         continue;
       }
-      trait_episodes_.push_back({name, q, t, t, e.min, e.max, e.weight, true});
+      open_episodes_.push_back(trait_episodes_.size());
+      trait_episodes_.push_back({name, q, t, t, e.min, e.max, e.weight});
       ep = &trait_episodes_.back();
     }
     ep->to = t, ep->min = e.min, ep->max = e.max, ep->weight = e.weight;
   }
   // Episodes that did not vote in this decision close.
-  for (auto& e : trait_episodes_) e.open = e.open && e.to == t;
+  std::erase_if(open_episodes_, [&](std::size_t k) { return trait_episodes_[k].to != t; });
 }
 
 void Judge::sample_diagnostics() {

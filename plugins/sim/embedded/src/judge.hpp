@@ -87,13 +87,13 @@ class Judge final : public rt::Component {
     std::string trait;
     int quantity = 0;
     double from = 0, to = 0, min = 0, max = 0, weight = 0;
-    bool open = false;
   };
   static constexpr std::size_t kMaxTraitEpisodes = 2000;
   void sample_votes();
   rt::Reader<msgs::ManeuverVotes>* votes_in_ = nullptr;
   rt::Time last_votes_{-1};
   std::vector<TraitEpisode> trait_episodes_;
+  std::vector<std::size_t> open_episodes_;  // those that voted in the last decision
   std::size_t trait_episodes_dropped_ = 0;
   double max_extension_[2] = {0, 0};          // the largest resolved extension per side (left, right)
   double first_extension_[2] = {-1, -1};      // when each side's resolved extension was first above 0

@@ -132,9 +132,7 @@ void SimWorld::build_actors() {
     polygons_[v] = map_->polygon(l.left, l.right);
   }
   lit_.assign(map_->lanelets.size(), false);
-  for (std::size_t i = 0; i < map_->lanelets.size(); ++i)
-    for (auto r : map_->lanelets[i].regulatory)
-      if (map_->regulatory[r].kind == map::RegulatoryKind::kTrafficLight) lit_[i] = true;
+  for (std::size_t i = 0; i < map_->lanelets.size(); ++i) lit_[i] = map::has_traffic_light(*map_, i);
   for (const auto& spec : scenario_.actors) {
     ActorState a;
     a.spec = spec;
@@ -235,23 +233,8 @@ double SimWorld::yield_gap(ActorState& a, double t) const {
     const Point2 at = a.path[std::min<std::size_t>(a.path.size() - 1, std::upper_bound(a.s_at.begin(), a.s_at.end(), entry) - a.s_at.begin())];
     const double heading = a.yaw;
     // Right of way from the map: is this approach a yield or a right_of_way lanelet?
-    auto role = [&](std::size_t v) {
-      int r = 0;  // -1 yield, +1 priority
-      for (auto ri : map_->lanelets[g.at(v).lanelet].regulatory) {
-        const auto& re = map_->regulatory[ri];
-        if (re.kind != map::RegulatoryKind::kRightOfWay) continue;
-        const auto l = g.at(v).lanelet;
-        if (std::find(re.yield.begin(), re.yield.end(), l) != re.yield.end()) r = -1;
-        if (std::find(re.right_of_way.begin(), re.right_of_way.end(), l) != re.right_of_way.end()) r = 1;
-      }
-      return r;
-    };
-    // An approach yields when its lanelet or the junction lanelet is a yield one, else it has
-    // priority when either is a right_of_way one.
-    auto approach_role = [&](std::size_t before, std::size_t at) {
-      const int a0 = role(before), a1 = role(at);
-      return std::min(a0, a1) < 0 ? -1 : std::max(a0, a1);
-    };
+    auto role = [&](std::size_t v) { return map::right_of_way_role(*map_, g.at(v).lanelet); };
+    auto approach_role = [&](std::size_t before, std::size_t at) { return map::approach_role(role(before), role(at)); };
     const int mine = approach_role(va, vj);
     auto has_priority = [&](double px, double py, int theirs) {
       if (mine != theirs) return theirs > mine;
